@@ -1,0 +1,61 @@
+//! Command-line interface of `robot-agent`.
+
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+/// FARE robot agent: explores a world and reports how it went.
+#[derive(Debug, Parser)]
+#[command(name = "robot-agent", version, about)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+    /// Log filter (tracing env-filter syntax), e.g. `info` or `fare_agent=debug`.
+    #[arg(long, global = true, default_value = "info", env = "FARE_LOG")]
+    pub log: String,
+}
+
+/// Subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run one exploration in the simulator and write metrics.json, coverage.csv and
+    /// trajectory.png.
+    Explore(ExploreArgs),
+}
+
+/// Which world to explore and how the agent is configured.
+#[derive(Debug, Clone, Args)]
+pub struct WorldArgs {
+    /// `indoor`, `forest`, `warehouse`, or a map file (.yaml map_server, .png DungeonMaps).
+    #[arg(long, default_value = "warehouse")]
+    pub world: String,
+    /// Size of a generated world: small (40×30 m), medium (80×60 m), large (130×100 m) or WxH.
+    #[arg(long, default_value = "medium")]
+    pub size: String,
+    /// Seed of a generated world (the same seed gives the same world everywhere).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Planner TOML whose keys override the embedded defaults for this kind of world.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Override of `episode.max_steps`.
+    #[arg(long)]
+    pub max_steps: Option<u32>,
+}
+
+/// `robot-agent explore`.
+#[derive(Debug, Clone, Args)]
+pub struct ExploreArgs {
+    /// The world.
+    #[command(flatten)]
+    pub world: WorldArgs,
+    /// Planner: `nearest` (nearest frontier) or `greedy` (utility per metre).
+    #[arg(long, default_value = "greedy")]
+    pub planner: String,
+    /// Output folder (created if missing).
+    #[arg(long, default_value = "runs/explore")]
+    pub out: PathBuf,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}

@@ -1,0 +1,138 @@
+//! One decision of the fast loop, stage by stage: scans → belief and frontiers → viewpoint
+//! graph → utility → shortest paths → planner. Each stage is timed into [`StageTimings`].
+
+use crate::belief::{BeliefGrid, ChangeSet, FrontierMap};
+use crate::config::AgentConfig;
+use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph};
+use crate::planner::{Choice, PlanView, Planner};
+use fare_sim::{GridSpec, Point2, Scan};
+use serde::Serialize;
+use std::time::Instant;
+
+/// Time spent in each stage of one decision, milliseconds.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct StageTimings {
+    /// Scan integration and frontier update.
+    pub mapping_ms: f64,
+    /// Viewpoint graph update.
+    pub graph_ms: f64,
+    /// Utility update.
+    pub utility_ms: f64,
+    /// Shortest paths from the robot.
+    pub paths_ms: f64,
+    /// The planner's choice.
+    pub planning_ms: f64,
+}
+
+impl StageTimings {
+    /// Whole decision, milliseconds.
+    pub fn total_ms(&self) -> f64 {
+        self.mapping_ms + self.graph_ms + self.utility_ms + self.paths_ms + self.planning_ms
+    }
+}
+
+/// The outcome of one decision.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Decision {
+    /// Where to go, or `None` when no reachable node has utility.
+    pub choice: Option<Choice>,
+    /// Time per stage.
+    pub timings: StageTimings,
+}
+
+/// The robot's world model and planner: everything one decision needs.
+#[derive(Debug, Clone)]
+pub struct Agent {
+    /// Free / occupied / unknown cells.
+    pub belief: BeliefGrid,
+    /// Frontier cells and down-sampled points.
+    pub frontiers: FrontierMap,
+    /// The viewpoint graph G_t.
+    pub graph: ViewpointGraph,
+    /// Node utilities.
+    pub utility: Utility,
+    /// Shortest paths from the robot, as of the last decision.
+    pub paths: ShortestPaths,
+    planner: Box<dyn Planner>,
+    robot: NodeId,
+}
+
+fn ms_since(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+impl Agent {
+    /// An agent that knows nothing yet, standing at `start` on a map of geometry `spec`.
+    pub fn new(
+        spec: GridSpec,
+        start: Point2,
+        cfg: &AgentConfig,
+        planner: Box<dyn Planner>,
+    ) -> Self {
+        let mut graph = ViewpointGraph::new(spec, cfg.stride_cells(spec.resolution_m));
+        let robot = graph.add_extra_node(start);
+        Self {
+            belief: BeliefGrid::new(spec),
+            frontiers: FrontierMap::new(spec, cfg.frontier_block_cells),
+            graph,
+            utility: Utility::new(cfg.utility_range_m, cfg.min_utility),
+            paths: ShortestPaths::default(),
+            planner,
+            robot,
+        }
+    }
+
+    /// The node the robot stands on.
+    pub fn robot(&self) -> NodeId {
+        self.robot
+    }
+
+    /// The planner's name.
+    pub fn planner_name(&self) -> &'static str {
+        self.planner.name()
+    }
+
+    /// Integrates `scans` (taken since the last decision) and picks the next waypoint.
+    pub fn decide(&mut self, scans: &[Scan]) -> Decision {
+        let mut t = StageTimings::default();
+
+        let t0 = Instant::now();
+        let mut changes = ChangeSet::default();
+        for scan in scans {
+            self.belief.update_from_scan(scan, &mut changes);
+        }
+        self.frontiers.update(&self.belief, &changes);
+        t.mapping_ms = ms_since(t0);
+
+        let t0 = Instant::now();
+        let created = self.graph.update(&self.belief, &changes.bbox);
+        t.graph_ms = ms_since(t0);
+
+        let t0 = Instant::now();
+        self.utility.mark_visited(self.robot);
+        self.utility.update(&self.graph, &self.belief, &self.frontiers, &changes.bbox, &created);
+        t.utility_ms = ms_since(t0);
+
+        let t0 = Instant::now();
+        self.paths = ShortestPaths::compute(&self.graph, self.robot);
+        t.paths_ms = ms_since(t0);
+
+        let t0 = Instant::now();
+        let view = PlanView {
+            graph: &self.graph,
+            utility: &self.utility,
+            paths: &self.paths,
+            robot: self.robot,
+        };
+        let choice = self.planner.choose(&view);
+        t.planning_ms = ms_since(t0);
+
+        Decision { choice, timings: t }
+    }
+
+    /// Records that the robot has reached `node`.
+    pub fn arrive(&mut self, node: NodeId) {
+        self.robot = node;
+        self.utility.mark_visited(node);
+    }
+}

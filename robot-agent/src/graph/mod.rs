@@ -1,0 +1,16 @@
+//! Steps 3–4 of a decision: the collision-free viewpoint graph G_t and node utility.
+//!
+//! [`ViewpointGraph`] keeps lattice viewpoints at `node_resolution` in known free space, with
+//! edges to lattice neighbours in a 5 × 5 neighbourhood that cross only known free cells
+//! ([`edge_check`]). [`Utility`] counts, per node, the down-sampled frontiers within range and
+//! in line of sight (paper eq. 3). [`paths`] gives shortest paths from the robot. All of it is
+//! updated around the cells that changed, never rebuilt whole.
+
+pub mod edge_check;
+pub mod paths;
+pub mod utility;
+pub mod viewpoint_graph;
+
+pub use paths::ShortestPaths;
+pub use utility::Utility;
+pub use viewpoint_graph::{Node, NodeId, ViewpointGraph};

@@ -1,0 +1,122 @@
+//! Node utility u_i (paper eq. 3): the number of down-sampled frontier points within the
+//! utility range whose line of sight from the node crosses only known free cells.
+//!
+//! A node's count depends only on cells within the range of it, so after an update only nodes
+//! within range (plus one cell, for frontier status) of the changed box are recounted; the
+//! result equals a full recount ([`Utility::brute_force_raw`], checked in the tests).
+//! As in the reference planners, counts at or below `min_utility` and nodes the robot has
+//! already stood on are worth nothing.
+
+use super::edge_check::segment_is_free;
+use super::viewpoint_graph::{NodeId, ViewpointGraph};
+use crate::belief::{BeliefGrid, CellBox, FrontierMap};
+
+/// Utility of every node.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Utility {
+    range_m: f64,
+    min_utility: u32,
+    raw: Vec<u32>,
+    visited: Vec<bool>,
+}
+
+impl Utility {
+    /// Empty utilities: `range_m` is the utility range, counts ≤ `min_utility` count as 0.
+    pub fn new(range_m: f64, min_utility: u32) -> Self {
+        Self { range_m, min_utility, raw: Vec::new(), visited: Vec::new() }
+    }
+
+    /// Utility range, metres.
+    pub fn range_m(&self) -> f64 {
+        self.range_m
+    }
+
+    /// The utility a planner sees: 0 for visited nodes and counts ≤ `min_utility`.
+    pub fn value(&self, id: NodeId) -> u32 {
+        let raw = self.raw(id);
+        if self.visited.get(id.index()).copied().unwrap_or(false) || raw <= self.min_utility {
+            0
+        } else {
+            raw
+        }
+    }
+
+    /// The plain count of observable frontier points (eq. 3).
+    pub fn raw(&self, id: NodeId) -> u32 {
+        self.raw.get(id.index()).copied().unwrap_or(0)
+    }
+
+    /// Marks a node as stood on.
+    pub fn mark_visited(&mut self, id: NodeId) {
+        self.grow(id.index() + 1);
+        self.visited[id.index()] = true;
+    }
+
+    /// Whether the robot has stood on the node.
+    pub fn is_visited(&self, id: NodeId) -> bool {
+        self.visited.get(id.index()).copied().unwrap_or(false)
+    }
+
+    fn grow(&mut self, n: usize) {
+        if self.raw.len() < n {
+            self.raw.resize(n, 0);
+            self.visited.resize(n, false);
+        }
+    }
+
+    /// Recounts every node that the change in `changed` (cells) can affect, and `extra` nodes
+    /// (for example those just created).
+    pub fn update(
+        &mut self,
+        graph: &ViewpointGraph,
+        belief: &BeliefGrid,
+        frontiers: &FrontierMap,
+        changed: &CellBox,
+        extra: &[NodeId],
+    ) {
+        self.grow(graph.nodes().len());
+        let reach = (self.range_m / belief.spec().resolution_m).ceil() as i64 + 1;
+        let mut ids = graph.nodes_in(&changed.expanded(reach));
+        ids.extend_from_slice(extra);
+        ids.sort_unstable();
+        ids.dedup();
+        for id in ids {
+            self.raw[id.index()] = count(graph, belief, frontiers, id, self.range_m);
+        }
+    }
+
+    /// A full recount of every node, for checking the incremental update.
+    pub fn brute_force_raw(
+        graph: &ViewpointGraph,
+        belief: &BeliefGrid,
+        frontiers: &FrontierMap,
+        range_m: f64,
+    ) -> Vec<u32> {
+        (0..graph.nodes().len())
+            .map(|i| count(graph, belief, frontiers, NodeId(i as u32), range_m))
+            .collect()
+    }
+}
+
+/// Frontier points within `range_m` of node `id` in line of sight.
+fn count(
+    graph: &ViewpointGraph,
+    belief: &BeliefGrid,
+    frontiers: &FrontierMap,
+    id: NodeId,
+    range_m: f64,
+) -> u32 {
+    let node = graph.node(id);
+    if !node.active {
+        return 0;
+    }
+    let spec = belief.spec();
+    let radius = (range_m / spec.resolution_m).ceil() as i64 + 1;
+    frontiers
+        .points_near(node.cell, radius)
+        .filter(|&f| {
+            let p = spec.center(f);
+            p.distance(node.pos) <= range_m && segment_is_free(belief, node.pos, p)
+        })
+        .count() as u32
+}

@@ -1,0 +1,38 @@
+//! The FARE robot agent: the fast-thinking loop that runs on the robot.
+//!
+//! One decision visits these modules in order (see [`decision::Agent::decide`]):
+//!
+//! 1. sensing — LiDAR scans from the simulator ([`episode`] drives the in-process one);
+//! 2. [`belief`] — the belief grid (free / occupied / unknown) and its frontiers;
+//! 3. [`graph`] — the collision-free viewpoint graph G_t, updated around what changed;
+//! 4. [`graph::utility`] — frontiers observable from each viewpoint (paper eq. 3);
+//! 5. global belief graph — communities and pruning (next release);
+//! 6. guidance — reasoner paths or local frontier fallback (next release);
+//! 7. [`planner`] — the next waypoint (`nearest`, `greedy`; `rl` and `fare` later);
+//! 8. motion — the simulator moves along the chosen edge, sensing on the way.
+//!
+//! [`report`] writes what a run leaves behind; [`commands`] holds the CLI subcommands.
+//!
+//! ```
+//! use fare_agent::{config::{AgentConfig, ConfigBase}, episode::Episode, planner::PlannerKind};
+//! use fare_sim::generate::{generate, WorldKind, WorldSize};
+//! let world = generate(WorldKind::Indoor, WorldSize::Small, 1).unwrap();
+//! let cfg = AgentConfig::embedded(ConfigBase::Indoor).unwrap();
+//! let mut ep = Episode::new(world, &cfg, PlannerKind::Nearest.build());
+//! for _ in 0..5 { ep.step().unwrap(); }
+//! assert!(ep.sim.metrics().distance_m > 0.0);
+//! ```
+#![deny(missing_docs)]
+
+pub mod belief;
+pub mod cli;
+pub mod commands;
+pub mod config;
+pub mod decision;
+pub mod episode;
+pub mod error;
+pub mod graph;
+pub mod planner;
+pub mod report;
+
+pub use error::{Error, Result};

@@ -1,0 +1,45 @@
+//! `robot-agent`: parse, dispatch, print the error chain on failure.
+
+use clap::Parser;
+use fare_agent::cli::{Cli, Command};
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_new(&cli.log).unwrap_or_else(|_| "info".into()),
+        )
+        .with_writer(std::io::stderr)
+        .init();
+    match run(cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(command: Command) -> anyhow::Result<()> {
+    match command {
+        Command::Explore(args) => {
+            let s = fare_agent::commands::explore::run(&args)?;
+            println!(
+                "{} seed {} {}: {} at {:.1}% coverage, {:.1} m, {:.1} s, {} steps, decision {:.2} ms mean / {:.2} ms p95 -> {}",
+                s.world,
+                s.seed,
+                s.planner,
+                s.done_reason.name(),
+                s.coverage * 100.0,
+                s.distance_m,
+                s.time_s,
+                s.steps,
+                s.decision_ms_mean,
+                s.decision_ms_p95,
+                args.out.display()
+            );
+        }
+    }
+    Ok(())
+}

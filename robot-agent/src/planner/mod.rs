@@ -1,0 +1,130 @@
+//! Step 7 of a decision: choosing the next waypoint. Every planner sits behind [`Planner`] and
+//! is driven identically by every command (explore, graph, bench).
+//!
+//! A planner sees a [`PlanView`] of the current world model and returns the neighbouring node
+//! to move to next (and the goal it is heading for). Planners replan at every decision.
+//!
+//! - [`nearest`]: go to the nearest frontier node (Yamauchi 1997);
+//! - [`greedy`]: go to the node with the best utility per metre of path.
+
+pub mod greedy;
+pub mod nearest;
+
+use crate::error::{Error, Result};
+use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph};
+use std::fmt;
+use std::str::FromStr;
+
+/// What a planner may look at.
+#[derive(Debug, Clone, Copy)]
+pub struct PlanView<'a> {
+    /// The viewpoint graph.
+    pub graph: &'a ViewpointGraph,
+    /// Node utilities.
+    pub utility: &'a Utility,
+    /// Shortest paths from the robot's node.
+    pub paths: &'a ShortestPaths,
+    /// The node the robot stands on.
+    pub robot: NodeId,
+}
+
+impl PlanView<'_> {
+    /// Reachable nodes other than the robot's with positive utility, as (node, utility,
+    /// path length in metres), in node order.
+    pub fn frontier_nodes(&self) -> impl Iterator<Item = (NodeId, u32, f64)> + '_ {
+        (0..self.graph.nodes().len() as u32).map(NodeId).filter(|&n| n != self.robot).filter_map(
+            |n| {
+                let u = self.utility.value(n);
+                if u == 0 {
+                    return None;
+                }
+                self.paths.distance(n).map(|d| (n, u, d))
+            },
+        )
+    }
+}
+
+/// A planner's answer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Choice {
+    /// The neighbour of the robot's node to move to now.
+    pub waypoint: NodeId,
+    /// Where the planner is heading.
+    pub goal: NodeId,
+}
+
+/// A way of picking the next waypoint.
+pub trait Planner: Send {
+    /// The planner's name as used on the command line and in metrics.
+    fn name(&self) -> &'static str;
+
+    /// The next waypoint, or `None` when nothing worth visiting is reachable.
+    fn choose(&mut self, view: &PlanView<'_>) -> Option<Choice>;
+
+    /// A boxed copy (planners may keep state between decisions).
+    fn clone_box(&self) -> Box<dyn Planner>;
+}
+
+impl Clone for Box<dyn Planner> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}
+
+impl fmt::Debug for dyn Planner {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "Planner({})", self.name())
+    }
+}
+
+/// The planners this build offers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PlannerKind {
+    /// [`nearest::NearestFrontier`].
+    Nearest,
+    /// [`greedy::GreedyUtility`].
+    Greedy,
+}
+
+impl PlannerKind {
+    /// All planners, in a fixed order.
+    pub const ALL: [PlannerKind; 2] = [PlannerKind::Nearest, PlannerKind::Greedy];
+
+    /// Name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlannerKind::Nearest => "nearest",
+            PlannerKind::Greedy => "greedy",
+        }
+    }
+
+    /// A fresh planner of this kind.
+    pub fn build(self) -> Box<dyn Planner> {
+        match self {
+            PlannerKind::Nearest => Box::new(nearest::NearestFrontier),
+            PlannerKind::Greedy => Box::new(greedy::GreedyUtility),
+        }
+    }
+}
+
+impl FromStr for PlannerKind {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<Self> {
+        PlannerKind::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| Error::UnknownPlanner(s.into()))
+    }
+}
+
+impl fmt::Display for PlannerKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The choice for heading to `goal` along the shortest path.
+pub(crate) fn towards(view: &PlanView<'_>, goal: NodeId) -> Option<Choice> {
+    view.paths.first_hop(goal).map(|waypoint| Choice { waypoint, goal })
+}

@@ -1,0 +1,24 @@
+//! Nearest-frontier exploration (Yamauchi 1997): head for the closest node, by path length,
+//! that still has utility.
+
+use super::{Choice, PlanView, Planner, towards};
+
+/// Goes to the nearest frontier node.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NearestFrontier;
+
+impl Planner for NearestFrontier {
+    fn name(&self) -> &'static str {
+        "nearest"
+    }
+
+    fn choose(&mut self, view: &PlanView<'_>) -> Option<Choice> {
+        let (goal, _, _) =
+            view.frontier_nodes().min_by(|a, b| a.2.total_cmp(&b.2).then(a.0.cmp(&b.0)))?;
+        towards(view, goal)
+    }
+
+    fn clone_box(&self) -> Box<dyn Planner> {
+        Box::new(*self)
+    }
+}

@@ -1,0 +1,7 @@
+//! What an exploration leaves behind: `metrics.json`, `coverage.csv` and `trajectory.png`.
+
+pub mod plot;
+pub mod summary;
+
+pub use plot::draw_trajectory;
+pub use summary::{RunSummary, write_coverage_csv};

@@ -1,0 +1,165 @@
+//! DungeonMaps PNGs (the ARiADNE benchmark maps): grey > 150 is free, and a 16 × 16 yellow
+//! marker gives the start.
+//!
+//! Grey = ⌊0.2125 R + 0.7154 G + 0.0721 B⌋. The start is the 128th pixel in row-major order
+//! whose grey value is 208 (the marker's top-left corner + (15, 7)). The images carry no scale:
+//! [`DungeonOptions`] reads 1 px as 0.1 m and pools 4 × 4 pixels into one 0.4 m cell (a cell is
+//! occupied when any of its pixels is). State the scale with every reported figure.
+
+use super::{err, nearest_free};
+use crate::error::{MapFileError, Result};
+use crate::grid::{CellIndex, GridSpec};
+use crate::math::Point2;
+use crate::world::{OccupancyGrid, World};
+use std::path::Path;
+
+/// How to turn pixels into metres.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DungeonOptions {
+    /// Metres per pixel (0.1 by default).
+    pub pixel_m: f64,
+    /// Cell size of the resulting grid, metres; must be a whole number of pixels (0.4 by default).
+    pub cell_m: f64,
+}
+
+impl Default for DungeonOptions {
+    fn default() -> Self {
+        Self { pixel_m: 0.1, cell_m: 0.4 }
+    }
+}
+
+/// Grey value as ARiADNE computes it (skimage `rgb2gray`, ×255, truncated).
+pub fn grey(r: u8, g: u8, b: u8) -> u8 {
+    (0.2125 * r as f64 + 0.7154 * g as f64 + 0.0721 * b as f64) as u8
+}
+
+/// Reads a DungeonMaps PNG.
+pub fn load(path: &Path, opts: &DungeonOptions) -> Result<World> {
+    let ratio = opts.cell_m / opts.pixel_m;
+    let k = ratio.round();
+    if !(opts.pixel_m > 0.0 && k >= 1.0 && (ratio - k).abs() < 1e-6) {
+        return Err(err(
+            path,
+            MapFileError::Value(format!(
+                "cell size {} m must be a whole multiple of the pixel size {} m",
+                opts.cell_m, opts.pixel_m
+            )),
+        ));
+    }
+    let k = k as u32;
+    let img =
+        image::open(path).map_err(|e| err(path, MapFileError::Image(e.to_string())))?.into_rgb8();
+    let (w, h) = img.dimensions();
+    let mut marker_seen = 0usize;
+    let mut start_px = None;
+    let mut free_px = vec![false; (w * h) as usize];
+    for (x, y, p) in img.enumerate_pixels() {
+        let g = grey(p.0[0], p.0[1], p.0[2]);
+        free_px[(y * w + x) as usize] = g > 150;
+        if g == 208 {
+            marker_seen += 1;
+            if marker_seen == 128 {
+                start_px = Some((x, y));
+            }
+        }
+    }
+    let (sx, sy) = start_px.ok_or_else(|| {
+        err(path, MapFileError::NoStart(format!(
+            "found {marker_seen} start-marker pixels (grey 208), need the 16 × 16 marker (≥ 128)"
+        )))
+    })?;
+    let (cw, ch) = (w.div_ceil(k), h.div_ceil(k));
+    let spec =
+        GridSpec { width: cw, height: ch, resolution_m: opts.cell_m, origin: Point2::default() };
+    let mut grid = OccupancyGrid::new_free(spec);
+    // Image row 0 is the top of the map; grid row 0 the bottom. The grid is aligned to the
+    // image's top-left corner, so a partial block (if any) lies at the bottom of the map.
+    for cy in 0..ch {
+        for cx in 0..cw {
+            let all_free = (0..k).all(|dy| {
+                (0..k).all(|dx| {
+                    let (px, py) = (cx * k + dx, cy * k + dy);
+                    px < w && py < h && free_px[(py * w + px) as usize]
+                })
+            });
+            grid.set_occupied(CellIndex::new(cx as i64, (ch - 1 - cy) as i64), !all_free);
+        }
+    }
+    let start_cell = CellIndex::new((sx / k) as i64, (ch - 1 - sy / k) as i64);
+    let cell = nearest_free(&grid, start_cell, 2).ok_or_else(|| {
+        err(
+            path,
+            MapFileError::NoStart(format!(
+                "start pixel ({sx}, {sy}) has no free cell within 2 cells"
+            )),
+        )
+    })?;
+    let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("dungeon").to_string();
+    World::new(name, grid.clone(), spec.center(cell))
+        .map_err(|e| err(path, MapFileError::NoStart(e.to_string())))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 64 × 48 px map: a free room with a corridor, the marker at (8, 8).
+    fn write_map(path: &Path, with_marker: bool) {
+        let mut img = image::RgbaImage::from_pixel(64, 48, image::Rgba([127, 127, 127, 255]));
+        for y in 4..44 {
+            for x in 4..30 {
+                img.put_pixel(x, y, image::Rgba([195, 195, 194, 255]));
+            }
+        }
+        for y in 20..28 {
+            for x in 30..60 {
+                img.put_pixel(x, y, image::Rgba([195, 195, 194, 255]));
+            }
+        }
+        if with_marker {
+            for y in 8..24 {
+                for x in 8..24 {
+                    img.put_pixel(x, y, image::Rgba([255, 216, 0, 255]));
+                }
+            }
+        }
+        img.save(path).unwrap();
+    }
+
+    #[test]
+    fn grey_values_match_the_reference_palette() {
+        assert_eq!(grey(127, 127, 127), 127);
+        assert_eq!(grey(195, 195, 194), 194);
+        assert_eq!(grey(255, 216, 0), 208);
+    }
+
+    #[test]
+    fn reads_free_space_and_start_marker() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("img_1.png");
+        write_map(&p, true);
+        let w = load(&p, &DungeonOptions::default()).unwrap();
+        assert_eq!((w.grid.spec.width, w.grid.spec.height), (16, 12));
+        // Room 4..30 × 4..44 px → cells 1..7 (4 px cells fully inside: x 4..28) × rows 1..11.
+        assert_eq!(w.grid.free_count(), 6 * 10 + 8 * 2);
+        // Start pixel (23, 15) → cell (5, 12 - 1 - 3 = 8).
+        assert_eq!(w.grid.spec.cell_at(w.start), CellIndex::new(5, 8));
+        assert_eq!(w.name, "img_1");
+    }
+
+    #[test]
+    fn missing_marker_and_bad_scale_are_clear_errors() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("nomarker.png");
+        write_map(&p, false);
+        let e = load(&p, &DungeonOptions::default()).unwrap_err().to_string();
+        assert!(e.contains("nomarker.png") && e.contains("start-marker"), "{e}");
+        write_map(&p, true);
+        let e = load(&p, &DungeonOptions { pixel_m: 0.1, cell_m: 0.25 }).unwrap_err().to_string();
+        assert!(e.contains("whole multiple"), "{e}");
+        std::fs::write(&p, b"\x89PNG\r\n\x1a\nnot really").unwrap();
+        assert!(
+            load(&p, &DungeonOptions::default()).unwrap_err().to_string().contains("bad image")
+        );
+    }
+}
