@@ -20,9 +20,11 @@ impl Point2 {
         Self { x, y }
     }
 
-    /// Euclidean distance to `other`, metres.
+    /// Euclidean distance to `other`, metres. Uses `sqrt` (correctly rounded by IEEE 754)
+    /// rather than `hypot` (platform libm), so results are the same on every machine.
     pub fn distance(self, other: Point2) -> f64 {
-        (self.x - other.x).hypot(self.y - other.y)
+        let (dx, dy) = (self.x - other.x, self.y - other.y);
+        (dx * dx + dy * dy).sqrt()
     }
 
     /// The point `t` of the way from `self` to `other` (0 = self, 1 = other).

@@ -12,6 +12,17 @@ const GAP: f64 = 2.4;
 /// Bucket size of the spatial hash used for the clearance test, metres.
 const BUCKET: f64 = 6.0;
 
+/// A uniformly random unit vector, by rejection (no trigonometry).
+fn random_direction(rng: &mut ChaCha8Rng) -> (f64, f64) {
+    loop {
+        let (x, y): (f64, f64) = (rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+        let n = (x * x + y * y).sqrt();
+        if n > 0.1 && n <= 1.0 {
+            return (x / n, y / n);
+        }
+    }
+}
+
 struct Placed {
     c: Point2,
     r: f64,
@@ -23,7 +34,8 @@ pub(super) fn build(o: &mut Obstacles, rng: &mut ChaCha8Rng, w: f64, h: f64) -> 
         (w * rng.random_range(0.35..0.65) / CELL_M).floor() * CELL_M + CELL_M / 2.0,
         (h * rng.random_range(0.35..0.65) / CELL_M).floor() * CELL_M + CELL_M / 2.0,
     );
-    // Density patches: a base density plus a few Gaussian bumps (trees per m²).
+    // Density patches: a base density plus a few smooth bumps (trees per m²). The bump is a
+    // polynomial, not a Gaussian, so that only IEEE-exact arithmetic decides the layout.
     let patches: Vec<(Point2, f64, f64)> = (0..rng.random_range(3..7))
         .map(|_| {
             let c = Point2::new(rng.random_range(0.0..w), rng.random_range(0.0..h));
@@ -34,7 +46,11 @@ pub(super) fn build(o: &mut Obstacles, rng: &mut ChaCha8Rng, w: f64, h: f64) -> 
     let density = |p: Point2| {
         base + patches
             .iter()
-            .map(|(c, s, a)| a * (-(p.distance(*c).powi(2)) / (2.0 * s * s)).exp())
+            .map(|(c, s, a)| {
+                let d = p.distance(*c) / (2.0 * s);
+                let q = 1.0 - d * d;
+                if q > 0.0 { a * q * q } else { 0.0 }
+            })
             .sum::<f64>()
     };
     let max_density = base + patches.iter().map(|p| p.2).sum::<f64>();
@@ -53,10 +69,7 @@ pub(super) fn build(o: &mut Obstacles, rng: &mut ChaCha8Rng, w: f64, h: f64) -> 
         let clutter = rng.random_bool(0.2);
         let (r, shape) = if clutter {
             let (hx, hy): (f64, f64) = (rng.random_range(0.3..1.1), rng.random_range(0.15..0.4));
-            (
-                (hx * hx + hy * hy).sqrt(),
-                Some((hx, hy, rng.random_range(0.0..std::f64::consts::PI))),
-            )
+            ((hx * hx + hy * hy).sqrt(), Some((hx, hy, random_direction(rng))))
         } else {
             let u: f64 = rng.random();
             let r =

@@ -179,9 +179,12 @@ impl Obstacles {
             .push((pose, SharedShape::cuboid(((x1 - x0) / 2.0) as f32, ((y1 - y0) / 2.0) as f32)));
     }
 
-    /// A box of half extents (hx, hy) centred at `c`, rotated by `angle` radians.
-    pub fn rotated_box(&mut self, c: Point2, hx: f64, hy: f64, angle: f64) {
-        let pose = Pose::new(Vector::new(c.x as f32, c.y as f32), angle as f32);
+    /// A box of half extents (hx, hy) centred at `c`, its x axis turned to the unit vector
+    /// `(cos, sin)` (given as a vector, not an angle, so that no platform `sin`/`cos` enters
+    /// world generation).
+    pub fn rotated_box(&mut self, c: Point2, hx: f64, hy: f64, (cos, sin): (f64, f64)) {
+        let rot = parry2d::math::Rot2::from_cos_sin_unchecked(cos as f32, sin as f32);
+        let pose = Pose::from_parts(Vector::new(c.x as f32, c.y as f32), rot);
         self.shapes.push((pose, SharedShape::cuboid(hx as f32, hy as f32)));
     }
 

@@ -99,6 +99,54 @@ pub fn load(path: &Path, opts: &DungeonOptions) -> Result<World> {
         .map_err(|e| err(path, MapFileError::NoStart(e.to_string())))
 }
 
+/// Writes `world` as a DungeonMaps PNG: each cell becomes `cell_m / pixel_m` pixels square,
+/// free (195,195,194) or obstacle (127,127,127), with the 16 × 16 yellow start marker placed so
+/// that [`load`] finds the start again. The marker must lie on free pixels.
+pub fn save(world: &World, path: &Path, opts: &DungeonOptions) -> Result<()> {
+    let spec = world.grid.spec;
+    let k = (spec.resolution_m / opts.pixel_m).round();
+    if k < 1.0 || ((spec.resolution_m / opts.pixel_m) - k).abs() > 1e-6 {
+        return Err(err(
+            path,
+            MapFileError::Value(format!(
+                "cell size {} m is not a whole number of {} m pixels",
+                spec.resolution_m, opts.pixel_m
+            )),
+        ));
+    }
+    let k = k as u32;
+    let (w, h) = (spec.width * k, spec.height * k);
+    let mut img = image::RgbaImage::new(w, h);
+    for (px, py, p) in img.enumerate_pixels_mut() {
+        let c = CellIndex::new((px / k) as i64, (spec.height - 1 - py / k) as i64);
+        p.0 = if world.grid.is_free(c) { [195, 195, 194, 255] } else { [127, 127, 127, 255] };
+    }
+    // The start is the marker's top-left + (15, 7): put that pixel somewhere in the start
+    // cell such that the whole marker lies on free pixels.
+    let cell = spec.cell_at(world.start);
+    let (cx, cy) = (cell.x as u32 * k, (spec.height - 1 - cell.y as u32) * k);
+    let fits = |x0: u32, y0: u32| {
+        (y0..y0 + 16)
+            .all(|y| (x0..x0 + 16).all(|x| x < w && y < h && img.get_pixel(x, y).0[0] == 195))
+    };
+    let placement = (0..k)
+        .flat_map(|dy| (0..k).map(move |dx| (cx + dx, cy + dy)))
+        .filter_map(|(sx, sy)| Some((sx.checked_sub(15)?, sy.checked_sub(7)?)))
+        .find(|&(x0, y0)| fits(x0, y0));
+    let Some((x0, y0)) = placement else {
+        return Err(err(path, MapFileError::NoStart(
+            "the 16 × 16 px start marker would cover an obstacle; the start needs more clearance".into(),
+        )));
+    };
+    for y in y0..y0 + 16 {
+        for x in x0..x0 + 16 {
+            img.put_pixel(x, y, image::Rgba([255, 216, 0, 255]));
+        }
+    }
+    img.save_with_format(path, image::ImageFormat::Png)
+        .map_err(|e| err(path, MapFileError::Image(e.to_string())))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -124,6 +172,22 @@ mod tests {
             }
         }
         img.save(path).unwrap();
+    }
+
+    #[test]
+    fn save_then_load_round_trips_a_generated_world() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("office.png");
+        let world = crate::generate::generate(
+            crate::generate::WorldKind::Indoor,
+            crate::generate::WorldSize::Small,
+            4,
+        )
+        .unwrap();
+        save(&world, &p, &DungeonOptions::default()).unwrap();
+        let back = load(&p, &DungeonOptions::default()).unwrap();
+        assert_eq!(back.grid.occupied, world.grid.occupied);
+        assert_eq!(back.grid.spec.cell_at(back.start), world.grid.spec.cell_at(world.start));
     }
 
     #[test]

@@ -1,0 +1,5 @@
+//! Integration tests of the robot agent, one module per topic.
+
+mod graph_invariants;
+mod incremental;
+mod util;

@@ -1,0 +1,5 @@
+//! Integration tests of the simulator, one module per topic.
+
+mod lidar;
+mod util;
+mod worlds;

@@ -1,0 +1,16 @@
+//! Shared helpers: world fixtures and hashing.
+
+use fare_sim::World;
+use fare_sim::generate::{WorldKind, WorldSize, generate};
+
+/// FNV-1a 64-bit hash, for pinning generated worlds.
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes
+        .iter()
+        .fold(0xcbf2_9ce4_8422_2325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3))
+}
+
+/// Every kind of world at the given size and seed.
+pub fn all_worlds(size: WorldSize, seed: u64) -> Vec<World> {
+    WorldKind::ALL.iter().map(|&k| generate(k, size, seed).unwrap()).collect()
+}

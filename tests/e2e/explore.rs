@@ -1,0 +1,170 @@
+//! `robot-agent explore` as a user runs it: every planner on every world completes, on map
+//! files too, and bad input fails with a message that names the problem.
+
+use fare_e2e::{metrics, robot_agent};
+use std::path::Path;
+
+/// Runs an exploration into a fresh folder and checks the outputs; returns metrics.json.
+fn explore_ok(extra: &[&str]) -> serde_json::Value {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let mut args = vec!["explore", "--quiet", "--out", out.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let run = robot_agent(&args, dir.path());
+    assert!(run.ok(), "robot-agent {args:?} failed:\n{}", run.stderr());
+    let m = metrics(&out);
+    for key in [
+        "world",
+        "seed",
+        "planner",
+        "coverage",
+        "done_reason",
+        "distance_m",
+        "time_s",
+        "steps",
+        "decision_ms_mean",
+        "decision_ms_p95",
+    ] {
+        assert!(m.get(key).is_some(), "metrics.json lacks {key}: {m}");
+    }
+    let csv = std::fs::read_to_string(out.join("coverage.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(rows[0], "step,distance_m,time_s,coverage,decision_ms");
+    assert_eq!(
+        rows.len() as u64,
+        m["steps"].as_u64().unwrap() + 2,
+        "one row per decision plus the start"
+    );
+    let last_cov: f64 = rows.last().unwrap().split(',').nth(3).unwrap().parse().unwrap();
+    assert!((last_cov - m["coverage"].as_f64().unwrap()).abs() < 1e-5);
+    let png = image::open(out.join("trajectory.png")).expect("trajectory.png is a PNG");
+    assert!(png.width() >= 200 && png.height() >= 100);
+    m
+}
+
+fn assert_complete(m: &serde_json::Value) {
+    assert_eq!(m["done_reason"], "complete", "{m}");
+    assert!(m["coverage"].as_f64().unwrap() >= 0.99, "{m}");
+    assert!(m["distance_m"].as_f64().unwrap() > 10.0, "{m}");
+    let (d, t) = (m["distance_m"].as_f64().unwrap(), m["time_s"].as_f64().unwrap());
+    assert!((t - d / 2.0).abs() < 1e-6, "time is distance at 2 m/s: {m}");
+}
+
+macro_rules! complete_on_defaults {
+    ($($name:ident: $world:expr, $planner:expr;)*) => {$(
+        #[test]
+        fn $name() {
+            for seed in ["1", "2", "3"] {
+                let m = explore_ok(&["--world", $world, "--planner", $planner, "--seed", seed]);
+                assert_complete(&m);
+                assert_eq!(m["world"], $world);
+                assert_eq!(m["seed"].as_u64(), seed.parse().ok());
+                assert_eq!(m["planner"], $planner);
+            }
+        }
+    )*};
+}
+
+complete_on_defaults! {
+    indoor_nearest_completes_seeds_1_to_3: "indoor", "nearest";
+    indoor_greedy_completes_seeds_1_to_3: "indoor", "greedy";
+    forest_nearest_completes_seeds_1_to_3: "forest", "nearest";
+    forest_greedy_completes_seeds_1_to_3: "forest", "greedy";
+    warehouse_nearest_completes_seeds_1_to_3: "warehouse", "nearest";
+    warehouse_greedy_completes_seeds_1_to_3: "warehouse", "greedy";
+}
+
+#[test]
+fn the_bare_command_works_on_embedded_defaults() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = robot_agent(&["explore", "--world", "warehouse"], dir.path());
+    assert!(run.ok(), "{}", run.stderr());
+    let m = metrics(&dir.path().join("runs/explore"));
+    assert_complete(&m);
+    assert!(run.stdout().contains("complete"), "{}", run.stdout());
+}
+
+/// Writes a generated world as a map file with the simulator's own writers.
+fn write_map(dir: &Path, kind: &str, file: &str) -> String {
+    use fare_sim::generate::{WorldSize, generate};
+    let world = generate(kind.parse().unwrap(), WorldSize::Small, 11).unwrap();
+    let path = dir.join(file);
+    if file.ends_with(".png") {
+        fare_sim::mapfile::dungeon::save(&world, &path, &Default::default()).unwrap();
+    } else {
+        fare_sim::mapfile::ros::save(&world, &path).unwrap();
+    }
+    path.to_str().unwrap().to_string()
+}
+
+#[test]
+fn dungeon_map_by_path_completes_with_each_planner() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = write_map(dir.path(), "indoor", "img_office.png");
+    for planner in ["nearest", "greedy"] {
+        let m = explore_ok(&["--world", &map, "--planner", planner]);
+        assert_complete(&m);
+        assert_eq!(m["world"], "img_office");
+    }
+}
+
+#[test]
+fn ros_map_by_path_completes() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = write_map(dir.path(), "warehouse", "depot.yaml");
+    let m = explore_ok(&["--world", &map, "--planner", "nearest"]);
+    assert_complete(&m);
+}
+
+#[test]
+fn a_step_cap_is_reported_as_such() {
+    let m = explore_ok(&["--world", "indoor", "--max-steps", "5"]);
+    assert_eq!(m["done_reason"], "step_cap");
+    assert_eq!(m["steps"], 5);
+    assert!(m["coverage"].as_f64().unwrap() < 0.99);
+}
+
+#[test]
+fn bad_input_fails_with_a_message_naming_the_problem() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let yaml = write_map(d, "forest", "bad.yaml");
+    std::fs::write(
+        &yaml,
+        std::fs::read_to_string(&yaml).unwrap().replace("resolution: 0.4", "resolution: zero"),
+    )
+    .unwrap();
+    std::fs::write(d.join("broken.png"), b"\x89PNG\r\n\x1a\ntruncated").unwrap();
+    std::fs::write(d.join("bad.toml"), "[graph]\nnode_resolution_m = 99.0\n").unwrap();
+    std::fs::write(d.join("typo.toml"), "[graph]\nnode_resolution = 1.0\n").unwrap();
+    let (broken, bad_cfg, typo_cfg) =
+        (d.join("broken.png"), d.join("bad.toml"), d.join("typo.toml"));
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["--world", &yaml], "bad.yaml"),
+        (vec!["--world", broken.to_str().unwrap()], "broken.png"),
+        (vec!["--world", "jungle"], "neither a world kind"),
+        (vec!["--world", "indoor", "--size", "huge"], "bad size"),
+        (vec!["--world", "indoor", "--planner", "teleport"], "unknown planner"),
+        (
+            vec!["--world", "indoor", "--config", bad_cfg.to_str().unwrap()],
+            "graph.node_resolution_m must be",
+        ),
+        (
+            vec!["--world", "indoor", "--config", typo_cfg.to_str().unwrap()],
+            "unknown key graph.node_resolution",
+        ),
+    ];
+    for (extra, want) in cases {
+        let mut args = vec!["explore", "--quiet", "--out", "out"];
+        args.extend(extra.iter().copied());
+        let run = robot_agent(&args, d);
+        assert!(!run.ok(), "{args:?} should fail");
+        assert!(
+            run.stderr().contains(want),
+            "{args:?}: expected {want:?} in stderr:\n{}",
+            run.stderr()
+        );
+        assert!(!run.stderr().contains("panicked"), "{}", run.stderr());
+        assert!(!d.join("out/metrics.json").exists(), "a failed run must not leave results");
+    }
+}

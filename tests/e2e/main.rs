@@ -1,0 +1,3 @@
+//! End-to-end tests: real processes, as a user runs them.
+
+mod explore;
