@@ -1,1 +1,58 @@
-fn main() {}
+//! One decision cycle (scan integration → frontiers → graph → utility → paths → planner),
+//! measured midway through an exploration (50 % explored) of indoor worlds of three sizes.
+//!
+//! `cargo bench -p fare-robot-agent --bench decision`
+//!
+//! The agent is cloned outside the timed section, so each sample is exactly one `decide` on
+//! the scans of the last move.
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use fare_agent::config::{AgentConfig, ConfigBase};
+use fare_agent::episode::Episode;
+use fare_agent::planner::PlannerKind;
+use fare_sim::generate::{WorldKind, WorldSize, generate};
+use std::hint::black_box;
+
+/// Runs greedy exploration until half the reachable area is known.
+fn midway(size: WorldSize) -> Episode {
+    let cfg = AgentConfig::embedded(ConfigBase::Indoor).expect("embedded config");
+    let world = generate(WorldKind::Indoor, size, 1).expect("world");
+    let mut ep = Episode::new(world, &cfg, PlannerKind::Greedy.build());
+    while ep.sim.coverage() < 0.5 {
+        if ep.step().expect("step").is_some() {
+            break;
+        }
+    }
+    ep
+}
+
+fn decision_cycle(c: &mut Criterion) {
+    let mut group = c.benchmark_group("decision_cycle");
+    for (name, size) in [("indoor_40x30", WorldSize::Small), ("indoor_80x60", WorldSize::Medium), ("indoor_130x100", WorldSize::Large)] {
+        let ep = midway(size);
+        eprintln!(
+            "{name}: {} active nodes, {} edges, {} frontier cells, {} pending scans at {:.0}% explored",
+            ep.agent.graph.active_count(),
+            ep.agent.graph.edge_count(),
+            ep.agent.frontiers.cell_count(),
+            ep.pending_scans().len(),
+            ep.sim.coverage() * 100.0
+        );
+        let scans = ep.pending_scans().to_vec();
+        group.bench_function(name, |b| {
+            // The agent is returned so that dropping it happens outside the timed section.
+            b.iter_batched(
+                || ep.agent.clone(),
+                |mut agent| {
+                    let d = agent.decide(&scans);
+                    (agent, black_box(d))
+                },
+                BatchSize::LargeInput,
+            )
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, decision_cycle);
+criterion_main!(benches);
