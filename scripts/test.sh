@@ -4,6 +4,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+echo "== python test requirements (.venv: networkx, the independent check of our communities)"
+if ! .venv/bin/python -c 'import networkx; assert networkx.__version__ == "3.6.1"' 2>/dev/null; then
+  python3 -m venv .venv
+  .venv/bin/pip install --quiet --disable-pip-version-check networkx==3.6.1
+fi
+export FARE_PYTHON="$PWD/.venv/bin/python"
+
 echo "== build (binaries, examples, benchmarks)"
 cargo build --workspace --bins --examples --benches
 

@@ -1,4 +1,5 @@
-//! One decision cycle (scan integration → frontiers → graph → utility → paths → planner),
+//! One decision cycle (scan integration → frontiers → graph → utility → paths → global
+//! graph → planner),
 //! measured midway through an exploration (50 % explored) of indoor worlds of three sizes.
 //!
 //! `cargo bench -p fare-robot-agent --bench decision`
@@ -28,7 +29,11 @@ fn midway(size: WorldSize) -> Episode {
 
 fn decision_cycle(c: &mut Criterion) {
     let mut group = c.benchmark_group("decision_cycle");
-    for (name, size) in [("indoor_40x30", WorldSize::Small), ("indoor_80x60", WorldSize::Medium), ("indoor_130x100", WorldSize::Large)] {
+    for (name, size) in [
+        ("indoor_40x30", WorldSize::Small),
+        ("indoor_80x60", WorldSize::Medium),
+        ("indoor_130x100", WorldSize::Large),
+    ] {
         let ep = midway(size);
         eprintln!(
             "{name}: {} active nodes, {} edges, {} frontier cells, {} pending scans at {:.0}% explored",
@@ -54,5 +59,25 @@ fn decision_cycle(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, decision_cycle);
+/// One full rebuild of the global belief graph (Louvain on all of G_t, top-k, merge, edge
+/// costs) on the 130 m × 100 m indoor world midway; per decision it is amortised over the
+/// refresh interval (see `global_refreshes` / `steps` in an explore run's metrics.json).
+fn global_refresh(c: &mut Criterion) {
+    let mut ep = midway(WorldSize::Large);
+    let scans = ep.pending_scans().to_vec();
+    ep.agent.decide(&scans);
+    eprintln!("global_refresh: G_t of {} viewpoints", ep.agent.paths.reachable_count());
+    c.bench_function("global_refresh/indoor_130x100", |b| {
+        b.iter_batched(
+            || ep.agent.clone(),
+            |mut agent| {
+                agent.refresh_global();
+                agent
+            },
+            BatchSize::LargeInput,
+        )
+    });
+}
+
+criterion_group!(benches, decision_cycle, global_refresh);
 criterion_main!(benches);

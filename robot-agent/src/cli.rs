@@ -21,6 +21,11 @@ pub enum Command {
     /// Run one exploration in the simulator and write metrics.json, coverage.csv and
     /// trajectory.png.
     Explore(ExploreArgs),
+    /// Explore S decisions with the greedy planner, then write graph.json (G_t, Louvain
+    /// communities, modularity, the global graph) and communities.png.
+    Graph(GraphArgs),
+    /// Louvain communities and modularity of a graph given as JSON (for checks and timing).
+    Communities(CommunitiesArgs),
 }
 
 /// Which world to explore and how the agent is configured.
@@ -58,4 +63,35 @@ pub struct ExploreArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+}
+
+/// `robot-agent graph`.
+#[derive(Debug, Clone, Args)]
+pub struct GraphArgs {
+    /// The world.
+    #[command(flatten)]
+    pub world: WorldArgs,
+    /// Decisions to explore before exporting.
+    #[arg(long, default_value_t = 200)]
+    pub steps: u32,
+    /// Output folder (created if missing).
+    #[arg(long, default_value = "runs/graph")]
+    pub out: PathBuf,
+}
+
+/// `robot-agent communities`.
+#[derive(Debug, Clone, Args)]
+pub struct CommunitiesArgs {
+    /// Input graph: `{"nodes": [ids] or count, "edges": [[u, v], ...]}`.
+    #[arg(long)]
+    pub graph: PathBuf,
+    /// Louvain seed.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Run Louvain this many times and report the mean time.
+    #[arg(long, default_value_t = 1)]
+    pub repeat: u32,
+    /// Output JSON file.
+    #[arg(long, default_value = "communities.json")]
+    pub out: PathBuf,
 }

@@ -4,6 +4,7 @@
 //! Two stages, as in ripgrep's flags: [`ConfigFile`] mirrors the file (unknown keys are
 //! errors), [`AgentConfig`] holds checked values with units resolved.
 
+use crate::communities::GlobalGraphConfig;
 use crate::error::{Error, Result};
 use fare_sim::{LidarConfig, SimConfig};
 use serde::Deserialize;
@@ -47,6 +48,8 @@ impl ConfigBase {
 pub struct ConfigFile {
     /// `[graph]`.
     pub graph: GraphSection,
+    /// `[communities]`.
+    pub communities: CommunitiesSection,
     /// `[sensor]`.
     pub sensor: SensorSection,
     /// `[episode]`.
@@ -65,6 +68,20 @@ pub struct GraphSection {
     pub min_utility: u32,
     /// Frontier down-sampling block, cells.
     pub frontier_block_cells: u32,
+}
+
+/// `[communities]` of the config file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CommunitiesSection {
+    /// Kept communities.
+    pub top_k: usize,
+    /// Louvain seed.
+    pub seed: u64,
+    /// Growth fraction that triggers a refresh.
+    pub refresh_growth: f64,
+    /// Decisions between refreshes at most.
+    pub refresh_interval: u32,
 }
 
 /// `[sensor]` of the config file.
@@ -102,6 +119,8 @@ pub struct AgentConfig {
     pub min_utility: u32,
     /// Frontier down-sampling block, cells.
     pub frontier_block_cells: u32,
+    /// Global belief graph construction and refresh.
+    pub communities: GlobalGraphConfig,
     /// Simulator parameters (sensor, speed, scan spacing).
     pub sim: SimConfig,
     /// Decision cap.
@@ -187,6 +206,25 @@ impl AgentConfig {
             "between 1 and 16",
             g.frontier_block_cells as f64,
         )?;
+        let c = &file.communities;
+        check(
+            (1..=256).contains(&c.top_k),
+            "communities.top_k",
+            "between 1 and 256",
+            c.top_k as f64,
+        )?;
+        check(
+            c.refresh_growth.is_finite() && c.refresh_growth >= 0.0,
+            "communities.refresh_growth",
+            "a fraction >= 0",
+            c.refresh_growth,
+        )?;
+        check(
+            c.refresh_interval >= 1,
+            "communities.refresh_interval",
+            "at least 1",
+            c.refresh_interval as f64,
+        )?;
         check(e.max_steps >= 1, "episode.max_steps", "at least 1", e.max_steps as f64)?;
         check(
             e.speed_mps.is_finite() && e.speed_mps > 0.0,
@@ -211,6 +249,12 @@ impl AgentConfig {
             utility_range_m: g.utility_range_m,
             min_utility: g.min_utility,
             frontier_block_cells: g.frontier_block_cells,
+            communities: GlobalGraphConfig {
+                top_k: c.top_k,
+                seed: c.seed,
+                refresh_growth: c.refresh_growth,
+                refresh_interval: c.refresh_interval,
+            },
             sim: SimConfig {
                 lidar: LidarConfig { range_m: s.range_m, angle_step_deg: s.angle_step_deg },
                 speed_mps: e.speed_mps,

@@ -1,7 +1,8 @@
 //! One decision of the fast loop, stage by stage: scans → belief and frontiers → viewpoint
-//! graph → utility → shortest paths → planner. Each stage is timed into [`StageTimings`].
+//! graph → utility → shortest paths → global belief graph → planner. Each stage is timed into [`StageTimings`].
 
 use crate::belief::{BeliefGrid, ChangeSet, FrontierMap};
+use crate::communities::GlobalGraphState;
 use crate::config::AgentConfig;
 use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph};
 use crate::planner::{Choice, PlanView, Planner};
@@ -20,6 +21,8 @@ pub struct StageTimings {
     pub utility_ms: f64,
     /// Shortest paths from the robot.
     pub paths_ms: f64,
+    /// Global belief graph (a full community refresh, or just its values).
+    pub communities_ms: f64,
     /// The planner's choice.
     pub planning_ms: f64,
 }
@@ -27,7 +30,12 @@ pub struct StageTimings {
 impl StageTimings {
     /// Whole decision, milliseconds.
     pub fn total_ms(&self) -> f64 {
-        self.mapping_ms + self.graph_ms + self.utility_ms + self.paths_ms + self.planning_ms
+        self.mapping_ms
+            + self.graph_ms
+            + self.utility_ms
+            + self.paths_ms
+            + self.communities_ms
+            + self.planning_ms
     }
 }
 
@@ -53,6 +61,8 @@ pub struct Agent {
     pub utility: Utility,
     /// Shortest paths from the robot, as of the last decision.
     pub paths: ShortestPaths,
+    /// The global belief graph (communities), refreshed when G_t changed enough.
+    pub global: GlobalGraphState,
     planner: Box<dyn Planner>,
     robot: NodeId,
 }
@@ -77,6 +87,7 @@ impl Agent {
             graph,
             utility: Utility::new(cfg.utility_range_m, cfg.min_utility),
             paths: ShortestPaths::default(),
+            global: GlobalGraphState::new(cfg.communities),
             planner,
             robot,
         }
@@ -118,6 +129,10 @@ impl Agent {
         t.paths_ms = ms_since(t0);
 
         let t0 = Instant::now();
+        self.global.update(&self.graph, &self.utility, &self.paths, self.robot);
+        t.communities_ms = ms_since(t0);
+
+        let t0 = Instant::now();
         let view = PlanView {
             graph: &self.graph,
             utility: &self.utility,
@@ -128,6 +143,11 @@ impl Agent {
         t.planning_ms = ms_since(t0);
 
         Decision { choice, timings: t }
+    }
+
+    /// Rebuilds the global belief graph now, on the graph and paths of the last decision.
+    pub fn refresh_global(&mut self) {
+        self.global.refresh(&self.graph, &self.utility, &self.paths, self.robot);
     }
 
     /// Records that the robot has reached `node`.

@@ -6,7 +6,7 @@
 //! 2. [`belief`] — the belief grid (free / occupied / unknown) and its frontiers;
 //! 3. [`graph`] — the collision-free viewpoint graph G_t, updated around what changed;
 //! 4. [`graph::utility`] — frontiers observable from each viewpoint (paper eq. 3);
-//! 5. global belief graph — communities and pruning (next release);
+//! 5. [`communities`] — the global belief graph: Louvain communities, top-k by modularity;
 //! 6. guidance — reasoner paths or local frontier fallback (next release);
 //! 7. [`planner`] — the next waypoint (`nearest`, `greedy`; `rl` and `fare` later);
 //! 8. motion — the simulator moves along the chosen edge, sensing on the way.
@@ -27,6 +27,7 @@
 pub mod belief;
 pub mod cli;
 pub mod commands;
+pub mod communities;
 pub mod config;
 pub mod decision;
 pub mod episode;

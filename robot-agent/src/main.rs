@@ -40,6 +40,36 @@ fn run(command: Command) -> anyhow::Result<()> {
                 args.out.display()
             );
         }
+        Command::Graph(args) => {
+            let g = fare_agent::commands::graph::run(&args)?;
+            println!(
+                "{} seed {} after {} steps: {} viewpoints, {} edges, {} communities (Q = {:.4}), {} global nodes, {} global edges, {} prompt bytes -> {}",
+                g.world,
+                g.seed,
+                g.steps,
+                g.nodes.len(),
+                g.edges.len(),
+                g.communities.len(),
+                g.modularity,
+                g.global_graph.nodes.len(),
+                g.global_graph.edges.len(),
+                g.prompt_bytes,
+                args.out.display()
+            );
+        }
+        Command::Communities(args) => {
+            let c = fare_agent::commands::communities::run(&args)?;
+            println!(
+                "{} nodes, {} edges: {} communities, Q = {:.6}, Louvain {:.3} ms (mean of {}) -> {}",
+                c.size.0,
+                c.size.1,
+                c.communities.len(),
+                c.modularity,
+                c.louvain_ms_mean,
+                c.repeat,
+                args.out.display()
+            );
+        }
     }
     Ok(())
 }

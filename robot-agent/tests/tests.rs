@@ -1,5 +1,6 @@
 //! Integration tests of the robot agent, one module per topic.
 
+mod global_graph;
 mod graph_invariants;
 mod incremental;
 mod util;

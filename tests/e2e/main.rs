@@ -1,3 +1,4 @@
 //! End-to-end tests: real processes, as a user runs them.
 
+mod communities;
 mod explore;

@@ -62,3 +62,24 @@ pub fn metrics(dir: &Path) -> serde_json::Value {
     let text = std::fs::read_to_string(dir.join("metrics.json")).expect("metrics.json written");
     serde_json::from_str(&text).expect("metrics.json is JSON")
 }
+
+/// The Python interpreter with the test requirements (networkx): `$FARE_PYTHON`, else the
+/// workspace's `.venv` made by `scripts/test.sh`.
+pub fn python_path() -> PathBuf {
+    if let Some(p) = std::env::var_os("FARE_PYTHON") {
+        return PathBuf::from(p);
+    }
+    let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join("../.venv/bin/python");
+    assert!(
+        venv.exists(),
+        "{} not found: run ./scripts/test.sh (it creates .venv with networkx) or set FARE_PYTHON",
+        venv.display()
+    );
+    venv
+}
+
+/// Runs the test Python with `args`.
+pub fn python(args: &[&str]) -> Run {
+    let output = Command::new(python_path()).args(args).output().expect("spawn python");
+    Run { output }
+}

@@ -1,6 +1,8 @@
 //! The subcommands, each a function of its parsed arguments; `main` only dispatches.
 
+pub mod communities;
 pub mod explore;
+pub mod graph;
 
 use crate::cli::WorldArgs;
 use crate::config::{AgentConfig, ConfigBase};

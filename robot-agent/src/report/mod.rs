@@ -1,7 +1,8 @@
 //! What an exploration leaves behind: `metrics.json`, `coverage.csv` and `trajectory.png`.
 
+pub mod graph_json;
 pub mod plot;
 pub mod summary;
 
-pub use plot::draw_trajectory;
+pub use plot::{draw_communities, draw_trajectory};
 pub use summary::{RunSummary, write_coverage_csv};

@@ -1,11 +1,16 @@
-//! `trajectory.png`: ground truth, what was explored, the path, start and end.
+//! Pictures of a run: `trajectory.png` (ground truth, explored area, path, start, end) and
+//! `communities.png` (viewpoints coloured by community, the global graph on top).
 //!
-//! Cells are filled straight into an RGB buffer; plotters draws the path and markers on top;
-//! the image crate encodes the PNG.
+//! Cells are filled straight into an RGB buffer ([`Canvas`]); plotters draws lines and
+//! markers on top; the image crate encodes the PNG.
 
+use crate::belief::CellState;
+use crate::communities::GlobalGraph;
+use crate::decision::Agent;
 use crate::episode::Episode;
 use crate::error::{Error, Result};
-use fare_sim::Point2;
+use fare_sim::{GridSpec, Point2};
+use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -14,50 +19,144 @@ const UNEXPLORED: [u8; 3] = [190, 190, 190];
 const EXPLORED: [u8; 3] = [250, 250, 246];
 const OBSERVED_WALL: [u8; 3] = [20, 20, 90];
 
+/// World metres → image pixels: `scale` pixels per cell, image y down.
+#[derive(Clone, Copy)]
+struct PixelMap {
+    spec: GridSpec,
+    scale: u32,
+    h: u32,
+}
+
+impl PixelMap {
+    fn px(&self, p: Point2) -> (i32, i32) {
+        let s = self.scale as f64;
+        let x = (p.x - self.spec.origin.x) / self.spec.resolution_m * s;
+        let y = self.h as f64 - (p.y - self.spec.origin.y) / self.spec.resolution_m * s;
+        (x.round() as i32, y.round() as i32)
+    }
+}
+
+/// A picture of a grid, about 1000 px on its long side.
+struct Canvas {
+    map: PixelMap,
+    w: u32,
+    buf: Vec<u8>,
+}
+
+impl Canvas {
+    /// A canvas with each cell filled by `color(row-major index)`; about 1000 px on its long side.
+    fn new(spec: GridSpec, color: impl Fn(usize) -> [u8; 3]) -> Self {
+        let scale = (1000 / spec.width.max(spec.height)).clamp(1, 6);
+        let (w, h) = (spec.width * scale, spec.height * scale);
+        let mut buf = vec![0u8; (w * h * 3) as usize];
+        for py in 0..h {
+            for px in 0..w {
+                let i = ((spec.height - 1 - py / scale) * spec.width + px / scale) as usize;
+                let o = ((py * w + px) * 3) as usize;
+                buf[o..o + 3].copy_from_slice(&color(i));
+            }
+        }
+        Self { map: PixelMap { spec, scale, h }, w, buf }
+    }
+
+    /// Draws with plotters, then writes the PNG.
+    fn finish(
+        mut self,
+        path: &Path,
+        draw: impl FnOnce(
+            &DrawingArea<BitMapBackend<'_>, Shift>,
+            &dyn Fn(Point2) -> (i32, i32),
+            i32,
+        ) -> Result<(), String>,
+    ) -> Result<()> {
+        let err = |m: String| Error::Output { path: path.into(), message: m };
+        let (map, w, h) = (self.map, self.w, self.map.h);
+        let px = move |p: Point2| map.px(p);
+        {
+            let root = BitMapBackend::with_buffer(&mut self.buf, (w, h)).into_drawing_area();
+            draw(&root, &px, map.scale as i32).map_err(err)?;
+            root.present().map_err(|e| err(e.to_string()))?;
+        }
+        image::RgbImage::from_raw(w, h, self.buf)
+            .ok_or_else(|| err("buffer size mismatch".into()))?
+            .save(path)
+            .map_err(|e| err(e.to_string()))
+    }
+}
+
 /// Draws the episode to `path`.
 pub fn draw_trajectory(ep: &Episode, path: &Path) -> Result<()> {
-    let err = |m: String| Error::Output { path: path.into(), message: m };
     let world = ep.sim.world();
-    let spec = world.grid.spec;
-    let scale = (1000 / spec.width.max(spec.height)).clamp(1, 6);
-    let (w, h) = (spec.width * scale, spec.height * scale);
-    let mut buf = vec![0u8; (w * h * 3) as usize];
     let observed = ep.sim.observed();
-    for py in 0..h {
-        for px in 0..w {
-            let i = ((spec.height - 1 - py / scale) * spec.width + px / scale) as usize;
-            let c = match (world.grid.occupied[i], observed[i]) {
-                (true, true) => OBSERVED_WALL,
-                (true, false) => OCCUPIED,
-                (false, true) => EXPLORED,
-                (false, false) => UNEXPLORED,
-            };
-            let o = ((py * w + px) * 3) as usize;
-            buf[o..o + 3].copy_from_slice(&c);
-        }
-    }
-    let to_px = |p: Point2| {
-        let x = (p.x - spec.origin.x) / spec.resolution_m * scale as f64;
-        let y = h as f64 - (p.y - spec.origin.y) / spec.resolution_m * scale as f64;
-        (x.round() as i32, y.round() as i32)
-    };
-    {
-        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-        let pts: Vec<(i32, i32)> = ep.trajectory.iter().map(|&p| to_px(p)).collect();
+    let canvas = Canvas::new(world.grid.spec, |i| match (world.grid.occupied[i], observed[i]) {
+        (true, true) => OBSERVED_WALL,
+        (true, false) => OCCUPIED,
+        (false, true) => EXPLORED,
+        (false, false) => UNEXPLORED,
+    });
+    canvas.finish(path, |root, px, scale| {
+        let pts: Vec<(i32, i32)> = ep.trajectory.iter().map(|&p| px(p)).collect();
         let stroke = (scale as u32 / 2).max(1);
         root.draw(&PathElement::new(pts.clone(), RGBColor(220, 30, 30).stroke_width(stroke)))
-            .map_err(|e| err(e.to_string()))?;
-        let r = (scale as i32 * 3).max(5);
+            .map_err(|e| e.to_string())?;
+        let r = (scale * 3).max(5);
         if let (Some(&s), Some(&e)) = (pts.first(), pts.last()) {
             root.draw(&Circle::new(e, r, RGBColor(30, 90, 230).filled()))
-                .map_err(|e| err(e.to_string()))?;
+                .map_err(|e| e.to_string())?;
             root.draw(&Circle::new(s, r, RGBColor(20, 170, 60).filled()))
-                .map_err(|e| err(e.to_string()))?;
+                .map_err(|e| e.to_string())?;
         }
-        root.present().map_err(|e| err(e.to_string()))?;
-    }
-    image::RgbImage::from_raw(w, h, buf)
-        .ok_or_else(|| err("buffer size mismatch".into()))?
-        .save(path)
-        .map_err(|e| err(e.to_string()))
+        Ok(())
+    })
+}
+
+/// A colour per community index, well spread around the hue circle.
+fn community_color(k: usize) -> RGBColor {
+    let h = (k as f64 * 0.618_033_988_75).fract() * 6.0;
+    let x = 1.0 - (h % 2.0 - 1.0).abs();
+    let (r, g, b) = match h as u32 {
+        0 => (1.0, x, 0.0),
+        1 => (x, 1.0, 0.0),
+        2 => (0.0, 1.0, x),
+        3 => (0.0, x, 1.0),
+        4 => (x, 0.0, 1.0),
+        _ => (1.0, 0.0, x),
+    };
+    let c = |v: f64| (40.0 + v * 180.0) as u8;
+    RGBColor(c(r), c(g), c(b))
+}
+
+/// Draws the belief, G_t's viewpoints coloured by Louvain community, and the global graph
+/// (kept communities' nodes as ringed discs, global edges as black lines, the robot's node
+/// ringed in red).
+pub fn draw_communities(agent: &Agent, global: &GlobalGraph, path: &Path) -> Result<()> {
+    let cells = agent.belief.cells();
+    let canvas = Canvas::new(*agent.belief.spec(), |i| match cells[i] {
+        CellState::Free => EXPLORED,
+        CellState::Occupied => OCCUPIED,
+        CellState::Unknown => UNEXPLORED,
+    });
+    let a = &global.analysis;
+    canvas.finish(path, |root, px, scale| {
+        let e = |e: DrawingAreaErrorKind<_>| e.to_string();
+        for (i, &n) in a.nodes.iter().enumerate() {
+            let c = community_color(a.partition.community[i] as usize);
+            root.draw(&Circle::new(px(agent.graph.node(n).pos), scale.max(2), c.filled()))
+                .map_err(e)?;
+        }
+        for edge in &global.edges {
+            if let (Some(na), Some(nb)) = (global.node(edge.a), global.node(edge.b)) {
+                root.draw(&PathElement::new(vec![px(na.pos), px(nb.pos)], BLACK.stroke_width(2)))
+                    .map_err(e)?;
+            }
+        }
+        for n in &global.nodes {
+            let c = community_color(n.communities.first().copied().unwrap_or(0));
+            let r = (scale * 4).max(7);
+            root.draw(&Circle::new(px(n.pos), r, c.filled())).map_err(e)?;
+            let ring = if n.id == global.robot { RGBColor(230, 0, 0) } else { BLACK };
+            root.draw(&Circle::new(px(n.pos), r, ring.stroke_width(2))).map_err(e)?;
+        }
+        Ok(())
+    })
 }

@@ -18,6 +18,8 @@ pub struct StageMeans {
     pub utility: f64,
     /// Shortest paths.
     pub paths: f64,
+    /// Global belief graph.
+    pub communities: f64,
     /// Planner.
     pub planning: f64,
 }
@@ -63,6 +65,10 @@ pub struct RunSummary {
     pub graph_nodes: usize,
     /// Edges at the end.
     pub graph_edges: usize,
+    /// Full community refreshes of the global graph during the run.
+    pub global_refreshes: u32,
+    /// Global nodes at the end.
+    pub global_nodes: usize,
 }
 
 fn percentile(sorted: &[f64], p: f64) -> f64 {
@@ -98,6 +104,7 @@ impl RunSummary {
                 graph: mean(|t| t.graph_ms),
                 utility: mean(|t| t.utility_ms),
                 paths: mean(|t| t.paths_ms),
+                communities: mean(|t| t.communities_ms),
                 planning: mean(|t| t.planning_ms),
             },
             explored_m2: m.explored_m2,
@@ -108,6 +115,8 @@ impl RunSummary {
             map_size_m: spec.extent_m(),
             graph_nodes: ep.agent.graph.active_count(),
             graph_edges: ep.agent.graph.edge_count(),
+            global_refreshes: ep.agent.global.refreshes(),
+            global_nodes: ep.agent.global.current().map_or(0, |g| g.nodes.len()),
         }
     }
 

@@ -1,0 +1,132 @@
+//! `robot-agent communities`: Louvain and modularity on any graph given as JSON, for checking
+//! against other implementations and timing.
+//!
+//! Input: `{"nodes": [ids…] or a count, "edges": [[u, v], …]}` (undirected; duplicate edges
+//! are merged; self-loops and unknown ids are errors). Output: `{"communities": [[ids…]…],
+//! "modularity": Q, "community_q": […], "louvain_ms_mean": …, "repeat": n}`.
+
+use crate::cli::CommunitiesArgs;
+use crate::communities::{community_terms, edge_count, louvain, total_modularity};
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+use std::time::Instant;
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum Nodes {
+    Count(u32),
+    Ids(Vec<u64>),
+}
+
+#[derive(Deserialize)]
+struct Input {
+    nodes: Nodes,
+    edges: Vec<[u64; 2]>,
+}
+
+/// What the command writes.
+#[derive(Debug, Serialize)]
+pub struct Output {
+    /// Communities as lists of input ids.
+    pub communities: Vec<Vec<u64>>,
+    /// Total modularity.
+    pub modularity: f64,
+    /// Each community's share of the modularity, same order.
+    pub community_q: Vec<f64>,
+    /// Mean Louvain time over `repeat` runs, milliseconds.
+    pub louvain_ms_mean: f64,
+    /// Number of timed runs.
+    pub repeat: u32,
+    /// Nodes and edges of the input graph.
+    pub size: (usize, usize),
+}
+
+/// Parses the input graph into dense adjacency lists and the id of each dense node.
+fn parse(text: &str, source: &str) -> Result<(Vec<Vec<u32>>, Vec<u64>)> {
+    let err = |message: String| Error::Config { source_name: source.into(), message };
+    let input: Input = serde_json::from_str(text).map_err(|e| err(e.to_string()))?;
+    let ids: Vec<u64> = match input.nodes {
+        Nodes::Count(n) => (0..n as u64).collect(),
+        Nodes::Ids(v) => v,
+    };
+    let dense: HashMap<u64, u32> = ids.iter().enumerate().map(|(i, &id)| (id, i as u32)).collect();
+    if dense.len() != ids.len() {
+        return Err(err("node ids are not unique".into()));
+    }
+    let mut adj = vec![Vec::new(); ids.len()];
+    for [u, v] in input.edges {
+        let (Some(&a), Some(&b)) = (dense.get(&u), dense.get(&v)) else {
+            return Err(err(format!("edge [{u}, {v}] names a node that is not in \"nodes\"")));
+        };
+        if a == b {
+            return Err(err(format!("self-loop on node {u}")));
+        }
+        adj[a as usize].push(b);
+        adj[b as usize].push(a);
+    }
+    for a in &mut adj {
+        a.sort_unstable();
+        a.dedup();
+    }
+    Ok((adj, ids))
+}
+
+/// Runs the command.
+pub fn run(args: &CommunitiesArgs) -> Result<Output> {
+    let source = args.graph.display().to_string();
+    let text = std::fs::read_to_string(&args.graph)
+        .map_err(|e| Error::Config { source_name: source.clone(), message: e.to_string() })?;
+    let (adj, ids) = parse(&text, &source)?;
+    let repeat = args.repeat.max(1);
+    let t0 = Instant::now();
+    let mut partition = louvain(&adj, args.seed);
+    for _ in 1..repeat {
+        partition = louvain(&adj, args.seed);
+    }
+    let louvain_ms_mean = t0.elapsed().as_secs_f64() * 1e3 / repeat as f64;
+    let m = edge_count(&adj) as f64;
+    let out = Output {
+        communities: partition
+            .members()
+            .into_iter()
+            .map(|c| c.into_iter().map(|i| ids[i as usize]).collect())
+            .collect(),
+        modularity: total_modularity(&adj, &partition),
+        community_q: community_terms(&adj, &partition)
+            .iter()
+            .map(|t| if m > 0.0 { t.q / m } else { 0.0 })
+            .collect(),
+        louvain_ms_mean,
+        repeat,
+        size: (adj.len(), m as usize),
+    };
+    let text = serde_json::to_string(&out)
+        .map_err(|e| Error::Output { path: args.out.clone(), message: e.to_string() })?;
+    std::fs::write(&args.out, text)
+        .map_err(|e| Error::Output { path: args.out.clone(), message: e.to_string() })?;
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse;
+
+    #[test]
+    fn malformed_graphs_are_rejected_with_the_reason() {
+        for (text, want) in [
+            (r#"{"nodes": 3, "edges": [[0, 5]]}"#, "[0, 5] names a node"),
+            (r#"{"nodes": 3, "edges": [[1, 1]]}"#, "self-loop"),
+            (r#"{"nodes": [1, 1], "edges": []}"#, "not unique"),
+            (r#"{"nodes": 3}"#, "missing field `edges`"),
+            (r#"{"nodes": 3, "edges": [[0]]}"#, "invalid length"),
+        ] {
+            let e = parse(text, "g.json").unwrap_err().to_string();
+            assert!(e.contains(want) && e.contains("g.json"), "{e}");
+        }
+        let (adj, ids) =
+            parse(r#"{"nodes": [7, 9, 4], "edges": [[7, 9], [9, 7], [9, 4]]}"#, "g").unwrap();
+        assert_eq!(adj, vec![vec![1], vec![0, 2], vec![1]]);
+        assert_eq!(ids, vec![7, 9, 4]);
+    }
+}

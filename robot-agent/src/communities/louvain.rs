@@ -1,0 +1,584 @@
+//! Louvain community detection (Blondel et al. 2008) on an unweighted, undirected graph.
+//!
+//! The method alternates two phases until modularity stops improving:
+//!
+//! 1. **local moving** — every node, visited in a seeded random order, moves to the neighbouring
+//!    community with the largest modularity gain (staying put unless some gain is strictly
+//!    positive; ties go to the lowest community id). Passes over all nodes repeat until no node
+//!    moves, or a pass improves modularity by no more than the threshold (as in Blondel et
+//!    al.'s reference code).
+//! 2. **aggregation** — each community becomes one node of a new, weighted graph: edges between
+//!    communities add up, edges inside a community become a self-loop on its node.
+//!
+//! The levels stop when a local-moving phase moves nothing, or when one level improves
+//! modularity by no more than the threshold ([`DEFAULT_THRESHOLD`], like networkx's
+//! `threshold`); the partition of the last level is kept, as in networkx's
+//! `louvain_communities`.
+//!
+//! Aggregated graphs follow networkx's convention for self-loops: a self-loop of weight `w`
+//! adds `w` to the internal weight of its node and `2w` to its degree.
+//!
+//! Because the input is unweighted, every weight, degree and community total stays an integer
+//! through the levels, so gains are compared exactly in integer arithmetic (`2m·k_{u,c} −
+//! k_u·Σ_tot(c)`, in `i128`). The result therefore depends only on the graph and the seed, never
+//! on rounding; each move strictly increases modularity, which also guarantees termination.
+
+use rand::{SeedableRng, seq::SliceRandom};
+use rand_chacha::ChaCha8Rng;
+use std::collections::HashMap;
+
+/// Smallest modularity improvement of a local-moving pass or of a level that is worth another
+/// one (networkx's default `threshold`).
+pub const DEFAULT_THRESHOLD: f64 = 1e-7;
+
+/// A partition of the nodes `0..n` of a graph into communities.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Partition {
+    /// Community id of each node. Ids are dense (`0..k`) and numbered in order of first
+    /// appearance by node index, so node 0 (if any) is always in community 0.
+    pub community: Vec<u32>,
+}
+
+impl Partition {
+    /// A partition built from arbitrary labels, one per node: nodes with equal labels share a
+    /// community. Ids are renumbered densely in order of first appearance by node index.
+    pub fn from_labels(labels: &[u32]) -> Self {
+        let mut dense: HashMap<u32, u32> = HashMap::new();
+        let community = labels
+            .iter()
+            .map(|&label| {
+                let next = dense.len() as u32;
+                *dense.entry(label).or_insert(next)
+            })
+            .collect();
+        Self { community }
+    }
+
+    /// Every node in its own community.
+    pub fn singletons(n: usize) -> Self {
+        Self { community: (0..n as u32).collect() }
+    }
+
+    /// Number of communities (`max id + 1`, or 0 for an empty partition).
+    pub fn count(&self) -> usize {
+        self.community.iter().max().map_or(0, |&max| max as usize + 1)
+    }
+
+    /// The members of each community, in community-id order, each list sorted ascending.
+    pub fn members(&self) -> Vec<Vec<u32>> {
+        let mut members = vec![Vec::new(); self.count()];
+        for (node, &c) in self.community.iter().enumerate() {
+            members[c as usize].push(node as u32);
+        }
+        members
+    }
+}
+
+/// Louvain communities of `adjacency` with the default threshold ([`DEFAULT_THRESHOLD`]).
+///
+/// `adjacency[u]` lists the neighbours of node `u`; the graph must be simple and undirected
+/// (each edge listed from both ends, no duplicates; self-loops are ignored). Nodes without
+/// neighbours stay singleton communities; an empty graph gives an empty partition. The same
+/// graph and `seed` always give the same partition.
+///
+/// # Panics
+///
+/// If a neighbour id is not below `adjacency.len()`.
+pub fn louvain(adjacency: &[Vec<u32>], seed: u64) -> Partition {
+    louvain_with_threshold(adjacency, seed, DEFAULT_THRESHOLD)
+}
+
+/// [`louvain`] with an explicit threshold: another pass of local moving, or another level, is
+/// tried only while the last one improved modularity by more than `threshold`.
+///
+/// # Panics
+///
+/// If a neighbour id is not below `adjacency.len()`.
+pub fn louvain_with_threshold(adjacency: &[Vec<u32>], seed: u64, threshold: f64) -> Partition {
+    let mut graph = WeightedGraph::from_adjacency(adjacency);
+    // `assignment[u]`: the node of the current level graph that holds original node `u`.
+    let mut assignment: Vec<u32> = (0..adjacency.len() as u32).collect();
+    if graph.two_m == 0 {
+        return Partition { community: assignment };
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut modularity = graph.singleton_modularity();
+    let mut scratch = Scratch::default();
+    while let Some(community) = local_moving(&graph, threshold, &mut rng, &mut scratch) {
+        let (next, dense) = aggregate(&graph, &community, &mut scratch);
+        for a in &mut assignment {
+            *a = dense[community[*a as usize] as usize];
+        }
+        let next_modularity = next.singleton_modularity();
+        graph = next;
+        if next_modularity - modularity <= threshold {
+            break;
+        }
+        modularity = next_modularity;
+    }
+    Partition::from_labels(&assignment)
+}
+
+/// An undirected graph with integer weights, in compressed rows: each edge between distinct
+/// nodes is stored from both ends, self-loops apart.
+#[derive(Debug, Clone)]
+struct WeightedGraph {
+    /// `offsets[u]..offsets[u + 1]` indexes the arcs leaving `u`.
+    offsets: Vec<usize>,
+    /// Arc heads (never the tail itself).
+    targets: Vec<u32>,
+    /// Arc weights, all positive.
+    weights: Vec<u64>,
+    /// Weight of each node's self-loop (0 for none).
+    self_loops: Vec<u64>,
+    /// Weighted degree: arc weights plus twice the self-loop.
+    degrees: Vec<u64>,
+    /// Twice the total edge weight (the sum of the degrees).
+    two_m: u64,
+}
+
+impl WeightedGraph {
+    fn from_adjacency(adjacency: &[Vec<u32>]) -> Self {
+        let n = adjacency.len();
+        let mut offsets = Vec::with_capacity(n + 1);
+        let mut targets = Vec::with_capacity(adjacency.iter().map(Vec::len).sum());
+        offsets.push(0);
+        for (u, neighbours) in adjacency.iter().enumerate() {
+            targets.extend(neighbours.iter().copied().filter(|&v| v as usize != u));
+            offsets.push(targets.len());
+        }
+        assert!(targets.iter().all(|&v| (v as usize) < n), "neighbour id out of range");
+        let weights = vec![1; targets.len()];
+        let degrees: Vec<u64> = offsets.windows(2).map(|w| (w[1] - w[0]) as u64).collect();
+        let two_m = targets.len() as u64;
+        Self { offsets, targets, weights, self_loops: vec![0; n], degrees, two_m }
+    }
+
+    fn len(&self) -> usize {
+        self.degrees.len()
+    }
+
+    fn arcs(&self, u: usize) -> impl Iterator<Item = (usize, u64)> + '_ {
+        let range = self.offsets[u]..self.offsets[u + 1];
+        self.targets[range.clone()].iter().zip(&self.weights[range]).map(|(&v, &w)| (v as usize, w))
+    }
+
+    /// Modularity of the partition into single nodes: `Σ_i [s_i/m − (k_i/2m)²]`, with `s_i` the
+    /// self-loop weight, evaluated exactly as `Σ_i (2·2m·s_i − k_i²) / (2m)²`.
+    fn singleton_modularity(&self) -> f64 {
+        if self.two_m == 0 {
+            return 0.0;
+        }
+        let two_m = i128::from(self.two_m);
+        let numerator: i128 = self
+            .self_loops
+            .iter()
+            .zip(&self.degrees)
+            .map(|(&s, &k)| 2 * two_m * i128::from(s) - i128::from(k) * i128::from(k))
+            .sum();
+        numerator as f64 / (two_m * two_m) as f64
+    }
+}
+
+/// Buffers reused across phases and levels.
+#[derive(Debug, Default)]
+struct Scratch {
+    /// Weight from the current node (or community) to each community; 0 when untouched.
+    acc: Vec<u64>,
+    /// Communities with a non-zero entry in `acc`.
+    touched: Vec<u32>,
+}
+
+impl Scratch {
+    fn reset(&mut self, n: usize) {
+        self.acc.clear();
+        self.acc.resize(n, 0);
+        self.touched.clear();
+    }
+
+    fn add(&mut self, c: usize, w: u64) {
+        if self.acc[c] == 0 {
+            self.touched.push(c as u32);
+        }
+        self.acc[c] += w;
+    }
+
+    fn clear_touched(&mut self) {
+        for &c in &self.touched {
+            self.acc[c as usize] = 0;
+        }
+        self.touched.clear();
+    }
+}
+
+/// The local-moving phase on `graph`, starting from singletons, visiting nodes in one seeded
+/// shuffled order. Passes repeat while nodes move and a pass gains more than `threshold`.
+/// Returns each node's community (ids are node ids of `graph`), or `None` when no node moved.
+fn local_moving(
+    graph: &WeightedGraph,
+    threshold: f64,
+    rng: &mut ChaCha8Rng,
+    scratch: &mut Scratch,
+) -> Option<Vec<u32>> {
+    let n = graph.len();
+    let mut community: Vec<u32> = (0..n as u32).collect();
+    let mut tot: Vec<u64> = graph.degrees.clone();
+    let mut order: Vec<u32> = (0..n as u32).collect();
+    order.shuffle(rng);
+    scratch.reset(n);
+    let two_m = i128::from(graph.two_m);
+    // ΔQ = score difference / 2m² = 2·difference / (2m)².
+    let to_modularity = 2.0 / (two_m * two_m) as f64;
+    let mut moved = false;
+    loop {
+        let mut moves = 0usize;
+        let mut pass_gain: i128 = 0;
+        for &u in &order {
+            let u = u as usize;
+            let k_u = graph.degrees[u];
+            if k_u == 0 {
+                continue;
+            }
+            let own = community[u] as usize;
+            let arcs = graph.offsets[u]..graph.offsets[u + 1];
+            for (&v, &w) in graph.targets[arcs.clone()].iter().zip(&graph.weights[arcs]) {
+                let c = community[v as usize];
+                let acc = &mut scratch.acc[c as usize];
+                if *acc == 0 {
+                    scratch.touched.push(c);
+                }
+                *acc += w;
+            }
+            tot[own] -= k_u;
+            // Gain of joining c (u already removed), times 2m²: 2m·k_{u,c} − k_u·Σ_tot(c).
+            let score = |k_uc: u64, tot_c: u64| {
+                two_m * i128::from(k_uc) - i128::from(k_u) * i128::from(tot_c)
+            };
+            let mut best = own;
+            let own_score = score(scratch.acc[own], tot[own]);
+            let mut best_score = own_score;
+            for &c in &scratch.touched {
+                let c = c as usize;
+                if c == own {
+                    continue;
+                }
+                let s = score(scratch.acc[c], tot[c]);
+                if s > best_score || (s == best_score && best != own && c < best) {
+                    best = c;
+                    best_score = s;
+                }
+            }
+            tot[best] += k_u;
+            if best != own {
+                community[u] = best as u32;
+                moves += 1;
+                pass_gain += best_score - own_score;
+            }
+            scratch.clear_touched();
+        }
+        if moves == 0 {
+            break;
+        }
+        moved = true;
+        if pass_gain as f64 * to_modularity <= threshold {
+            break;
+        }
+    }
+    moved.then_some(community)
+}
+
+/// The aggregation phase: one node per community of `community`. Returns the new graph and, per
+/// community id of `community`, its node in the new graph (`u32::MAX` for unused ids); new
+/// nodes are numbered in order of first appearance by node index.
+fn aggregate(
+    graph: &WeightedGraph,
+    community: &[u32],
+    scratch: &mut Scratch,
+) -> (WeightedGraph, Vec<u32>) {
+    let n = graph.len();
+    let mut dense = vec![u32::MAX; n];
+    let mut k = 0usize;
+    for &c in community {
+        if dense[c as usize] == u32::MAX {
+            dense[c as usize] = k as u32;
+            k += 1;
+        }
+    }
+    // Members of each new node, grouped by a counting sort.
+    let mut start = vec![0usize; k + 1];
+    for &c in community {
+        start[dense[c as usize] as usize + 1] += 1;
+    }
+    for i in 0..k {
+        start[i + 1] += start[i];
+    }
+    let mut fill = start.clone();
+    let mut members = vec![0u32; n];
+    for (u, &c) in community.iter().enumerate() {
+        let d = dense[c as usize] as usize;
+        members[fill[d]] = u as u32;
+        fill[d] += 1;
+    }
+
+    scratch.reset(k);
+    let mut offsets = Vec::with_capacity(k + 1);
+    let mut targets = Vec::new();
+    let mut weights = Vec::new();
+    let mut self_loops = vec![0u64; k];
+    let mut degrees = vec![0u64; k];
+    offsets.push(0);
+    for c in 0..k {
+        for &u in &members[start[c]..start[c + 1]] {
+            let u = u as usize;
+            self_loops[c] += graph.self_loops[u];
+            degrees[c] += graph.degrees[u];
+            for (v, w) in graph.arcs(u) {
+                let d = dense[community[v] as usize] as usize;
+                if d == c {
+                    // Each internal edge appears from both ends: count it once.
+                    if u < v {
+                        self_loops[c] += w;
+                    }
+                } else {
+                    scratch.add(d, w);
+                }
+            }
+        }
+        for &d in &scratch.touched {
+            targets.push(d);
+            weights.push(scratch.acc[d as usize]);
+        }
+        scratch.clear_touched();
+        offsets.push(targets.len());
+    }
+    let next = WeightedGraph { offsets, targets, weights, self_loops, degrees, two_m: graph.two_m };
+    (next, dense)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::communities::modularity::tests::{KARATE_EDGES, adjacency_from_edges};
+    use crate::communities::modularity::total_modularity;
+    use rand::Rng;
+
+    fn clique_edges(nodes: std::ops::Range<u32>) -> Vec<(u32, u32)> {
+        let mut edges = Vec::new();
+        for u in nodes.clone() {
+            for v in u + 1..nodes.end {
+                edges.push((u, v));
+            }
+        }
+        edges
+    }
+
+    /// `count` cliques of `size` nodes, clique `i` joined to clique `i + 1` (mod `count`) by one
+    /// edge, like networkx's `ring_of_cliques`.
+    fn ring_of_cliques(count: u32, size: u32) -> Vec<Vec<u32>> {
+        let mut edges = Vec::new();
+        for i in 0..count {
+            edges.extend(clique_edges(i * size..(i + 1) * size));
+            let next = (i + 1) % count;
+            edges.push((i * size + 1, next * size));
+        }
+        adjacency_from_edges((count * size) as usize, &edges)
+    }
+
+    /// A planted partition: `groups` groups of `size`, edges inside with probability `p_in`,
+    /// across with `p_out`.
+    fn planted(groups: u32, size: u32, p_in: f64, p_out: f64, seed: u64) -> Vec<Vec<u32>> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let n = groups * size;
+        let mut edges = Vec::new();
+        for u in 0..n {
+            for v in u + 1..n {
+                let p = if u / size == v / size { p_in } else { p_out };
+                if rng.random_bool(p) {
+                    edges.push((u, v));
+                }
+            }
+        }
+        adjacency_from_edges(n as usize, &edges)
+    }
+
+    fn grid_8(side: u32) -> Vec<Vec<u32>> {
+        let id = |x: u32, y: u32| y * side + x;
+        let mut edges = Vec::new();
+        for y in 0..side {
+            for x in 0..side {
+                if x + 1 < side {
+                    edges.push((id(x, y), id(x + 1, y)));
+                }
+                if y + 1 < side {
+                    edges.push((id(x, y), id(x, y + 1)));
+                    if x + 1 < side {
+                        edges.push((id(x, y), id(x + 1, y + 1)));
+                    }
+                    if x > 0 {
+                        edges.push((id(x, y), id(x - 1, y + 1)));
+                    }
+                }
+            }
+        }
+        adjacency_from_edges((side * side) as usize, &edges)
+    }
+
+    #[test]
+    fn two_cliques_joined_by_one_edge_give_two_communities() {
+        let mut edges = clique_edges(0..5);
+        edges.extend(clique_edges(5..10));
+        edges.push((4, 5));
+        let adjacency = adjacency_from_edges(10, &edges);
+        for seed in 0..10 {
+            let partition = louvain(&adjacency, seed);
+            assert_eq!(partition.members(), vec![vec![0, 1, 2, 3, 4], vec![5, 6, 7, 8, 9]]);
+        }
+    }
+
+    #[test]
+    fn ring_of_six_five_cliques_finds_the_cliques() {
+        let adjacency = ring_of_cliques(6, 5);
+        // Each clique: 10 inner edges, degree sum 22; m = 66. Q = 6·(10/66 − (22/132)²) = 49/66.
+        let optimum = 49.0 / 66.0;
+        for seed in 0..10 {
+            let partition = louvain(&adjacency, seed);
+            assert_eq!(partition.count(), 6, "seed {seed}");
+            let expected: Vec<Vec<u32>> = (0..6).map(|i| (i * 5..i * 5 + 5).collect()).collect();
+            assert_eq!(partition.members(), expected);
+            let q = total_modularity(&adjacency, &partition);
+            assert!((q - optimum).abs() < 1e-12, "q = {q}");
+        }
+    }
+
+    #[test]
+    fn karate_club_reaches_known_modularity() {
+        let adjacency = adjacency_from_edges(34, KARATE_EDGES);
+        // networkx's Louvain, over 300 seeds, gives 0.385–0.4198 (the optimum), mostly above 0.415.
+        let qs: Vec<f64> =
+            (0..100).map(|seed| total_modularity(&adjacency, &louvain(&adjacency, seed))).collect();
+        for (seed, &q) in qs.iter().enumerate() {
+            assert!(q > 0.38 && q < 0.4198 + 1e-4, "seed {seed}: q = {q}");
+        }
+        let good = qs.iter().filter(|&&q| q > 0.415).count();
+        assert!(good >= 80, "{good} of 100 seeds above 0.415");
+        let best = qs.iter().copied().fold(f64::MIN, f64::max);
+        assert!(best > 0.4197, "best = {best}");
+    }
+
+    #[test]
+    fn planted_partition_is_recovered() {
+        let adjacency = planted(4, 25, 0.5, 0.01, 7);
+        let partition = louvain(&adjacency, 3);
+        let expected: Vec<Vec<u32>> = (0..4).map(|g| (g * 25..g * 25 + 25).collect()).collect();
+        assert_eq!(partition.members(), expected);
+    }
+
+    #[test]
+    fn same_seed_gives_same_partition() {
+        let adjacency = planted(8, 30, 0.2, 0.02, 11);
+        for seed in [0, 1, 42, u64::MAX] {
+            assert_eq!(louvain(&adjacency, seed), louvain(&adjacency, seed));
+        }
+        let grid = grid_8(20);
+        assert_eq!(louvain(&grid, 5), louvain(&grid, 5));
+    }
+
+    #[test]
+    fn louvain_never_does_worse_than_singletons() {
+        let adjacency = planted(5, 20, 0.1, 0.05, 3);
+        let singletons = total_modularity(&adjacency, &Partition::singletons(100));
+        for seed in 0..5 {
+            let q = total_modularity(&adjacency, &louvain(&adjacency, seed));
+            assert!(q > singletons + 0.1, "q = {q}, singletons = {singletons}");
+        }
+    }
+
+    #[test]
+    fn a_large_threshold_stops_after_one_level() {
+        let adjacency = ring_of_cliques(8, 4);
+        let one_level = louvain_with_threshold(&adjacency, 4, 1.0);
+        let graph = WeightedGraph::from_adjacency(&adjacency);
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        let first = local_moving(&graph, 1.0, &mut rng, &mut Scratch::default());
+        let first = first.expect("the first level moves nodes");
+        assert_eq!(one_level, Partition::from_labels(&first));
+        let q = total_modularity(&adjacency, &one_level);
+        assert!(q > total_modularity(&adjacency, &Partition::singletons(32)));
+    }
+
+    #[test]
+    fn isolated_nodes_stay_singletons() {
+        // Nodes 0, 4 and 9 are isolated; 1–3 and 5–8 form a triangle and a 4-cycle.
+        let edges = [(1, 2), (2, 3), (1, 3), (5, 6), (6, 7), (7, 8), (5, 8)];
+        let adjacency = adjacency_from_edges(10, &edges);
+        let partition = louvain(&adjacency, 0);
+        let members = partition.members();
+        for isolated in [0u32, 4, 9] {
+            let c = partition.community[isolated as usize] as usize;
+            assert_eq!(members[c], vec![isolated]);
+        }
+        assert_eq!(partition.community, vec![0, 1, 1, 1, 2, 3, 3, 3, 3, 4]);
+    }
+
+    #[test]
+    fn edgeless_graph_gives_singletons() {
+        let adjacency = vec![Vec::new(); 4];
+        assert_eq!(louvain(&adjacency, 9), Partition::singletons(4));
+    }
+
+    #[test]
+    fn empty_graph_gives_empty_partition() {
+        let partition = louvain(&[], 1);
+        assert!(partition.community.is_empty());
+        assert_eq!(partition.count(), 0);
+        assert!(partition.members().is_empty());
+    }
+
+    #[test]
+    fn ids_are_dense_in_order_of_first_appearance() {
+        let partition = Partition::from_labels(&[7, 3, 7, 9, 3, 0]);
+        assert_eq!(partition.community, vec![0, 1, 0, 2, 1, 3]);
+        assert_eq!(partition.count(), 4);
+        assert_eq!(partition.members(), vec![vec![0, 2], vec![1, 4], vec![3], vec![5]]);
+
+        let adjacency = planted(3, 10, 0.6, 0.05, 5);
+        let found = louvain(&adjacency, 2);
+        assert_eq!(found, Partition::from_labels(&found.community));
+    }
+
+    #[test]
+    fn aggregation_preserves_modularity_and_self_loops() {
+        let adjacency = planted(4, 15, 0.3, 0.05, 9);
+        let graph = WeightedGraph::from_adjacency(&adjacency);
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let labels: Vec<u32> = (0..60).map(|_| rng.random_range(0..7)).collect();
+        let mut scratch = Scratch::default();
+        let (level1, dense) = aggregate(&graph, &labels, &mut scratch);
+        let partition = Partition::from_labels(&labels);
+        let expected = total_modularity(&adjacency, &partition);
+        assert!((level1.singleton_modularity() - expected).abs() < 1e-12);
+        assert_eq!(level1.two_m, graph.two_m);
+        // Degrees are arcs plus twice the self-loop; internal weight is the self-loop.
+        for c in 0..level1.len() {
+            let arcs: u64 = level1.arcs(c).map(|(_, w)| w).sum();
+            assert_eq!(level1.degrees[c], arcs + 2 * level1.self_loops[c]);
+        }
+        // New nodes are numbered like `Partition::from_labels`: node d is community d.
+        let terms = crate::communities::modularity::community_terms(&adjacency, &partition);
+        assert_eq!(terms.len(), level1.len());
+        for (d, term) in terms.iter().enumerate() {
+            assert_eq!(level1.self_loops[d] as f64, term.sigma_in);
+            assert_eq!(level1.degrees[d] as f64, term.sigma_tot);
+        }
+        for (u, &l) in labels.iter().enumerate() {
+            assert_eq!(dense[l as usize], partition.community[u]);
+        }
+        // A second level over the aggregated graph (with self-loops) still agrees.
+        let pairs: Vec<u32> = (0..level1.len() as u32).map(|c| c / 2).collect();
+        let (level2, dense2) = aggregate(&level1, &pairs, &mut scratch);
+        let composed: Vec<u32> =
+            labels.iter().map(|&l| dense2[pairs[dense[l as usize] as usize] as usize]).collect();
+        let expected2 = total_modularity(&adjacency, &Partition::from_labels(&composed));
+        assert!((level2.singleton_modularity() - expected2).abs() < 1e-12);
+    }
+}
