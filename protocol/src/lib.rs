@@ -5,6 +5,8 @@
 //! expressions, codec and validation. The foundation release only fixes the protocol version
 //! and the key layout; the messages arrive with the Zenoh link.
 #![deny(missing_docs)]
+// No unwrap on wire, file or user input in library code; tests may.
+#![cfg_attr(not(test), warn(clippy::unwrap_used))]
 
 /// Version carried by every message; a receiver rejects other versions.
 pub const PROTOCOL_VERSION: u16 = 1;

@@ -3,6 +3,8 @@
 //!
 //! The service arrives with the Zenoh link; until then this crate only states what it speaks.
 #![deny(missing_docs)]
+// No unwrap on wire, file or user input in library code; tests may.
+#![cfg_attr(not(test), warn(clippy::unwrap_used))]
 
 /// The protocol version this service speaks.
 pub fn protocol_version() -> u16 {

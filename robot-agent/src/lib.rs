@@ -23,6 +23,8 @@
 //! assert!(ep.sim.metrics().distance_m > 0.0);
 //! ```
 #![deny(missing_docs)]
+// No unwrap on wire, file or user input in library code; tests may.
+#![cfg_attr(not(test), warn(clippy::unwrap_used))]
 
 pub mod belief;
 pub mod cli;

@@ -21,6 +21,8 @@
 //! assert!(sim.coverage() > 0.0);
 //! ```
 #![deny(missing_docs)]
+// No unwrap on wire, file or user input in library code; tests may.
+#![cfg_attr(not(test), warn(clippy::unwrap_used))]
 
 pub mod error;
 pub mod generate;

@@ -17,11 +17,11 @@
 
 use super::louvain::{Partition, louvain};
 use super::modularity::{CommunityTerm, community_terms, total_modularity};
+use crate::graph::paths::distance_within;
 use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph};
 use fare_sim::Point2;
 use serde::Serialize;
-use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::HashMap;
 
 /// How the global graph is built and refreshed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -298,7 +298,7 @@ impl GlobalGraphState {
         }
         // Keep nodes and edges in id order (member_of indexes nodes, so rebuild it).
         g.nodes.sort_by_key(|n| n.id);
-        g.edges.sort_by(|x, y| (x.a, x.b).cmp(&(y.a, y.b)));
+        g.edges.sort_by_key(|e| (e.a, e.b));
         g.member_of = g
             .nodes
             .iter()
@@ -467,15 +467,14 @@ fn build(
     let edges = pairs
         .into_iter()
         .map(|(a, b)| {
-            let (sa, sb) = (
-                dense[global_nodes[a].viewpoint.index()],
-                dense[global_nodes[b].viewpoint.index()],
-            );
-            let cost = restricted_distance(graph, &nodes, &adjacency, sa, sb, |i| {
-                group_of_node[i] == a || group_of_node[i] == b
-            })
-            .or_else(|| restricted_distance(graph, &nodes, &adjacency, sa, sb, |_| true))
-            .unwrap_or(f64::INFINITY);
+            let (sa, sb) = (global_nodes[a].viewpoint, global_nodes[b].viewpoint);
+            let in_pair = |v: NodeId| {
+                let d = dense[v.index()];
+                d != u32::MAX && (group_of_node[d as usize] == a || group_of_node[d as usize] == b)
+            };
+            let cost = distance_within(graph, sa, sb, in_pair)
+                .or_else(|| paths_between(graph, sa, sb))
+                .unwrap_or(f64::INFINITY);
             GlobalEdge { a: GlobalId(a as u32), b: GlobalId(b as u32), cost_m: cost }
         })
         .collect();
@@ -496,49 +495,8 @@ fn build(
     }
 }
 
-#[derive(PartialEq)]
-struct Item(f64, u32);
-impl Eq for Item {}
-impl Ord for Item {
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.0.total_cmp(&self.0).then_with(|| o.1.cmp(&self.1))
-    }
-}
-impl PartialOrd for Item {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-
-/// Dijkstra between dense nodes `s` and `t` over nodes allowed by `allow`, metres.
-fn restricted_distance(
-    graph: &ViewpointGraph,
-    nodes: &[NodeId],
-    adjacency: &[Vec<u32>],
-    s: u32,
-    t: u32,
-    allow: impl Fn(usize) -> bool,
-) -> Option<f64> {
-    let mut dist: HashMap<u32, f64> = HashMap::from([(s, 0.0)]);
-    let mut heap = BinaryHeap::from([Item(0.0, s)]);
-    while let Some(Item(d, u)) = heap.pop() {
-        if u == t {
-            return Some(d);
-        }
-        if dist.get(&u).is_some_and(|&best| d > best) {
-            continue;
-        }
-        let pu = graph.node(nodes[u as usize]).pos;
-        for &v in &adjacency[u as usize] {
-            if !allow(v as usize) {
-                continue;
-            }
-            let nd = d + pu.distance(graph.node(nodes[v as usize]).pos);
-            if dist.get(&v).is_none_or(|&best| nd < best) {
-                dist.insert(v, nd);
-                heap.push(Item(nd, v));
-            }
-        }
-    }
-    None
+/// Shortest path between two viewpoints over all of G_t (when the two groups alone do not
+/// connect their centroids).
+fn paths_between(graph: &ViewpointGraph, a: NodeId, b: NodeId) -> Option<f64> {
+    distance_within(graph, a, b, |_| true)
 }

@@ -28,6 +28,35 @@ impl PartialOrd for Item {
     }
 }
 
+/// Shortest path length from `s` to `t` using only nodes for which `allow` holds (`s` is
+/// always allowed), metres; `None` when `t` cannot be reached that way.
+pub fn distance_within(
+    graph: &ViewpointGraph,
+    s: NodeId,
+    t: NodeId,
+    allow: impl Fn(NodeId) -> bool,
+) -> Option<f64> {
+    let mut dist: std::collections::HashMap<u32, f64> =
+        std::collections::HashMap::from([(s.0, 0.0)]);
+    let mut heap = BinaryHeap::from([Item(0.0, s.0)]);
+    while let Some(Item(d, u)) = heap.pop() {
+        if u == t.0 {
+            return Some(d);
+        }
+        if dist.get(&u).is_some_and(|&best| d > best) {
+            continue;
+        }
+        for &(v, w) in &graph.node(NodeId(u)).neighbors {
+            let nd = d + w;
+            if allow(v) && dist.get(&v.0).is_none_or(|&best| nd < best) {
+                dist.insert(v.0, nd);
+                heap.push(Item(nd, v.0));
+            }
+        }
+    }
+    None
+}
+
 impl ShortestPaths {
     /// Dijkstra from `source` over active nodes.
     pub fn compute(graph: &ViewpointGraph, source: NodeId) -> Self {

@@ -9,13 +9,11 @@ use rand_chacha::ChaCha8Rng;
 const T: f64 = CELL_M; // wall thickness
 const DOOR: f64 = 2.0;
 
+/// Intervals along one axis, metres.
+type Spans = Vec<(f64, f64)>;
+
 /// Splits `[lo, hi]` into blocks separated by corridors. Returns (blocks, corridors).
-fn split_axis(
-    rng: &mut ChaCha8Rng,
-    lo: f64,
-    hi: f64,
-    target: f64,
-) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
+fn split_axis(rng: &mut ChaCha8Rng, lo: f64, hi: f64, target: f64) -> (Spans, Spans) {
     let n = (((hi - lo) / target).round() as usize).max(2);
     let widths: Vec<f64> = (0..n - 1).map(|_| snapped_range(rng, 2.0, 2.8)).collect();
     let base = (hi - lo - widths.iter().sum::<f64>()) / n as f64;

@@ -33,20 +33,24 @@ pub fn grey(r: u8, g: u8, b: u8) -> u8 {
     (0.2125 * r as f64 + 0.7154 * g as f64 + 0.0721 * b as f64) as u8
 }
 
-/// Reads a DungeonMaps PNG.
-pub fn load(path: &Path, opts: &DungeonOptions) -> Result<World> {
-    let ratio = opts.cell_m / opts.pixel_m;
+/// Pixels along one cell edge; the cell must be a whole number of pixels.
+fn pixels_per_cell(cell_m: f64, pixel_m: f64, path: &Path) -> Result<u32> {
+    let ratio = cell_m / pixel_m;
     let k = ratio.round();
-    if !(opts.pixel_m > 0.0 && k >= 1.0 && (ratio - k).abs() < 1e-6) {
+    if !(pixel_m > 0.0 && k >= 1.0 && (ratio - k).abs() < 1e-6) {
         return Err(err(
             path,
             MapFileError::Value(format!(
-                "cell size {} m must be a whole multiple of the pixel size {} m",
-                opts.cell_m, opts.pixel_m
+                "cell size {cell_m} m must be a whole multiple of the pixel size {pixel_m} m"
             )),
         ));
     }
-    let k = k as u32;
+    Ok(k as u32)
+}
+
+/// Reads a DungeonMaps PNG.
+pub fn load(path: &Path, opts: &DungeonOptions) -> Result<World> {
+    let k = pixels_per_cell(opts.cell_m, opts.pixel_m, path)?;
     let img =
         image::open(path).map_err(|e| err(path, MapFileError::Image(e.to_string())))?.into_rgb8();
     let (w, h) = img.dimensions();
@@ -104,17 +108,7 @@ pub fn load(path: &Path, opts: &DungeonOptions) -> Result<World> {
 /// that [`load`] finds the start again. The marker must lie on free pixels.
 pub fn save(world: &World, path: &Path, opts: &DungeonOptions) -> Result<()> {
     let spec = world.grid.spec;
-    let k = (spec.resolution_m / opts.pixel_m).round();
-    if k < 1.0 || ((spec.resolution_m / opts.pixel_m) - k).abs() > 1e-6 {
-        return Err(err(
-            path,
-            MapFileError::Value(format!(
-                "cell size {} m is not a whole number of {} m pixels",
-                spec.resolution_m, opts.pixel_m
-            )),
-        ));
-    }
-    let k = k as u32;
+    let k = pixels_per_cell(spec.resolution_m, opts.pixel_m, path)?;
     let (w, h) = (spec.width * k, spec.height * k);
     let mut img = image::RgbaImage::new(w, h);
     for (px, py, p) in img.enumerate_pixels_mut() {
