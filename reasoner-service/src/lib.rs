@@ -1,10 +1,18 @@
 //! The slow-thinking side of FARE: it subscribes to robots' global belief graphs and answers
-//! with global paths (heuristic reasoner by default, an LLM when configured).
+//! with global paths.
 //!
-//! The service arrives with the Zenoh link; until then this crate only states what it speaks.
+//! - [`heuristic`]: the built-in reasoner (strategy-conditioned ordering of unexplored global
+//!   nodes, shortest path to the first), the default when no LLM is configured;
+//! - [`service`]: the Zenoh loop serving many robots (`fare/*/graph` in, `fare/<robot>/path`
+//!   out, liveliness `fare/<robot>/alive/reasoner`);
+//! - [`config`]: the service's configuration file and the Zenoh session it opens.
 #![deny(missing_docs)]
 // No unwrap on wire, file or user input in library code; tests may.
 #![cfg_attr(not(test), warn(clippy::unwrap_used))]
+
+pub mod config;
+pub mod heuristic;
+pub mod service;
 
 /// The protocol version this service speaks.
 pub fn protocol_version() -> u16 {

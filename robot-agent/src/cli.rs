@@ -54,9 +54,24 @@ pub struct ExploreArgs {
     /// The world.
     #[command(flatten)]
     pub world: WorldArgs,
-    /// Planner: `nearest` (nearest frontier) or `greedy` (utility per metre).
-    #[arg(long, default_value = "greedy")]
-    pub planner: String,
+    /// Planner: `nearest` (nearest frontier), `greedy` (utility per metre) or `guided`
+    /// (follows the reasoner's path, falls back to greedy). Default: `guided` with a
+    /// reasoner, `greedy` without.
+    #[arg(long)]
+    pub planner: Option<String>,
+    /// Global guidance: `none`, `embedded` (the reasoner service in-process, over a Zenoh
+    /// session) or `remote` (a reasoner-service reached through --zenoh-config).
+    #[arg(long, default_value = "none")]
+    pub reasoner: String,
+    /// Zenoh session config (JSON5), e.g. configs/zenoh/robot-client.json5.
+    #[arg(long)]
+    pub zenoh_config: Option<PathBuf>,
+    /// Robot id used in the Zenoh keys (`fare/<robot>/...`).
+    #[arg(long, default_value = "robot")]
+    pub robot_id: String,
+    /// Pace the simulated robot to this many decisions per second (default: as fast as it goes).
+    #[arg(long)]
+    pub decision_hz: Option<f64>,
     /// Output folder (created if missing).
     #[arg(long, default_value = "runs/explore")]
     pub out: PathBuf,

@@ -6,6 +6,7 @@
 
 use crate::communities::GlobalGraphConfig;
 use crate::error::{Error, Result};
+use crate::guidance::GuidanceConfig;
 use fare_sim::{LidarConfig, SimConfig};
 use serde::Deserialize;
 use std::path::Path;
@@ -50,6 +51,8 @@ pub struct ConfigFile {
     pub graph: GraphSection,
     /// `[communities]`.
     pub communities: CommunitiesSection,
+    /// `[guidance]`.
+    pub guidance: GuidanceSection,
     /// `[sensor]`.
     pub sensor: SensorSection,
     /// `[episode]`.
@@ -82,6 +85,16 @@ pub struct CommunitiesSection {
     pub refresh_growth: f64,
     /// Decisions between refreshes at most.
     pub refresh_interval: u32,
+}
+
+/// `[guidance]` of the config file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GuidanceSection {
+    /// Oldest usable reasoner path, milliseconds.
+    pub stale_ms: u64,
+    /// Oldest usable reasoner path, decisions.
+    pub stale_decisions: u64,
 }
 
 /// `[sensor]` of the config file.
@@ -121,6 +134,8 @@ pub struct AgentConfig {
     pub frontier_block_cells: u32,
     /// Global belief graph construction and refresh.
     pub communities: GlobalGraphConfig,
+    /// When a reasoner path may be followed.
+    pub guidance: GuidanceConfig,
     /// Simulator parameters (sensor, speed, scan spacing).
     pub sim: SimConfig,
     /// Decision cap.
@@ -254,6 +269,10 @@ impl AgentConfig {
                 seed: c.seed,
                 refresh_growth: c.refresh_growth,
                 refresh_interval: c.refresh_interval,
+            },
+            guidance: GuidanceConfig {
+                stale_ms: file.guidance.stale_ms,
+                stale_decisions: file.guidance.stale_decisions,
             },
             sim: SimConfig {
                 lidar: LidarConfig { range_m: s.range_m, angle_step_deg: s.angle_step_deg },

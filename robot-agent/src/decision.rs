@@ -1,10 +1,11 @@
 //! One decision of the fast loop, stage by stage: scans → belief and frontiers → viewpoint
-//! graph → utility → shortest paths → global belief graph → planner. Each stage is timed into [`StageTimings`].
+//! graph → utility → shortest paths → global belief graph → guidance → planner. Each stage is timed into [`StageTimings`].
 
 use crate::belief::{BeliefGrid, ChangeSet, FrontierMap};
 use crate::communities::GlobalGraphState;
 use crate::config::AgentConfig;
 use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph};
+use crate::guidance::Guidance;
 use crate::planner::{Choice, PlanView, Planner};
 use fare_sim::{GridSpec, Point2, Scan};
 use serde::Serialize;
@@ -23,6 +24,8 @@ pub struct StageTimings {
     pub paths_ms: f64,
     /// Global belief graph (a full community refresh, or just its values).
     pub communities_ms: f64,
+    /// Guidance: which path, if any, steers this decision.
+    pub guidance_ms: f64,
     /// The planner's choice.
     pub planning_ms: f64,
 }
@@ -35,6 +38,7 @@ impl StageTimings {
             + self.utility_ms
             + self.paths_ms
             + self.communities_ms
+            + self.guidance_ms
             + self.planning_ms
     }
 }
@@ -63,6 +67,8 @@ pub struct Agent {
     pub paths: ShortestPaths,
     /// The global belief graph (communities), refreshed when G_t changed enough.
     pub global: GlobalGraphState,
+    /// Whether and how a reasoner path steers the planner.
+    pub guidance: Guidance,
     planner: Box<dyn Planner>,
     robot: NodeId,
 }
@@ -88,6 +94,7 @@ impl Agent {
             utility: Utility::new(cfg.utility_range_m, cfg.min_utility),
             paths: ShortestPaths::default(),
             global: GlobalGraphState::new(cfg.communities),
+            guidance: Guidance::new(cfg.guidance),
             planner,
             robot,
         }
@@ -133,13 +140,20 @@ impl Agent {
         t.communities_ms = ms_since(t0);
 
         let t0 = Instant::now();
+        let target = self.guidance.target(self.global.current());
+        t.guidance_ms = ms_since(t0);
+
+        let t0 = Instant::now();
         let view = PlanView {
             graph: &self.graph,
             utility: &self.utility,
             paths: &self.paths,
             robot: self.robot,
+            global: self.global.current(),
+            target,
         };
         let choice = self.planner.choose(&view);
+        self.guidance.end_decision(target.is_some());
         t.planning_ms = ms_since(t0);
 
         Decision { choice, timings: t }

@@ -7,6 +7,7 @@
 use crate::config::AgentConfig;
 use crate::decision::{Agent, StageTimings};
 use crate::error::Result;
+use crate::link::Link;
 use crate::planner::Planner;
 use fare_sim::{Point2, Scan, Simulator, World};
 use serde::Serialize;
@@ -103,6 +104,38 @@ impl Episode {
             }
         }
         Ok(self.done)
+    }
+
+    /// One step with the Zenoh link: hand what arrived to guidance, step, then publish the
+    /// global graph (when it changed) and, every 10 decisions, the status. Link failures are
+    /// logged and survived: the robot keeps exploring on local guidance.
+    pub fn step_linked(&mut self, link: &mut Link) -> Result<Option<DoneReason>> {
+        link.poll(&mut self.agent.guidance);
+        let before = self.decisions.len();
+        let r = self.step()?;
+        if self.decisions.len() > before {
+            let decision = self.agent.guidance.decision();
+            if let Some(g) = self.agent.global.current()
+                && let Err(e) = link.publish_graph(
+                    g,
+                    self.agent.global.refreshes(),
+                    decision,
+                    &mut self.agent.guidance,
+                )
+            {
+                tracing::warn!(decision, "{e}");
+            }
+            if decision % 10 == 0
+                && let Err(e) = link.publish_status(
+                    &self.agent.guidance,
+                    Some(self.sim.coverage()),
+                    self.sim.pose(),
+                )
+            {
+                tracing::warn!(decision, "{e}");
+            }
+        }
+        Ok(r)
     }
 
     /// Steps until done, calling `on_step` after every step.

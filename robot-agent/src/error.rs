@@ -30,6 +30,9 @@ pub enum Error {
         message: String,
     },
     /// A planner name that does not exist.
-    #[error("unknown planner {0:?} (nearest, greedy)")]
+    #[error("unknown planner {0:?} (nearest, greedy, guided)")]
     UnknownPlanner(String),
+    /// The Zenoh link failed (session, declaration, publication).
+    #[error("zenoh link: {0}")]
+    Link(String),
 }

@@ -7,7 +7,8 @@
 //! 3. [`graph`] — the collision-free viewpoint graph G_t, updated around what changed;
 //! 4. [`graph::utility`] — frontiers observable from each viewpoint (paper eq. 3);
 //! 5. [`communities`] — the global belief graph: Louvain communities, top-k by modularity;
-//! 6. guidance — reasoner paths or local frontier fallback (next release);
+//! 6. [`guidance`] — the reasoner's path while alive, fresh and still useful, else local
+//!    frontier guidance; [`link`] carries graphs and paths over Zenoh;
 //! 7. [`planner`] — the next waypoint (`nearest`, `greedy`; `rl` and `fare` later);
 //! 8. motion — the simulator moves along the chosen edge, sensing on the way.
 //!
@@ -35,6 +36,8 @@ pub mod decision;
 pub mod episode;
 pub mod error;
 pub mod graph;
+pub mod guidance;
+pub mod link;
 pub mod planner;
 pub mod report;
 

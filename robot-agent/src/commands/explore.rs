@@ -3,13 +3,31 @@
 use crate::cli::ExploreArgs;
 use crate::episode::Episode;
 use crate::error::{Error, Result};
+use crate::link::{EmbeddedReasoner, Link, zenoh_config};
 use crate::planner::PlannerKind;
 use crate::report::{RunSummary, draw_trajectory, write_coverage_csv};
+use fare_reasoner::service::ServiceConfig;
 use indicatif::{ProgressBar, ProgressStyle};
+use std::time::{Duration, Instant};
+use zenoh::Wait;
 
 /// Runs the exploration described by `args` and writes its outputs.
 pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
-    let planner: PlannerKind = args.planner.parse()?;
+    let reasoner = args.reasoner.as_str();
+    if !matches!(reasoner, "none" | "embedded" | "remote") {
+        return Err(Error::Link(format!(
+            "--reasoner must be none, embedded or remote, got {reasoner:?}"
+        )));
+    }
+    let default_planner = if reasoner == "none" { "greedy" } else { "guided" };
+    let planner: PlannerKind = args.planner.as_deref().unwrap_or(default_planner).parse()?;
+    let period = match args.decision_hz {
+        Some(hz) if hz.is_finite() && hz > 0.0 => Some(Duration::from_secs_f64(1.0 / hz)),
+        Some(hz) => {
+            return Err(Error::Link(format!("--decision-hz must be a positive number, got {hz}")));
+        }
+        None => None,
+    };
     let (world, cfg) = super::world_and_config(&args.world)?;
     let seed = if args.world.world.parse::<fare_sim::generate::WorldKind>().is_ok() {
         args.world.seed
@@ -29,14 +47,50 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
         .progress_chars("=> "),
     );
     let mut ep = Episode::new(world, &cfg, planner.build());
-    let done = ep.run(|ep| {
+    // The link (and, for `embedded`, the reasoner on the same session) lives for the run.
+    let (mut link, embedded) = match reasoner {
+        "none" => (None, None),
+        _ => {
+            let zcfg = zenoh_config(args.zenoh_config.as_deref())?;
+            let session = zenoh::open(zcfg)
+                .wait()
+                .map_err(|e| Error::Link(format!("opening the zenoh session: {e}")))?;
+            let embedded = match reasoner {
+                "embedded" => {
+                    Some(EmbeddedReasoner::start(session.clone(), ServiceConfig::default())?)
+                }
+                _ => None,
+            };
+            (Some(Link::open(session, &args.robot_id)?), embedded)
+        }
+    };
+    let done = loop {
+        let t0 = Instant::now();
+        let r = match link.as_mut() {
+            Some(l) => ep.step_linked(l)?,
+            None => ep.step()?,
+        };
         let m = ep.sim.metrics();
         bar.set_position((ep.sim.coverage() * 1000.0) as u64);
-        bar.set_message(format!("step {}  {:.0} m", m.steps, m.distance_m));
-    })?;
+        bar.set_message(format!(
+            "step {}  {:.0} m  {:?}",
+            m.steps,
+            m.distance_m,
+            ep.agent.guidance.mode()
+        ));
+        if let Some(r) = r {
+            break r;
+        }
+        if let Some(p) = period {
+            std::thread::sleep(p.saturating_sub(t0.elapsed()));
+        }
+    };
     bar.finish_and_clear();
+    drop(embedded);
+    drop(link);
 
-    let summary = RunSummary::from_episode(&ep, seed, done, cfg.node_resolution_m);
+    let mut summary = RunSummary::from_episode(&ep, seed, done, cfg.node_resolution_m);
+    summary.reasoner = reasoner.to_string();
     summary.write_json(&args.out.join("metrics.json"))?;
     write_coverage_csv(&ep, &args.out.join("coverage.csv"))?;
     draw_trajectory(&ep, &args.out.join("trajectory.png"))?;

@@ -5,11 +5,14 @@
 //! to move to next (and the goal it is heading for). Planners replan at every decision.
 //!
 //! - [`nearest`]: go to the nearest frontier node (Yamauchi 1997);
-//! - [`greedy`]: go to the node with the best utility per metre of path.
+//! - [`greedy`]: go to the node with the best utility per metre of path;
+//! - [`guided`]: follow the reasoner's global path, fall back to `greedy`.
 
 pub mod greedy;
+pub mod guided;
 pub mod nearest;
 
+use crate::communities::{GlobalGraph, GlobalId};
 use crate::error::{Error, Result};
 use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph};
 use std::fmt;
@@ -26,6 +29,10 @@ pub struct PlanView<'a> {
     pub paths: &'a ShortestPaths,
     /// The node the robot stands on.
     pub robot: NodeId,
+    /// The global belief graph, once built.
+    pub global: Option<&'a GlobalGraph>,
+    /// The global node the reasoner's path leads to, while guidance allows following it.
+    pub target: Option<GlobalId>,
 }
 
 impl PlanView<'_> {
@@ -84,17 +91,21 @@ pub enum PlannerKind {
     Nearest,
     /// [`greedy::GreedyUtility`].
     Greedy,
+    /// [`guided::GuidedPlanner`].
+    Guided,
 }
 
 impl PlannerKind {
     /// All planners, in a fixed order.
-    pub const ALL: [PlannerKind; 2] = [PlannerKind::Nearest, PlannerKind::Greedy];
+    pub const ALL: [PlannerKind; 3] =
+        [PlannerKind::Nearest, PlannerKind::Greedy, PlannerKind::Guided];
 
     /// Name on the command line.
     pub fn name(self) -> &'static str {
         match self {
             PlannerKind::Nearest => "nearest",
             PlannerKind::Greedy => "greedy",
+            PlannerKind::Guided => "guided",
         }
     }
 
@@ -103,6 +114,7 @@ impl PlannerKind {
         match self {
             PlannerKind::Nearest => Box::new(nearest::NearestFrontier),
             PlannerKind::Greedy => Box::new(greedy::GreedyUtility),
+            PlannerKind::Guided => Box::new(guided::GuidedPlanner),
         }
     }
 }

@@ -18,6 +18,8 @@ pub struct StageMeans {
     pub utility: f64,
     /// Shortest paths.
     pub paths: f64,
+    /// Guidance.
+    pub guidance: f64,
     /// Global belief graph.
     pub communities: f64,
     /// Planner.
@@ -69,6 +71,20 @@ pub struct RunSummary {
     pub global_refreshes: u32,
     /// Global nodes at the end.
     pub global_nodes: usize,
+    /// `none`, `embedded` or `remote`.
+    pub reasoner: String,
+    /// Decisions steered by a reasoner path.
+    pub guided_steps: u64,
+    /// Decisions on local frontier guidance.
+    pub fallback_steps: u64,
+    /// Changes between the two.
+    pub mode_switches: u64,
+    /// Valid reasoner paths accepted.
+    pub paths_received: u64,
+    /// Reasoner paths rejected as invalid or unanswerable.
+    pub paths_rejected: u64,
+    /// Liveliness changes, switches and rejections with their decision index.
+    pub guidance_events: Vec<crate::guidance::GuidanceEvent>,
 }
 
 fn percentile(sorted: &[f64], p: f64) -> f64 {
@@ -105,6 +121,7 @@ impl RunSummary {
                 utility: mean(|t| t.utility_ms),
                 paths: mean(|t| t.paths_ms),
                 communities: mean(|t| t.communities_ms),
+                guidance: mean(|t| t.guidance_ms),
                 planning: mean(|t| t.planning_ms),
             },
             explored_m2: m.explored_m2,
@@ -117,6 +134,13 @@ impl RunSummary {
             graph_edges: ep.agent.graph.edge_count(),
             global_refreshes: ep.agent.global.refreshes(),
             global_nodes: ep.agent.global.current().map_or(0, |g| g.nodes.len()),
+            reasoner: "none".into(),
+            guided_steps: ep.agent.guidance.counters.guided_steps,
+            fallback_steps: ep.agent.guidance.counters.fallback_steps,
+            mode_switches: ep.agent.guidance.counters.mode_switches,
+            paths_received: ep.agent.guidance.counters.paths_received,
+            paths_rejected: ep.agent.guidance.counters.paths_rejected,
+            guidance_events: ep.agent.guidance.events.clone(),
         }
     }
 

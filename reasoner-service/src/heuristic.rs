@@ -1,0 +1,132 @@
+//! The built-in heuristic reasoner, the embedded default when no LLM is configured.
+//!
+//! It orders the unexplored global nodes by a strategy-conditioned score — utility gained per
+//! metre of path (`utility` sharpens or flattens the utility term, `distance` adds a fixed
+//! detour cost), boosted towards the periphery of the known graph (finish corners and edges
+//! early rather than leave them for a long backtrack, as the FARE paper observes) — and
+//! returns the shortest path to the best one. It commits to its target: a new one must score
+//! `switch_margin` times better, so the robot is not sent back and forth as utilities change.
+
+use fare_protocol::GlobalGraphMsg;
+use std::cmp::Ordering;
+use std::collections::{BTreeSet, BinaryHeap, HashMap, VecDeque};
+
+/// Parameters of the score `utility^u / (cost + distance) × (1 + periphery × r/r_max)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeuristicWeights {
+    /// Exponent of the node's summed utility (1 = gain per metre; 0 = nearest first).
+    pub utility: f64,
+    /// Fixed cost added to every path, metres (larger values favour utility over nearness).
+    pub distance: f64,
+    /// Boost for lying far from the centroid of the known graph (0 = none).
+    pub periphery: f64,
+    /// A new target must score this many times the current one to replace it (≥ 1).
+    pub switch_margin: f64,
+}
+
+impl Default for HeuristicWeights {
+    fn default() -> Self {
+        Self { utility: 1.0, distance: 4.0, periphery: 0.0, switch_margin: 1.5 }
+    }
+}
+
+/// What the reasoner remembers of one robot's episode.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Memory {
+    /// Global nodes the robot has been in.
+    pub visited: BTreeSet<u32>,
+    /// The last paths sent, newest last (at most [`Memory::KEEP`]).
+    pub recent_paths: VecDeque<Vec<u32>>,
+}
+
+impl Memory {
+    /// Paths remembered.
+    pub const KEEP: usize = 4;
+
+    /// Records a graph (where the robot is) and the path answered.
+    pub fn record(&mut self, robot_node: u32, path: &[u32]) {
+        self.visited.insert(robot_node);
+        self.recent_paths.push_back(path.to_vec());
+        while self.recent_paths.len() > Self::KEEP {
+            self.recent_paths.pop_front();
+        }
+    }
+
+    /// The target of the last path sent.
+    pub fn current_target(&self) -> Option<u32> {
+        self.recent_paths.back().and_then(|p| p.last().copied())
+    }
+}
+
+#[derive(PartialEq)]
+struct Item(f64, u32);
+impl Eq for Item {}
+impl Ord for Item {
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.0.total_cmp(&self.0).then_with(|| o.1.cmp(&self.1))
+    }
+}
+impl PartialOrd for Item {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+/// Dijkstra over the global graph from `source`: (distance, predecessor) per node id.
+pub fn shortest_paths(g: &GlobalGraphMsg, source: u32) -> HashMap<u32, (f64, u32)> {
+    let mut adj: HashMap<u32, Vec<(u32, f64)>> = HashMap::new();
+    for e in &g.edges {
+        adj.entry(e.a).or_default().push((e.b, e.cost_m));
+        adj.entry(e.b).or_default().push((e.a, e.cost_m));
+    }
+    let mut best: HashMap<u32, (f64, u32)> = HashMap::from([(source, (0.0, source))]);
+    let mut heap = BinaryHeap::from([Item(0.0, source)]);
+    while let Some(Item(d, u)) = heap.pop() {
+        if best.get(&u).is_some_and(|b| d > b.0) {
+            continue;
+        }
+        for &(v, w) in adj.get(&u).map(Vec::as_slice).unwrap_or(&[]) {
+            let nd = d + w;
+            if best.get(&v).is_none_or(|b| nd < b.0) {
+                best.insert(v, (nd, u));
+                heap.push(Item(nd, v));
+            }
+        }
+    }
+    best
+}
+
+/// The path (global node ids, from the robot's node) to the best unexplored node, or `None`
+/// when no unexplored node is reachable.
+pub fn plan(g: &GlobalGraphMsg, memory: &Memory, w: &HeuristicWeights) -> Option<Vec<u32>> {
+    let dist = shortest_paths(g, g.robot_node);
+    let candidates: Vec<_> =
+        g.nodes.iter().filter(|n| !n.explored && dist.contains_key(&n.id)).collect();
+    if candidates.is_empty() {
+        return None;
+    }
+    let n = g.nodes.len() as f64;
+    let (cx, cy) = g.nodes.iter().fold((0.0, 0.0), |(x, y), v| (x + v.x / n, y + v.y / n));
+    let radius = |v: &fare_protocol::GraphNode| ((v.x - cx).powi(2) + (v.y - cy).powi(2)).sqrt();
+    let rmax = g.nodes.iter().map(radius).fold(1e-9, f64::max);
+    let score = |v: &fare_protocol::GraphNode| {
+        (v.utility.max(1) as f64).powf(w.utility) / (dist[&v.id].0 + w.distance.max(1e-3))
+            * (1.0 + w.periphery * radius(v) / rmax)
+    };
+    let mut best =
+        *candidates.iter().max_by(|a, b| score(a).total_cmp(&score(b)).then(b.id.cmp(&a.id)))?;
+    // Stay with the current target unless the new best is clearly better.
+    if let Some(cur) = memory.current_target().and_then(|t| candidates.iter().find(|v| v.id == t))
+        && score(best) < score(cur) * w.switch_margin.max(1.0)
+    {
+        best = *cur;
+    }
+    let mut path = vec![best.id];
+    let mut cur = best.id;
+    while cur != g.robot_node {
+        cur = dist[&cur].1;
+        path.push(cur);
+    }
+    path.reverse();
+    Some(path)
+}

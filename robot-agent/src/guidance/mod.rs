@@ -1,0 +1,197 @@
+//! Step 6 of a decision: which global path, if any, steers the planner.
+//!
+//! A reasoner path is used only while (1) the reasoner is alive (Zenoh liveliness), (2) the
+//! path is fresh — younger than `stale_ms` and `stale_decisions` — and answers a graph this
+//! robot actually published, and (3) its target global node still has unexplored space.
+//! Otherwise the robot falls back to local frontier guidance within the same decision. Every
+//! switch is logged with its decision index, and decisions are counted per mode.
+
+pub mod freshness;
+
+pub use freshness::{GuidanceConfig, Staleness};
+
+use crate::communities::{GlobalGraph, GlobalId};
+use fare_protocol::validate::check_path_against_graph;
+use fare_protocol::{GlobalGraphMsg, GlobalPathMsg};
+use serde::Serialize;
+use std::collections::VecDeque;
+use std::time::Instant;
+
+/// Where the planner takes its direction from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Mode {
+    /// Following the reasoner's global path.
+    Guided,
+    /// Local frontier guidance (shortest path to the best frontier node).
+    Fallback,
+}
+
+/// Something that happened to the guidance, with the decision it happened in.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GuidanceEvent {
+    /// Decision index (0-based) during which it happened.
+    pub decision: u64,
+    /// `reasoner_alive`, `reasoner_lost`, `switch_to_guided`, `switch_to_fallback`,
+    /// `path_rejected`.
+    pub event: &'static str,
+    /// Why (for switches and rejections).
+    pub reason: String,
+}
+
+/// Decision counts per mode and path bookkeeping.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct GuidanceCounters {
+    /// Decisions steered by a reasoner path.
+    pub guided_steps: u64,
+    /// Decisions on local frontier guidance.
+    pub fallback_steps: u64,
+    /// Changes of mode.
+    pub mode_switches: u64,
+    /// Valid paths accepted from the reasoner.
+    pub paths_received: u64,
+    /// Paths rejected (invalid for the graph they answer, or answering an unknown graph).
+    pub paths_rejected: u64,
+}
+
+#[derive(Debug, Clone)]
+struct ActivePath {
+    msg: GlobalPathMsg,
+    decision: u64,
+    at: Instant,
+}
+
+/// The guidance state of one robot.
+#[derive(Debug, Clone)]
+pub struct Guidance {
+    cfg: GuidanceConfig,
+    decision: u64,
+    mode: Mode,
+    alive: bool,
+    path: Option<ActivePath>,
+    published: VecDeque<GlobalGraphMsg>,
+    /// Counters for metrics.
+    pub counters: GuidanceCounters,
+    /// Everything that happened, in order.
+    pub events: Vec<GuidanceEvent>,
+}
+
+/// Graphs remembered for checking the paths that answer them.
+const PUBLISHED_KEPT: usize = 16;
+
+impl Guidance {
+    /// Fallback mode, reasoner not (yet) alive.
+    pub fn new(cfg: GuidanceConfig) -> Self {
+        Self {
+            cfg,
+            decision: 0,
+            mode: Mode::Fallback,
+            alive: false,
+            path: None,
+            published: VecDeque::new(),
+            counters: GuidanceCounters::default(),
+            events: Vec::new(),
+        }
+    }
+
+    /// The current mode.
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    /// Whether the reasoner is currently alive.
+    pub fn reasoner_alive(&self) -> bool {
+        self.alive
+    }
+
+    /// Index of the decision being made (0-based).
+    pub fn decision(&self) -> u64 {
+        self.decision
+    }
+
+    fn event(&mut self, event: &'static str, reason: String) {
+        tracing::info!(decision = self.decision, event, %reason, "guidance");
+        self.events.push(GuidanceEvent { decision: self.decision, event, reason });
+    }
+
+    /// Liveliness of the reasoner changed (or was confirmed).
+    pub fn set_reasoner_alive(&mut self, alive: bool) {
+        if alive != self.alive {
+            self.alive = alive;
+            self.event(if alive { "reasoner_alive" } else { "reasoner_lost" }, String::new());
+        }
+    }
+
+    /// Remembers a graph this robot published, so that paths answering it can be checked.
+    pub fn record_published(&mut self, msg: GlobalGraphMsg) {
+        self.published.push_back(msg);
+        while self.published.len() > PUBLISHED_KEPT {
+            self.published.pop_front();
+        }
+    }
+
+    /// Offers a path from the link: accepted only if it is valid for the graph it answers.
+    pub fn offer_path(&mut self, msg: GlobalPathMsg) {
+        let Some(graph) = self.published.iter().find(|g| g.header.seq == msg.graph_seq) else {
+            self.counters.paths_rejected += 1;
+            self.event(
+                "path_rejected",
+                format!("answers graph {} which this robot no longer holds", msg.graph_seq),
+            );
+            return;
+        };
+        if let Err(e) = check_path_against_graph(&msg, graph) {
+            self.counters.paths_rejected += 1;
+            self.event("path_rejected", e.to_string());
+            return;
+        }
+        self.counters.paths_received += 1;
+        self.path = Some(ActivePath { msg, decision: self.decision, at: Instant::now() });
+    }
+
+    /// The global node to head for, if a usable path exists, deciding this decision's mode.
+    pub fn target(&mut self, global: Option<&GlobalGraph>) -> Option<GlobalId> {
+        let verdict = self.usable(global);
+        let want = if verdict.is_ok() { Mode::Guided } else { Mode::Fallback };
+        if want != self.mode {
+            self.mode = want;
+            self.counters.mode_switches += 1;
+            let reason = match &verdict {
+                Ok(t) => format!("following the reasoner's path to global node {}", t.0),
+                Err(r) => r.to_string(),
+            };
+            self.event(
+                if want == Mode::Guided { "switch_to_guided" } else { "switch_to_fallback" },
+                reason,
+            );
+        }
+        verdict.ok()
+    }
+
+    fn usable(&self, global: Option<&GlobalGraph>) -> Result<GlobalId, String> {
+        if !self.alive {
+            return Err("reasoner not alive".into());
+        }
+        let Some(p) = &self.path else { return Err("no path from the reasoner yet".into()) };
+        self.cfg.check(p.at.elapsed(), self.decision - p.decision).map_err(|s| s.to_string())?;
+        let target = GlobalId(*p.msg.nodes.last().ok_or("empty path")?);
+        let node = global
+            .and_then(|g| g.node(target))
+            .ok_or_else(|| format!("target global node {} no longer exists", target.0))?;
+        if node.explored {
+            return Err(format!("target global node {} is explored", target.0));
+        }
+        Ok(target)
+    }
+
+    /// Counts this decision in the mode [`target`](Self::target) chose (`guided` = a usable
+    /// path existed) and moves to the next decision.
+    pub fn end_decision(&mut self, guided: bool) {
+        if guided {
+            self.counters.guided_steps += 1;
+        } else {
+            self.counters.fallback_steps += 1;
+        }
+        self.decision += 1;
+    }
+}

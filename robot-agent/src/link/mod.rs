@@ -1,0 +1,37 @@
+//! The robot's side of the Zenoh link: publish the global graph, receive paths, watch the
+//! reasoner's liveliness ([`session::Link`]); run the reasoner in-process over the same
+//! session for the demo ([`embedded::EmbeddedReasoner`]).
+//!
+//! Keys (robot id in every key, so one reasoner serves many robots; see `fare_protocol::keys`):
+//! `fare/<robot>/graph` out, `fare/<robot>/path` in, `fare/<robot>/status` out, liveliness
+//! `fare/<robot>/alive/agent` declared and `fare/<robot>/alive/reasoner` watched.
+
+pub mod embedded;
+pub mod graph_msg;
+pub mod session;
+
+pub use embedded::EmbeddedReasoner;
+pub use session::Link;
+
+use crate::error::{Error, Result};
+use std::path::Path;
+
+/// A Zenoh config from a JSON5 file, or — without one — a peer that listens nowhere and does
+/// not scout (everything in one process, as for `--reasoner embedded`).
+pub fn zenoh_config(file: Option<&Path>) -> Result<zenoh::Config> {
+    match file {
+        Some(p) => zenoh::Config::from_file(p)
+            .map_err(|e| Error::Link(format!("zenoh config {}: {e}", p.display()))),
+        None => {
+            let mut c = zenoh::Config::default();
+            for (k, v) in [
+                ("mode", r#""peer""#),
+                ("scouting/multicast/enabled", "false"),
+                ("listen/endpoints", "[]"),
+            ] {
+                c.insert_json5(k, v).map_err(|e| Error::Link(format!("zenoh config {k}: {e}")))?;
+            }
+            Ok(c)
+        }
+    }
+}

@@ -1,0 +1,184 @@
+//! The robot's Zenoh endpoints, polled from the (synchronous) decision loop.
+
+use super::graph_msg::{changed_meaningfully, to_msg};
+use crate::communities::GlobalGraph;
+use crate::error::{Error, Result};
+use crate::guidance::{Guidance, Mode};
+use fare_protocol::codec::{decode, encode};
+use fare_protocol::{
+    GlobalGraphMsg, GlobalPathMsg, GuidanceMode, Header, PROTOCOL_VERSION, Point, StatusMsg, keys,
+};
+use zenoh::Wait;
+use zenoh::handlers::FifoChannelHandler;
+use zenoh::liveliness::LivelinessToken;
+use zenoh::pubsub::Subscriber;
+use zenoh::sample::{Sample, SampleKind};
+
+/// Counters of the link.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct LinkStats {
+    /// Graphs published.
+    pub graphs_sent: u64,
+    /// Payloads on the path key that failed to decode (logged and dropped).
+    pub bad_messages: u64,
+}
+
+/// One robot's link to the reasoner.
+pub struct Link {
+    session: zenoh::Session,
+    robot: String,
+    seq: u64,
+    paths: Subscriber<FifoChannelHandler<Sample>>,
+    alive: Subscriber<FifoChannelHandler<Sample>>,
+    _token: LivelinessToken,
+    last_sent: Option<(GlobalGraphMsg, u64)>,
+    refreshes_seen: u32,
+    /// Counters.
+    pub stats: LinkStats,
+}
+
+impl std::fmt::Debug for Link {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Link")
+            .field("robot", &self.robot)
+            .field("seq", &self.seq)
+            .field("stats", &self.stats)
+            .finish()
+    }
+}
+
+fn link_err(what: &str) -> impl Fn(zenoh::Error) -> Error + '_ {
+    move |e| Error::Link(format!("{what}: {e}"))
+}
+
+/// Milliseconds since the UNIX epoch.
+fn now_ms() -> u64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_millis() as u64)
+}
+
+impl Link {
+    /// Declares the robot's subscribers and its liveliness token on `session`.
+    pub fn open(session: zenoh::Session, robot: &str) -> Result<Self> {
+        fare_protocol::keys::check_robot_id(robot).map_err(|e| Error::Link(e.to_string()))?;
+        let paths = session
+            .declare_subscriber(keys::path(robot))
+            .wait()
+            .map_err(link_err("subscribing to paths"))?;
+        let alive = session
+            .liveliness()
+            .declare_subscriber(keys::reasoner_alive(robot))
+            .history(true)
+            .wait()
+            .map_err(link_err("watching the reasoner's liveliness"))?;
+        let token = session
+            .liveliness()
+            .declare_token(keys::agent_alive(robot))
+            .wait()
+            .map_err(link_err("declaring liveliness"))?;
+        Ok(Self {
+            session,
+            robot: robot.into(),
+            seq: 0,
+            paths,
+            alive,
+            _token: token,
+            last_sent: None,
+            refreshes_seen: 0,
+            stats: LinkStats::default(),
+        })
+    }
+
+    /// Hands what arrived since the last call to `guidance`: liveliness changes, then paths.
+    pub fn poll(&mut self, guidance: &mut Guidance) {
+        while let Ok(Some(s)) = self.alive.try_recv() {
+            guidance.set_reasoner_alive(s.kind() == SampleKind::Put);
+        }
+        while let Ok(Some(s)) = self.paths.try_recv() {
+            let bytes = s.payload().to_bytes();
+            match decode::<GlobalPathMsg>(&bytes) {
+                Ok(p) if p.header.robot_id == self.robot => guidance.offer_path(p),
+                Ok(p) => {
+                    self.stats.bad_messages += 1;
+                    tracing::warn!(claimed = %p.header.robot_id, "path for another robot on our key, dropped");
+                }
+                Err(e) => {
+                    self.stats.bad_messages += 1;
+                    tracing::warn!(bytes = bytes.len(), "rejected path: {e}");
+                }
+            }
+        }
+    }
+
+    /// Publishes the global graph when it was rebuilt, changed meaningfully, or every
+    /// `resend_every` decisions (so a reasoner that just started gets one soon).
+    pub fn publish_graph(
+        &mut self,
+        g: &GlobalGraph,
+        refreshes: u32,
+        decision: u64,
+        guidance: &mut Guidance,
+    ) -> Result<()> {
+        const RESEND_EVERY: u64 = 10;
+        let candidate = to_msg(g, &self.robot, self.seq + 1, now_ms());
+        let due = match &self.last_sent {
+            None => true,
+            Some((old, at)) => {
+                refreshes != self.refreshes_seen
+                    || changed_meaningfully(old, &candidate)
+                    || decision >= at + RESEND_EVERY
+            }
+        };
+        if !due {
+            return Ok(());
+        }
+        let payload =
+            encode(&candidate).map_err(|e| Error::Link(format!("encoding the graph: {e}")))?;
+        self.session
+            .put(keys::graph(&self.robot), payload)
+            .wait()
+            .map_err(link_err("publishing the graph"))?;
+        self.seq += 1;
+        self.refreshes_seen = refreshes;
+        self.stats.graphs_sent += 1;
+        guidance.record_published(candidate.clone());
+        self.last_sent = Some((candidate, decision));
+        Ok(())
+    }
+
+    /// Publishes telemetry on `fare/<robot>/status`.
+    pub fn publish_status(
+        &mut self,
+        guidance: &Guidance,
+        coverage: Option<f64>,
+        pose: fare_sim::Point2,
+    ) -> Result<()> {
+        let c = guidance.counters;
+        let msg = StatusMsg {
+            header: Header {
+                version: PROTOCOL_VERSION,
+                robot_id: self.robot.clone(),
+                seq: guidance.decision(),
+                stamp_ms: now_ms(),
+            },
+            mode: if guidance.mode() == Mode::Guided {
+                GuidanceMode::Guided
+            } else {
+                GuidanceMode::Fallback
+            },
+            decisions: guidance.decision(),
+            guided_steps: c.guided_steps,
+            fallback_steps: c.fallback_steps,
+            mode_switches: c.mode_switches,
+            paths_received: c.paths_received,
+            coverage,
+            pose: Point { x: pose.x, y: pose.y },
+        };
+        let payload = encode(&msg).map_err(|e| Error::Link(format!("encoding status: {e}")))?;
+        self.session
+            .put(keys::status(&self.robot), payload)
+            .wait()
+            .map_err(link_err("publishing status"))
+    }
+}

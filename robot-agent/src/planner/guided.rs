@@ -1,0 +1,45 @@
+//! The guided planner: follows the reasoner's global path while guidance allows, and falls
+//! back to local frontier guidance (the greedy choice: best utility per metre) otherwise.
+//!
+//! Guided, it scores frontier viewpoints like the greedy planner — utility per metre of path —
+//! and multiplies the score of those inside the path's target global node by
+//! `1 + TARGET_BONUS`, so the robot heads for the reasoner's target without walking past a
+//! rich frontier next to it. Until the RL policy exists this steers the robot directly.
+
+use super::greedy::GreedyUtility;
+use super::{Choice, PlanView, Planner, towards};
+
+/// Extra weight of frontier viewpoints inside the reasoner's target global node.
+pub const TARGET_BONUS: f64 = 2.0;
+
+/// Follows guideposts, falls back to the greedy frontier choice.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct GuidedPlanner;
+
+impl Planner for GuidedPlanner {
+    fn name(&self) -> &'static str {
+        "guided"
+    }
+
+    fn choose(&mut self, view: &PlanView<'_>) -> Option<Choice> {
+        if let (Some(target), Some(global)) = (view.target, view.global)
+            && let Some(node) = global.node(target)
+        {
+            let in_target = |n| node.members.binary_search(&n).is_ok();
+            let score = |n, u: u32, d: f64| {
+                u as f64 / d.max(1e-6) * if in_target(n) { 1.0 + TARGET_BONUS } else { 1.0 }
+            };
+            let best = view.frontier_nodes().max_by(|a, b| {
+                score(a.0, a.1, a.2).total_cmp(&score(b.0, b.1, b.2)).then(b.0.cmp(&a.0))
+            });
+            if let Some((goal, _, _)) = best {
+                return towards(view, goal);
+            }
+        }
+        GreedyUtility.choose(view)
+    }
+
+    fn clone_box(&self) -> Box<dyn Planner> {
+        Box::new(*self)
+    }
+}
