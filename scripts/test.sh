@@ -11,6 +11,13 @@ if ! .venv/bin/python -c 'import networkx; assert networkx.__version__ == "3.6.1
 fi
 export FARE_PYTHON="$PWD/.venv/bin/python"
 
+echo "== zenohd router (the real one, same zenoh version as the workspace; tests start it on loopback)"
+tools="$HOME/.cache/fare-tools"
+if ! "$tools/bin/zenohd" --version 2>/dev/null | grep -q "v1.10.2"; then
+  cargo install zenohd --version 1.10.2 --locked --root "$tools"
+fi
+export FARE_ZENOHD="$tools/bin/zenohd"
+
 echo "== build (binaries, examples, benchmarks)"
 cargo build --workspace --bins --examples --benches
 

@@ -54,24 +54,18 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             .map_err(anyhow::Error::msg)?;
     let rt = tokio::runtime::Runtime::new()?;
     rt.block_on(async move {
-        let session =
-            zenoh::open(zcfg).await.map_err(|e| anyhow::anyhow!("opening zenoh session: {e}"))?;
+        // Watch the signals before anything else, so an early SIGTERM is a clean shutdown too.
+        let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())?;
         let (tx, rx) = tokio::sync::watch::channel(false);
         tokio::spawn(async move {
-            let mut term =
-                match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
-                    Ok(t) => t,
-                    Err(e) => {
-                        tracing::error!("cannot watch SIGTERM: {e}");
-                        return;
-                    }
-                };
             tokio::select! {
                 _ = tokio::signal::ctrl_c() => tracing::info!("SIGINT: shutting down"),
                 _ = term.recv() => tracing::info!("SIGTERM: shutting down"),
             }
             let _ = tx.send(true);
         });
+        let session =
+            zenoh::open(zcfg).await.map_err(|e| anyhow::anyhow!("opening zenoh session: {e}"))?;
         let stats = fare_reasoner::service::serve(session.clone(), cfg, rx)
             .await
             .map_err(|e| anyhow::anyhow!("{e}"))?;

@@ -96,6 +96,9 @@ pub async fn serve(
     mut shutdown: watch::Receiver<bool>,
 ) -> zenoh::Result<ServiceStats> {
     let sub = session.declare_subscriber(keys::ALL_GRAPHS).await?;
+    if *shutdown.borrow() {
+        return Ok(ServiceStats::default());
+    }
     let mut robots: HashMap<String, RobotState> = HashMap::new();
     let mut stats = ServiceStats::default();
     tracing::info!(key = keys::ALL_GRAPHS, "reasoner serving");

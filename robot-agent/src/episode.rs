@@ -125,7 +125,7 @@ impl Episode {
             {
                 tracing::warn!(decision, "{e}");
             }
-            if decision % 10 == 0
+            if decision.is_multiple_of(10)
                 && let Err(e) = link.publish_status(
                     &self.agent.guidance,
                     Some(self.sim.coverage()),

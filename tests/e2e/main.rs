@@ -2,3 +2,4 @@
 
 mod communities;
 mod explore;
+mod link;

@@ -83,3 +83,116 @@ pub fn python(args: &[&str]) -> Run {
     let output = Command::new(python_path()).args(args).output().expect("spawn python");
     Run { output }
 }
+
+/// A child process that is killed when dropped (so a failing test leaves nothing running).
+#[derive(Debug)]
+pub struct Proc {
+    /// The child.
+    pub child: std::process::Child,
+    /// What it is, for messages.
+    pub name: String,
+}
+
+impl Proc {
+    /// Starts `program` with `args`, stdout and stderr to files in `log_dir`.
+    pub fn start(name: &str, program: &Path, args: &[&str], log_dir: &Path) -> Proc {
+        let out = std::fs::File::create(log_dir.join(format!("{name}.out"))).expect("log file");
+        let err = std::fs::File::create(log_dir.join(format!("{name}.err"))).expect("log file");
+        let child = Command::new(program)
+            .args(args)
+            .env("FARE_LOG", "info")
+            .stdout(out)
+            .stderr(err)
+            .spawn()
+            .unwrap_or_else(|e| panic!("spawn {}: {e}", program.display()));
+        Proc { child, name: name.into() }
+    }
+
+    /// Waits until the process's stderr log (in `log_dir`) contains `text`.
+    pub fn wait_for_log(&self, log_dir: &Path, text: &str, limit: std::time::Duration) {
+        let path = log_dir.join(format!("{}.err", self.name));
+        let t0 = std::time::Instant::now();
+        while !std::fs::read_to_string(&path).unwrap_or_default().contains(text) {
+            assert!(t0.elapsed() < limit, "{} did not log {text:?} within {limit:?}", self.name);
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+    }
+
+    /// Sends SIGKILL (a crash: no goodbye on the link).
+    pub fn kill(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+
+    /// Sends SIGTERM and waits for a clean exit; returns whether it exited with status 0.
+    pub fn terminate(&mut self) -> bool {
+        let _ = Command::new("kill").args(["-TERM", &self.child.id().to_string()]).status();
+        self.wait_for(std::time::Duration::from_secs(10)).is_some_and(|s| s.success())
+    }
+
+    /// Waits up to `limit` for the process to exit.
+    pub fn wait_for(&mut self, limit: std::time::Duration) -> Option<std::process::ExitStatus> {
+        let t0 = std::time::Instant::now();
+        while t0.elapsed() < limit {
+            if let Ok(Some(s)) = self.child.try_wait() {
+                return Some(s);
+            }
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+        None
+    }
+}
+
+impl Drop for Proc {
+    fn drop(&mut self) {
+        if let Ok(None) = self.child.try_wait() {
+            self.kill();
+        }
+    }
+}
+
+/// A TCP port on 127.0.0.1 that was free a moment ago.
+pub fn free_port() -> u16 {
+    let l = std::net::TcpListener::bind("127.0.0.1:0").expect("bind");
+    l.local_addr().expect("addr").port()
+}
+
+/// The `zenohd` router: `$FARE_ZENOHD`, else `~/.cache/fare-tools/bin/zenohd` (where
+/// `scripts/test.sh` installs it), else `zenohd` on the PATH.
+pub fn zenohd_path() -> PathBuf {
+    if let Some(p) = std::env::var_os("FARE_ZENOHD") {
+        return PathBuf::from(p);
+    }
+    let cached =
+        std::env::var_os("HOME").map(|h| Path::new(&h).join(".cache/fare-tools/bin/zenohd"));
+    match cached {
+        Some(p) if p.exists() => p,
+        _ => PathBuf::from("zenohd"),
+    }
+}
+
+/// Starts a loopback-only zenohd on `port`.
+pub fn start_zenohd(port: u16, log_dir: &Path, name: &str) -> Proc {
+    let listen = format!("tcp/127.0.0.1:{port}");
+    let p = Proc::start(name, &zenohd_path(), &["--no-multicast-scouting", "-l", &listen], log_dir);
+    // Wait until it accepts connections.
+    let t0 = std::time::Instant::now();
+    while std::net::TcpStream::connect(("127.0.0.1", port)).is_err() {
+        assert!(
+            t0.elapsed().as_secs() < 20,
+            "zenohd did not start on {port} (is it installed? run ./scripts/test.sh)"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    p
+}
+
+/// Writes a client-mode zenoh config connecting to `port` on loopback; returns its path.
+pub fn client_config(dir: &Path, port: u16) -> PathBuf {
+    let path = dir.join(format!("client-{port}.json5"));
+    let text = format!(
+        r#"{{ mode: "client", connect: {{ endpoints: ["tcp/127.0.0.1:{port}"] }}, scouting: {{ multicast: {{ enabled: false }} }}, transport: {{ link: {{ tx: {{ lease: 1000, keep_alive: 4 }} }} }} }}"#
+    );
+    std::fs::write(&path, text).expect("write zenoh config");
+    path
+}

@@ -86,11 +86,14 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
         }
     };
     bar.finish_and_clear();
+    let link_stats = link.as_ref().map(|l| l.stats).unwrap_or_default();
     drop(embedded);
     drop(link);
 
     let mut summary = RunSummary::from_episode(&ep, seed, done, cfg.node_resolution_m);
     summary.reasoner = reasoner.to_string();
+    summary.graphs_sent = link_stats.graphs_sent;
+    summary.link_bad_messages = link_stats.bad_messages;
     summary.write_json(&args.out.join("metrics.json"))?;
     write_coverage_csv(&ep, &args.out.join("coverage.csv"))?;
     draw_trajectory(&ep, &args.out.join("trajectory.png"))?;

@@ -35,3 +35,21 @@ pub fn zenoh_config(file: Option<&Path>) -> Result<zenoh::Config> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn every_shipped_zenoh_config_parses() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../configs/zenoh");
+        let mut n = 0;
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let p = entry.unwrap().path();
+            if p.extension().is_some_and(|e| e == "json5") {
+                super::zenoh_config(Some(&p)).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+                n += 1;
+            }
+        }
+        assert!(n >= 6, "only {n} configs found");
+        assert!(super::zenoh_config(Some(std::path::Path::new("/nonexistent.json5"))).is_err());
+    }
+}

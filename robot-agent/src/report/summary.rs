@@ -83,6 +83,10 @@ pub struct RunSummary {
     pub paths_received: u64,
     /// Reasoner paths rejected as invalid or unanswerable.
     pub paths_rejected: u64,
+    /// Global graphs published on the link.
+    pub graphs_sent: u64,
+    /// Payloads on the robot's path key that did not decode (logged and dropped).
+    pub link_bad_messages: u64,
     /// Liveliness changes, switches and rejections with their decision index.
     pub guidance_events: Vec<crate::guidance::GuidanceEvent>,
 }
@@ -140,6 +144,8 @@ impl RunSummary {
             mode_switches: ep.agent.guidance.counters.mode_switches,
             paths_received: ep.agent.guidance.counters.paths_received,
             paths_rejected: ep.agent.guidance.counters.paths_rejected,
+            graphs_sent: 0,
+            link_bad_messages: 0,
             guidance_events: ep.agent.guidance.events.clone(),
         }
     }

@@ -1,0 +1,217 @@
+//! The robot ↔ reasoner link across real processes on loopback: zenohd, reasoner-service and
+//! robot-agent. Exploration completes whatever happens to the reasoner, the router or the
+//! traffic, and guidance resumes when the reasoner comes back.
+
+use fare_e2e::{Proc, binary, client_config, free_port, metrics, start_zenohd};
+use serde_json::Value;
+use std::path::Path;
+use std::time::Duration;
+
+/// Starts a reasoner service and waits until it serves.
+fn reasoner(dir: &Path, cfg: &Path, name: &str) -> Proc {
+    let p = Proc::start(
+        name,
+        &binary("reasoner-service"),
+        &["--zenoh-config", cfg.to_str().unwrap()],
+        dir,
+    );
+    p.wait_for_log(dir, "reasoner serving", Duration::from_secs(20));
+    p
+}
+
+fn robot(dir: &Path, cfg: &Path, id: &str, world: &str, hz: &str) -> Proc {
+    let out = dir.join(id);
+    let args = [
+        "explore",
+        "--quiet",
+        "--world",
+        world,
+        "--reasoner",
+        "remote",
+        "--zenoh-config",
+        cfg.to_str().unwrap(),
+        "--robot-id",
+        id,
+        "--decision-hz",
+        hz,
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    Proc::start(id, &binary("robot-agent"), &args, dir)
+}
+
+fn finish(mut p: Proc, dir: &Path, limit_s: u64) -> Value {
+    let status = p
+        .wait_for(Duration::from_secs(limit_s))
+        .unwrap_or_else(|| panic!("{} did not finish in {limit_s} s", p.name));
+    let err = std::fs::read_to_string(dir.join(format!("{}.err", p.name))).unwrap_or_default();
+    assert!(status.success(), "{} failed:\n{err}", p.name);
+    metrics(&dir.join(&p.name))
+}
+
+fn events(m: &Value, kind: &str) -> Vec<u64> {
+    m["guidance_events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| e["event"] == kind)
+        .map(|e| e["decision"].as_u64().unwrap())
+        .collect()
+}
+
+fn log(dir: &Path, name: &str) -> String {
+    let f =
+        |ext: &str| std::fs::read_to_string(dir.join(format!("{name}.{ext}"))).unwrap_or_default();
+    format!("{}{}", f("out"), f("err"))
+}
+
+fn assert_complete(m: &Value) {
+    assert_eq!(m["done_reason"], "complete", "{m}");
+    assert!(m["coverage"].as_f64().unwrap() >= 0.99);
+}
+
+/// Every loss of the reasoner is followed by fallback in the same decision (unless the robot
+/// was already on fallback).
+fn assert_fallback_within_one_decision(m: &Value) {
+    let ev = m["guidance_events"].as_array().unwrap();
+    let mut guided = false;
+    for (i, e) in ev.iter().enumerate() {
+        match e["event"].as_str().unwrap() {
+            "switch_to_guided" => guided = true,
+            "switch_to_fallback" => guided = false,
+            "reasoner_lost" if guided => {
+                let d = e["decision"].as_u64().unwrap();
+                let next = ev[i + 1..]
+                    .iter()
+                    .find(|x| x["event"] == "switch_to_fallback")
+                    .expect("a switch to fallback after the loss");
+                let k = next["decision"].as_u64().unwrap();
+                assert!(k <= d + 1, "reasoner lost at decision {d}, fallback only at {k}");
+            }
+            _ => {}
+        }
+    }
+}
+
+#[test]
+fn reasoner_killed_and_restarted_mid_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let port = free_port();
+    let _router = start_zenohd(port, d, "zenohd");
+    let cfg = client_config(d, port);
+    let mut r1 = reasoner(d, &cfg, "reasoner1");
+    let bot = robot(d, &cfg, "r1", "warehouse", "30");
+    std::thread::sleep(Duration::from_secs(4));
+    r1.kill();
+    std::thread::sleep(Duration::from_secs(3));
+    let mut r2 = reasoner(d, &cfg, "reasoner2");
+    let m = finish(bot, d, 240);
+    assert!(
+        r2.terminate(),
+        "reasoner did not shut down cleanly on SIGTERM:\n{}",
+        log(d, "reasoner2")
+    );
+    assert_complete(&m);
+    let (alive, lost) = (events(&m, "reasoner_alive"), events(&m, "reasoner_lost"));
+    assert!(
+        alive.len() >= 2 && !lost.is_empty(),
+        "expected alive, lost, alive again: {}",
+        m["guidance_events"]
+    );
+    assert!(lost[0] > alive[0] && alive[1] > lost[0]);
+    // Guidance resumed: a path received after the restart switched the robot back to guided.
+    let guided_again = events(&m, "switch_to_guided").into_iter().any(|k| k >= alive[1]);
+    assert!(guided_again, "no guided decision after the restart: {}", m["guidance_events"]);
+    assert!(m["guided_steps"].as_u64().unwrap() > 0 && m["fallback_steps"].as_u64().unwrap() > 0);
+    assert_fallback_within_one_decision(&m);
+}
+
+#[test]
+fn router_restarted_mid_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let port = free_port();
+    let mut router = start_zenohd(port, d, "zenohd1");
+    let cfg = client_config(d, port);
+    let mut r = reasoner(d, &cfg, "reasoner");
+    let bot = robot(d, &cfg, "r1", "warehouse", "30");
+    std::thread::sleep(Duration::from_secs(4));
+    router.kill();
+    std::thread::sleep(Duration::from_secs(2));
+    let _router2 = start_zenohd(port, d, "zenohd2");
+    let m = finish(bot, d, 240);
+    assert!(r.terminate());
+    assert_complete(&m);
+    let (alive, lost) = (events(&m, "reasoner_alive"), events(&m, "reasoner_lost"));
+    assert!(!lost.is_empty() && alive.len() >= 2, "{}", m["guidance_events"]);
+    assert!(
+        events(&m, "switch_to_guided").into_iter().any(|k| k >= alive[1]),
+        "{}",
+        m["guidance_events"]
+    );
+    assert_fallback_within_one_decision(&m);
+}
+
+#[test]
+fn garbage_and_oversized_payloads_are_ignored() {
+    use zenoh::Wait;
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let port = free_port();
+    let _router = start_zenohd(port, d, "zenohd");
+    let cfg = client_config(d, port);
+    let mut r = reasoner(d, &cfg, "reasoner");
+    let bot = robot(d, &cfg, "r1", "warehouse", "200");
+    let session = zenoh::open(zenoh::Config::from_file(&cfg).unwrap()).wait().unwrap();
+    let keys = ["graph", "path", "env", "status", "map", "pose", "waypoint"];
+    let big = vec![0xA5u8; 9 << 20];
+    for round in 0..40u8 {
+        for k in keys {
+            let key = format!("fare/r1/{k}");
+            session.put(&key, vec![round; 1 + round as usize]).wait().unwrap();
+            session
+                .put(&key, b"\x01\x00\xff\xff\xff\xff\xff\xff\xff\xff garbage".to_vec())
+                .wait()
+                .unwrap();
+            if round % 10 == 0 {
+                session.put(&key, big.clone()).wait().unwrap();
+            }
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let m = finish(bot, d, 240);
+    assert!(r.terminate());
+    assert_complete(&m);
+    assert!(m["link_bad_messages"].as_u64().unwrap() > 0, "{m}");
+    assert!(m["paths_received"].as_u64().unwrap() > 0);
+    let out = std::fs::read_to_string(d.join("reasoner.out")).unwrap();
+    let rejected: u64 = out
+        .split(", ")
+        .find(|s| s.ends_with("rejected"))
+        .and_then(|s| s.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(0);
+    assert!(rejected > 0, "reasoner reported: {out}");
+    session.close().wait().unwrap();
+}
+
+#[test]
+fn one_reasoner_serves_two_robots() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let port = free_port();
+    let _router = start_zenohd(port, d, "zenohd");
+    let cfg = client_config(d, port);
+    let mut r = reasoner(d, &cfg, "reasoner");
+    let a = robot(d, &cfg, "alpha", "warehouse", "300");
+    let b = robot(d, &cfg, "beta", "indoor", "300");
+    let (ma, mb) = (finish(a, d, 240), finish(b, d, 240));
+    assert!(r.terminate());
+    for m in [&ma, &mb] {
+        assert_complete(m);
+        assert!(m["paths_received"].as_u64().unwrap() > 0, "{m}");
+        assert_eq!(m["paths_rejected"], 0, "{m}");
+    }
+    assert!(std::fs::read_to_string(d.join("reasoner.out")).unwrap().contains("2 robots"));
+}
