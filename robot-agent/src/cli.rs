@@ -26,6 +26,9 @@ pub enum Command {
     Graph(GraphArgs),
     /// Louvain communities and modularity of a graph given as JSON (for checks and timing).
     Communities(CommunitiesArgs),
+    /// Run on a robot: map updates and poses in over Zenoh, waypoints out (`sim` plays the
+    /// robot for tests and demos).
+    Run(RunArgs),
 }
 
 /// Which world to explore and how the agent is configured.
@@ -109,4 +112,30 @@ pub struct CommunitiesArgs {
     /// Output JSON file.
     #[arg(long, default_value = "communities.json")]
     pub out: PathBuf,
+}
+
+/// `robot-agent run`.
+#[derive(Debug, Clone, Args)]
+pub struct RunArgs {
+    /// Zenoh session config (JSON5).
+    #[arg(long)]
+    pub zenoh_config: Option<PathBuf>,
+    /// Robot id used in the Zenoh keys.
+    #[arg(long, default_value = "robot")]
+    pub robot_id: String,
+    /// Global guidance: `none`, `embedded` or `remote`.
+    #[arg(long, default_value = "remote")]
+    pub reasoner: String,
+    /// Planner (default: `guided` with a reasoner, `greedy` without).
+    #[arg(long)]
+    pub planner: Option<String>,
+    /// Planner TOML overriding the embedded map defaults.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Give up when the robot sends nothing for this long, seconds.
+    #[arg(long, default_value_t = 30.0)]
+    pub timeout_s: f64,
+    /// Folder for metrics.json (none written when absent).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }

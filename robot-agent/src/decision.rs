@@ -43,6 +43,15 @@ impl StageTimings {
     }
 }
 
+/// What the robot sensed since the last decision.
+#[derive(Debug, Clone, Copy)]
+pub enum Sensing<'a> {
+    /// LiDAR scans (the simulator).
+    Scans(&'a [Scan]),
+    /// A whole occupancy map from SLAM (hardware, through the Zenoh robot adapter).
+    Map(&'a fare_protocol::MapUpdateMsg),
+}
+
 /// The outcome of one decision.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Decision {
@@ -112,12 +121,27 @@ impl Agent {
 
     /// Integrates `scans` (taken since the last decision) and picks the next waypoint.
     pub fn decide(&mut self, scans: &[Scan]) -> Decision {
+        self.decide_on(Sensing::Scans(scans))
+    }
+
+    /// Integrates what was sensed since the last decision and picks the next waypoint. A map
+    /// update that does not fit the belief is logged and ignored (the decision still runs).
+    pub fn decide_on(&mut self, sensing: Sensing<'_>) -> Decision {
         let mut t = StageTimings::default();
 
         let t0 = Instant::now();
         let mut changes = ChangeSet::default();
-        for scan in scans {
-            self.belief.update_from_scan(scan, &mut changes);
+        match sensing {
+            Sensing::Scans(scans) => {
+                for scan in scans {
+                    self.belief.update_from_scan(scan, &mut changes);
+                }
+            }
+            Sensing::Map(map) => {
+                if let Err(e) = self.belief.update_from_map(map, &mut changes) {
+                    tracing::warn!("ignored map update: {e}");
+                }
+            }
         }
         self.frontiers.update(&self.belief, &changes);
         t.mapping_ms = ms_since(t0);
@@ -162,6 +186,25 @@ impl Agent {
     /// Rebuilds the global belief graph now, on the graph and paths of the last decision.
     pub fn refresh_global(&mut self) {
         self.global.refresh(&self.graph, &self.utility, &self.paths, self.robot);
+    }
+
+    /// Puts the robot on the viewpoint nearest `pos` (for hardware, where the robot may not
+    /// stop exactly on the node it was sent to). Keeps the current node if none is closer.
+    pub fn relocate(&mut self, pos: Point2) {
+        let cur = self.graph.node(self.robot).pos.distance(pos);
+        let best = self
+            .graph
+            .nodes()
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| n.active)
+            .min_by(|a, b| a.1.pos.distance(pos).total_cmp(&b.1.pos.distance(pos)))
+            .map(|(i, n)| (NodeId(i as u32), n.pos.distance(pos)));
+        if let Some((id, d)) = best
+            && d + 1e-9 < cur
+        {
+            self.arrive(id);
+        }
     }
 
     /// Records that the robot has reached `node`.

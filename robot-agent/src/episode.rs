@@ -106,34 +106,14 @@ impl Episode {
         Ok(self.done)
     }
 
-    /// One step with the Zenoh link: hand what arrived to guidance, step, then publish the
-    /// global graph (when it changed) and, every 10 decisions, the status. Link failures are
-    /// logged and survived: the robot keeps exploring on local guidance.
+    /// One step with the Zenoh link around the decision (see [`Link::before_decision`] and
+    /// [`Link::after_decision`]).
     pub fn step_linked(&mut self, link: &mut Link) -> Result<Option<DoneReason>> {
-        link.poll(&mut self.agent.guidance);
+        link.before_decision(&mut self.agent);
         let before = self.decisions.len();
         let r = self.step()?;
         if self.decisions.len() > before {
-            let decision = self.agent.guidance.decision();
-            if let Some(g) = self.agent.global.current()
-                && let Err(e) = link.publish_graph(
-                    g,
-                    self.agent.global.refreshes(),
-                    decision,
-                    &mut self.agent.guidance,
-                )
-            {
-                tracing::warn!(decision, "{e}");
-            }
-            if decision.is_multiple_of(10)
-                && let Err(e) = link.publish_status(
-                    &self.agent.guidance,
-                    Some(self.sim.coverage()),
-                    self.sim.pose(),
-                )
-            {
-                tracing::warn!(decision, "{e}");
-            }
+            link.after_decision(&mut self.agent, Some(self.sim.coverage()), self.sim.pose());
         }
         Ok(r)
     }

@@ -2,7 +2,8 @@
 //!
 //! One decision visits these modules in order (see [`decision::Agent::decide`]):
 //!
-//! 1. sensing — LiDAR scans from the simulator ([`episode`] drives the in-process one);
+//! 1. sensing — LiDAR scans from the in-process simulator ([`episode`]), or map updates and
+//!    poses from a robot over Zenoh ([`io`]);
 //! 2. [`belief`] — the belief grid (free / occupied / unknown) and its frontiers;
 //! 3. [`graph`] — the collision-free viewpoint graph G_t, updated around what changed;
 //! 4. [`graph::utility`] — frontiers observable from each viewpoint (paper eq. 3);
@@ -37,6 +38,7 @@ pub mod episode;
 pub mod error;
 pub mod graph;
 pub mod guidance;
+pub mod io;
 pub mod link;
 pub mod planner;
 pub mod report;

@@ -57,6 +57,18 @@ fn run(command: Command) -> anyhow::Result<()> {
                 args.out.display()
             );
         }
+        Command::Run(args) => {
+            let r = fare_agent::commands::run::run(&args)?;
+            println!(
+                "robot {}: {} after {} decisions ({} guided, {} fallback, {} paths received)",
+                r.robot_id,
+                r.done_reason,
+                r.decisions,
+                r.guided_steps,
+                r.fallback_steps,
+                r.paths_received
+            );
+        }
         Command::Communities(args) => {
             let c = fare_agent::commands::communities::run(&args)?;
             println!(

@@ -215,3 +215,63 @@ fn one_reasoner_serves_two_robots() {
     }
     assert!(std::fs::read_to_string(d.join("reasoner.out")).unwrap().contains("2 robots"));
 }
+
+#[test]
+fn agent_runs_a_zenoh_robot_played_by_sim() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let port = free_port();
+    let _router = start_zenohd(port, d, "zenohd");
+    let cfg = client_config(d, port);
+    let mut r = reasoner(d, &cfg, "reasoner");
+    let c = cfg.to_str().unwrap();
+    let body_out = d.join("body");
+    let mind_out = d.join("mind");
+    let mut body = Proc::start(
+        "sim",
+        &binary("sim"),
+        &[
+            "--world",
+            "indoor",
+            "--size",
+            "small",
+            "--robot-id",
+            "hw",
+            "--zenoh-config",
+            c,
+            "--out",
+            body_out.to_str().unwrap(),
+        ],
+        d,
+    );
+    let mut mind = Proc::start(
+        "agent",
+        &binary("robot-agent"),
+        &[
+            "run",
+            "--robot-id",
+            "hw",
+            "--zenoh-config",
+            c,
+            "--timeout-s",
+            "3",
+            "--out",
+            mind_out.to_str().unwrap(),
+        ],
+        d,
+    );
+    let s = body.wait_for(Duration::from_secs(200)).expect("sim finished");
+    assert!(s.success(), "sim did not complete:\n{}", log(d, "sim"));
+    assert!(
+        mind.wait_for(Duration::from_secs(30)).is_some_and(|s| s.success()),
+        "{}",
+        log(d, "agent")
+    );
+    assert!(r.terminate());
+    let (b, m) = (metrics(&body_out), metrics(&mind_out));
+    assert_eq!(b["done_reason"], "complete", "{b}");
+    assert!(b["coverage"].as_f64().unwrap() >= 0.99);
+    assert_eq!(b["blocked_moves"], 0, "the agent sent a waypoint through a wall: {b}");
+    assert!(m["paths_received"].as_u64().unwrap() > 0, "{m}");
+    assert_eq!(m["robot_bad_messages"], 0);
+}

@@ -3,6 +3,7 @@
 pub mod communities;
 pub mod explore;
 pub mod graph;
+pub mod run;
 
 use crate::cli::WorldArgs;
 use crate::config::{AgentConfig, ConfigBase};

@@ -3,7 +3,8 @@
 //! Lattice point (i, j) sits at the centre of cell (i·s, j·s), where s = node_resolution /
 //! cell size. Extra nodes (the start pose) may sit anywhere free; they connect to the lattice
 //! points of the 5 × 5 neighbourhood around their nearest lattice point. An edge exists when
-//! the segment between two nodes crosses only known free cells.
+//! the segment between two nodes crosses only known free cells (and they are not on the same
+//! cell: a start pose on a lattice point's cell gets no near-zero-length edge to it).
 //!
 //! [`ViewpointGraph::update`] touches only lattice points within the changed cells' box and
 //! edges within two lattice steps of it: an edge is at most 2√2 steps long, so any edge that
@@ -210,7 +211,8 @@ impl ViewpointGraph {
         for &a in &near {
             for b in self.candidate_neighbours(a) {
                 let (pa, pb) = (self.nodes[a.index()].pos, self.nodes[b.index()].pos);
-                let ok = self.nodes[a.index()].active
+                let ok = self.nodes[a.index()].cell != self.nodes[b.index()].cell
+                    && self.nodes[a.index()].active
                     && self.nodes[b.index()].active
                     && segment_is_free(belief, pa, pb);
                 self.set_edge(a, b, ok.then(|| pa.distance(pb)));

@@ -2,6 +2,7 @@
 
 use super::graph_msg::{changed_meaningfully, to_msg};
 use crate::communities::GlobalGraph;
+use crate::decision::Agent;
 use crate::error::{Error, Result};
 use crate::guidance::{Guidance, Mode};
 use fare_protocol::codec::{decode, encode};
@@ -145,6 +146,34 @@ impl Link {
         guidance.record_published(candidate.clone());
         self.last_sent = Some((candidate, decision));
         Ok(())
+    }
+
+    /// What the link does before a decision: hand arrivals to the agent's guidance.
+    pub fn before_decision(&mut self, agent: &mut Agent) {
+        self.poll(&mut agent.guidance);
+    }
+
+    /// What the link does after a decision: publish the global graph when it changed and,
+    /// every 10 decisions, the status. Failures are logged and survived: the robot keeps
+    /// exploring on local guidance.
+    pub fn after_decision(
+        &mut self,
+        agent: &mut Agent,
+        coverage: Option<f64>,
+        pose: fare_sim::Point2,
+    ) {
+        let decision = agent.guidance.decision();
+        if let Some(g) = agent.global.current()
+            && let Err(e) =
+                self.publish_graph(g, agent.global.refreshes(), decision, &mut agent.guidance)
+        {
+            tracing::warn!(decision, "{e}");
+        }
+        if decision.is_multiple_of(10)
+            && let Err(e) = self.publish_status(&agent.guidance, coverage, pose)
+        {
+            tracing::warn!(decision, "{e}");
+        }
     }
 
     /// Publishes telemetry on `fare/<robot>/status`.
