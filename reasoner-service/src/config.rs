@@ -83,3 +83,35 @@ pub fn zenoh_config(
     }
     Ok(c)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_shipped_config_is_the_default_and_bad_values_are_named() {
+        let shipped = concat!(env!("CARGO_MANIFEST_DIR"), "/../configs/reasoner.toml");
+        assert_eq!(
+            load_service_config(Some(Path::new(shipped))).unwrap(),
+            ServiceConfig::default()
+        );
+        let dir = std::env::temp_dir().join(format!("fare-reasoner-cfg-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("r.toml");
+        for (text, want) in [
+            ("[weights]\ndistance = -1.0\n", "weights.distance must be"),
+            ("[weights]\nspeed = 1.0\n", "unknown field `speed`"),
+            ("strategy = 3\n", "invalid type"),
+        ] {
+            std::fs::write(&p, text).unwrap();
+            let e = load_service_config(Some(&p)).unwrap_err();
+            assert!(e.contains(want) && e.contains("r.toml"), "{e}");
+        }
+        assert!(
+            load_service_config(Some(&dir.join("missing.toml")))
+                .unwrap_err()
+                .contains("missing.toml")
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

@@ -130,3 +130,60 @@ pub fn plan(g: &GlobalGraphMsg, memory: &Memory, w: &HeuristicWeights) -> Option
     path.reverse();
     Some(path)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fare_protocol::{GraphEdge, GraphNode, Header};
+
+    /// A line a – b – c – d with the robot at a; b is explored.
+    fn line(utilities: [u32; 4]) -> GlobalGraphMsg {
+        let node = |id: u32, u: u32| GraphNode {
+            id,
+            x: id as f64 * 10.0,
+            y: 0.0,
+            utility: u,
+            explored: u == 0,
+            members: 5,
+        };
+        GlobalGraphMsg {
+            header: Header::new("r", 1, 0),
+            robot_node: 0,
+            nodes: (0..4).map(|i| node(i, utilities[i as usize])).collect(),
+            edges: (0..3).map(|i| GraphEdge { a: i, b: i + 1, cost_m: 10.0 }).collect(),
+        }
+    }
+
+    #[test]
+    fn path_runs_from_the_robot_to_an_unexplored_node() {
+        let g = line([0, 0, 5, 5]);
+        let p = plan(&g, &Memory::default(), &HeuristicWeights::default()).unwrap();
+        assert_eq!(p, vec![0, 1, 2]);
+        assert!(
+            plan(&line([0, 0, 0, 0]), &Memory::default(), &HeuristicWeights::default()).is_none()
+        );
+    }
+
+    #[test]
+    fn utility_can_outweigh_distance() {
+        // d has far more to see; with gain per metre it wins over the nearer c.
+        let g = line([0, 0, 3, 90]);
+        assert_eq!(
+            plan(&g, &Memory::default(), &HeuristicWeights::default()).unwrap().last(),
+            Some(&3)
+        );
+        let nearest = HeuristicWeights { utility: 0.0, ..HeuristicWeights::default() };
+        assert_eq!(plan(&g, &Memory::default(), &nearest).unwrap().last(), Some(&2));
+    }
+
+    #[test]
+    fn the_current_target_is_kept_unless_clearly_beaten() {
+        let mut m = Memory::default();
+        m.record(0, &[0, 1, 2, 3]);
+        // c scores a little better than d, but not by the switch margin.
+        let g = line([0, 0, 10, 14]);
+        assert_eq!(plan(&g, &m, &HeuristicWeights::default()).unwrap().last(), Some(&3));
+        let g = line([0, 0, 60, 14]);
+        assert_eq!(plan(&g, &m, &HeuristicWeights::default()).unwrap().last(), Some(&2));
+    }
+}
