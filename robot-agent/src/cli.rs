@@ -15,6 +15,16 @@ pub struct Cli {
     pub log: String,
 }
 
+/// Logs to stderr with a tracing env-filter (`info` when the filter does not parse).
+pub fn init_logging(filter: &str) {
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_new(filter).unwrap_or_else(|_| "info".into()),
+        )
+        .with_writer(std::io::stderr)
+        .init();
+}
+
 /// Subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {

@@ -59,6 +59,26 @@ fn events(m: &Value, kind: &str) -> Vec<u64> {
         .collect()
 }
 
+/// A temp dir with a loopback zenohd, a client config for it and a serving reasoner.
+struct Net {
+    dir: tempfile::TempDir,
+    port: u16,
+    cfg: std::path::PathBuf,
+    router: Proc,
+    reasoner: Proc,
+}
+
+impl Net {
+    fn up() -> Net {
+        let dir = tempfile::tempdir().unwrap();
+        let port = free_port();
+        let router = start_zenohd(port, dir.path(), "zenohd");
+        let cfg = client_config(dir.path(), port);
+        let reasoner = reasoner(dir.path(), &cfg, "reasoner");
+        Net { port, cfg, router, reasoner, dir }
+    }
+}
+
 fn log(dir: &Path, name: &str) -> String {
     let f =
         |ext: &str| std::fs::read_to_string(dir.join(format!("{name}.{ext}"))).unwrap_or_default();
@@ -95,15 +115,11 @@ fn assert_fallback_within_one_decision(m: &Value) {
 
 #[test]
 fn reasoner_killed_and_restarted_mid_run() {
-    let dir = tempfile::tempdir().unwrap();
-    let d = dir.path();
-    let port = free_port();
-    let _router = start_zenohd(port, d, "zenohd");
-    let cfg = client_config(d, port);
-    let mut r1 = reasoner(d, &cfg, "reasoner1");
+    let mut net = Net::up();
+    let (d, cfg) = (net.dir.path(), net.cfg.clone());
     let bot = robot(d, &cfg, "r1", "warehouse", "30");
     std::thread::sleep(Duration::from_secs(4));
-    r1.kill();
+    net.reasoner.kill();
     std::thread::sleep(Duration::from_secs(3));
     let mut r2 = reasoner(d, &cfg, "reasoner2");
     let m = finish(bot, d, 240);
@@ -129,19 +145,15 @@ fn reasoner_killed_and_restarted_mid_run() {
 
 #[test]
 fn router_restarted_mid_run() {
-    let dir = tempfile::tempdir().unwrap();
-    let d = dir.path();
-    let port = free_port();
-    let mut router = start_zenohd(port, d, "zenohd1");
-    let cfg = client_config(d, port);
-    let mut r = reasoner(d, &cfg, "reasoner");
+    let mut net = Net::up();
+    let (d, cfg) = (net.dir.path(), net.cfg.clone());
     let bot = robot(d, &cfg, "r1", "warehouse", "30");
     std::thread::sleep(Duration::from_secs(4));
-    router.kill();
+    net.router.kill();
     std::thread::sleep(Duration::from_secs(2));
-    let _router2 = start_zenohd(port, d, "zenohd2");
+    net.router = start_zenohd(net.port, d, "zenohd2");
     let m = finish(bot, d, 240);
-    assert!(r.terminate());
+    assert!(net.reasoner.terminate());
     assert_complete(&m);
     let (alive, lost) = (events(&m, "reasoner_alive"), events(&m, "reasoner_lost"));
     assert!(!lost.is_empty() && alive.len() >= 2, "{}", m["guidance_events"]);
@@ -156,12 +168,8 @@ fn router_restarted_mid_run() {
 #[test]
 fn garbage_and_oversized_payloads_are_ignored() {
     use zenoh::Wait;
-    let dir = tempfile::tempdir().unwrap();
-    let d = dir.path();
-    let port = free_port();
-    let _router = start_zenohd(port, d, "zenohd");
-    let cfg = client_config(d, port);
-    let mut r = reasoner(d, &cfg, "reasoner");
+    let mut net = Net::up();
+    let (d, cfg) = (net.dir.path(), net.cfg.clone());
     let bot = robot(d, &cfg, "r1", "warehouse", "200");
     let session = zenoh::open(zenoh::Config::from_file(&cfg).unwrap()).wait().unwrap();
     let keys = ["graph", "path", "env", "status", "map", "pose", "waypoint"];
@@ -181,7 +189,7 @@ fn garbage_and_oversized_payloads_are_ignored() {
         std::thread::sleep(Duration::from_millis(50));
     }
     let m = finish(bot, d, 240);
-    assert!(r.terminate());
+    assert!(net.reasoner.terminate());
     assert_complete(&m);
     assert!(m["link_bad_messages"].as_u64().unwrap() > 0, "{m}");
     assert!(m["paths_received"].as_u64().unwrap() > 0);
@@ -198,16 +206,12 @@ fn garbage_and_oversized_payloads_are_ignored() {
 
 #[test]
 fn one_reasoner_serves_two_robots() {
-    let dir = tempfile::tempdir().unwrap();
-    let d = dir.path();
-    let port = free_port();
-    let _router = start_zenohd(port, d, "zenohd");
-    let cfg = client_config(d, port);
-    let mut r = reasoner(d, &cfg, "reasoner");
+    let mut net = Net::up();
+    let (d, cfg) = (net.dir.path(), net.cfg.clone());
     let a = robot(d, &cfg, "alpha", "warehouse", "300");
     let b = robot(d, &cfg, "beta", "indoor", "300");
     let (ma, mb) = (finish(a, d, 240), finish(b, d, 240));
-    assert!(r.terminate());
+    assert!(net.reasoner.terminate());
     for m in [&ma, &mb] {
         assert_complete(m);
         assert!(m["paths_received"].as_u64().unwrap() > 0, "{m}");
@@ -218,12 +222,8 @@ fn one_reasoner_serves_two_robots() {
 
 #[test]
 fn agent_runs_a_zenoh_robot_played_by_sim() {
-    let dir = tempfile::tempdir().unwrap();
-    let d = dir.path();
-    let port = free_port();
-    let _router = start_zenohd(port, d, "zenohd");
-    let cfg = client_config(d, port);
-    let mut r = reasoner(d, &cfg, "reasoner");
+    let mut net = Net::up();
+    let (d, cfg) = (net.dir.path(), net.cfg.clone());
     let c = cfg.to_str().unwrap();
     let body_out = d.join("body");
     let mind_out = d.join("mind");
@@ -267,7 +267,7 @@ fn agent_runs_a_zenoh_robot_played_by_sim() {
         "{}",
         log(d, "agent")
     );
-    assert!(r.terminate());
+    assert!(net.reasoner.terminate());
     let (b, m) = (metrics(&body_out), metrics(&mind_out));
     assert_eq!(b["done_reason"], "complete", "{b}");
     assert!(b["coverage"].as_f64().unwrap() >= 0.99);
