@@ -2,5 +2,6 @@
 
 mod global_graph;
 mod graph_invariants;
+mod guidance;
 mod incremental;
 mod util;

@@ -168,3 +168,19 @@ fn bad_input_fails_with_a_message_naming_the_problem() {
         assert!(!d.join("out/metrics.json").exists(), "a failed run must not leave results");
     }
 }
+
+#[test]
+fn the_readme_demo_command_names_one_binary() {
+    // `cargo run -p fare-robot-agent -- explore ...` must pick robot-agent although the
+    // package also builds `sim`.
+    let manifest =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../robot-agent/Cargo.toml"))
+            .unwrap();
+    assert!(manifest.contains("default-run = \"robot-agent\""));
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md")).unwrap();
+    assert!(
+        readme.contains("cargo run --release -p fare-robot-agent -- explore --world warehouse")
+    );
+    assert!(readme.contains("./scripts/test.sh"));
+}
