@@ -36,6 +36,8 @@ pub enum Command {
     Graph(GraphArgs),
     /// Louvain communities and modularity of a graph given as JSON (for checks and timing).
     Communities(CommunitiesArgs),
+    /// Every planner on the same worlds and seeds, in parallel: results.csv and table.md.
+    Bench(BenchArgs),
     /// Run on a robot: map updates and poses in over Zenoh, waypoints out (`sim` plays the
     /// robot for tests and demos).
     Run(RunArgs),
@@ -148,4 +150,52 @@ pub struct RunArgs {
     /// Folder for metrics.json (none written when absent).
     #[arg(long)]
     pub out: Option<PathBuf>,
+}
+
+/// `robot-agent bench`.
+#[derive(Debug, Clone, Args)]
+pub struct BenchArgs {
+    /// Comma-separated generated worlds.
+    #[arg(long, default_value = "indoor,forest,warehouse")]
+    pub worlds: String,
+    /// Comma-separated planners.
+    #[arg(long, default_value = "nearest,greedy")]
+    pub planners: String,
+    /// Runs (seeds) per world and planner.
+    #[arg(long, default_value_t = 10)]
+    pub runs: u32,
+    /// First seed; runs use seed-base, seed-base + 1, ...
+    #[arg(long, default_value_t = 1)]
+    pub seed_base: u64,
+    /// Size of the generated worlds.
+    #[arg(long, default_value = "medium")]
+    pub size: String,
+    /// A folder of map files to run instead of generated worlds (one run per map).
+    #[arg(long)]
+    pub maps: Option<PathBuf>,
+    /// Planner TOML overriding the embedded defaults.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Parallel episodes (default: one per core).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Output folder.
+    #[arg(long, default_value = "runs/bench")]
+    pub out: PathBuf,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+impl BenchArgs {
+    /// The world arguments of one episode.
+    pub fn world_args(&self, world: &str, seed: u64) -> WorldArgs {
+        WorldArgs {
+            world: world.to_string(),
+            size: self.size.clone(),
+            seed,
+            config: self.config.clone(),
+            max_steps: None,
+        }
+    }
 }

@@ -52,6 +52,11 @@ fn run(command: Command) -> anyhow::Result<()> {
                 args.out.display()
             );
         }
+        Command::Bench(args) => {
+            let runs = fare_agent::commands::bench::run(&args)?;
+            println!("{} episodes -> {}", runs.len(), args.out.join("table.md").display());
+            print!("{}", std::fs::read_to_string(args.out.join("table.md")).unwrap_or_default());
+        }
         Command::Run(args) => {
             let r = fare_agent::commands::run::run(&args)?;
             println!(

@@ -1,5 +1,6 @@
 //! The subcommands, each a function of its parsed arguments; `main` only dispatches.
 
+pub mod bench;
 pub mod communities;
 pub mod explore;
 pub mod graph;
