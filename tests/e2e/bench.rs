@@ -38,6 +38,15 @@ fn bench_writes_every_episode_and_a_table() {
         assert!(table.contains(row), "{table}");
     }
     assert_eq!(table.matches("| 2/2 |").count(), 4, "{table}");
+    for png in [
+        "coverage_indoor.png",
+        "coverage_warehouse.png",
+        "trajectory_indoor_greedy.png",
+        "trajectory_warehouse_nearest.png",
+    ] {
+        let img = image::open(d.join("b").join(png)).unwrap_or_else(|e| panic!("{png}: {e}"));
+        assert!(img.width() >= 400, "{png}");
+    }
 }
 
 #[test]

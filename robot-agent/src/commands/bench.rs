@@ -1,14 +1,17 @@
 //! `robot-agent bench`: every planner on the same worlds and start poses, several seeds,
 //! in parallel across cores; writes `results.csv` (one row per episode, failures included)
 //! and `table.md` (mean ± std of distance and time per world and planner, success rate,
-//! decision time and its per-stage split).
+//! decision time and its per-stage split), `coverage_<world>.png` (explored fraction against
+//! distance, mean and min–max band per planner) and one trajectory picture per world and
+//! planner (first seed).
 
 use crate::cli::BenchArgs;
 use crate::commands::world_and_config;
 use crate::episode::{DoneReason, Episode};
 use crate::error::{Error, Result};
 use crate::planner::PlannerKind;
-use crate::report::RunSummary;
+use crate::report::chart::{Series, coverage_chart};
+use crate::report::{RunSummary, draw_trajectory};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -60,8 +63,8 @@ pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let next = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<std::result::Result<RunSummary, String>>>> =
-        Mutex::new(vec![None; jobs.len()]);
+    type Outcome = std::result::Result<(RunSummary, Vec<(f64, f64)>), String>;
+    let results: Mutex<Vec<Option<Outcome>>> = Mutex::new(vec![None; jobs.len()]);
     let threads = args
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
@@ -88,12 +91,14 @@ pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
         message: "a worker panicked".into(),
     })?;
     let mut summaries = Vec::new();
+    let mut curves = Vec::new();
     let mut csv = String::from(
         "world,seed,planner,distance_m,time_s,steps,coverage,done_reason,decision_ms_mean,fallback_share,error\n",
     );
     for (job, r) in jobs.iter().zip(results) {
         match r {
-            Some(Ok(s)) => {
+            Some(Ok((s, curve))) => {
+                curves.push(Some(curve));
                 let decisions = (s.guided_steps + s.fallback_steps).max(1) as f64;
                 let _ = writeln!(
                     csv,
@@ -112,6 +117,7 @@ pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
                 summaries.push(s);
             }
             Some(Err(e)) => {
+                curves.push(None);
                 let _ = writeln!(
                     csv,
                     "{},{},{},,,,,error,,,\"{}\"",
@@ -122,6 +128,7 @@ pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
                 );
             }
             None => {
+                curves.push(None);
                 let _ = writeln!(
                     csv,
                     "{},{},{},,,,,error,,,\"not run\"",
@@ -132,6 +139,7 @@ pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
     }
     write(&args.out.join("results.csv"), &csv)?;
     write(&args.out.join("table.md"), &table(&jobs, &summaries, args))?;
+    charts(&jobs, &curves, &planners, &args.out)?;
     Ok(summaries)
 }
 
@@ -160,11 +168,62 @@ fn map_files(dir: &Path) -> Result<Vec<String>> {
     Ok(v)
 }
 
-fn episode(args: &BenchArgs, job: &Job) -> Result<RunSummary> {
+/// One episode: its summary and exploration curve; the first seed also leaves its picture.
+fn episode(args: &BenchArgs, job: &Job) -> Result<(RunSummary, Vec<(f64, f64)>)> {
     let (world, cfg) = world_and_config(&args.world_args(&job.world, job.seed))?;
     let mut ep = Episode::new(world, &cfg, job.planner.build());
     let done = ep.run(|_| {})?;
-    Ok(RunSummary::from_episode(&ep, job.seed, done, cfg.node_resolution_m))
+    let summary = RunSummary::from_episode(&ep, job.seed, done, cfg.node_resolution_m);
+    if job.seed == args.seed_base || args.maps.is_some() {
+        draw_trajectory(
+            &ep,
+            &args.out.join(format!("trajectory_{}_{}.png", summary.world, job.planner)),
+        )?;
+    }
+    let curve = ep.sim.metrics().curve.iter().map(|s| (s.distance_m, s.coverage)).collect();
+    Ok((summary, curve))
+}
+
+/// Line colour of a planner in the charts.
+fn planner_color(p: PlannerKind) -> [u8; 3] {
+    match p {
+        PlannerKind::Nearest => [40, 90, 200],
+        PlannerKind::Greedy => [230, 120, 20],
+        PlannerKind::Guided => [30, 150, 60],
+    }
+}
+
+/// `coverage_<world>.png`: explored fraction against distance, one band per planner.
+fn charts(
+    jobs: &[Job],
+    curves: &[Option<Vec<(f64, f64)>>],
+    planners: &[PlannerKind],
+    out: &Path,
+) -> Result<()> {
+    let mut worlds: Vec<&str> = jobs.iter().map(|j| j.world.as_str()).collect();
+    worlds.dedup();
+    for w in worlds {
+        let series: Vec<Series> = planners
+            .iter()
+            .map(|&p| Series {
+                name: p.name().to_string(),
+                color: planner_color(p),
+                runs: jobs
+                    .iter()
+                    .zip(curves)
+                    .filter(|(j, _)| j.world == w && j.planner == p)
+                    .filter_map(|(_, c)| c.clone())
+                    .collect(),
+            })
+            .collect();
+        let name = Path::new(w).file_stem().and_then(|s| s.to_str()).unwrap_or(w);
+        coverage_chart(
+            &format!("{name}: explored fraction vs distance"),
+            &series,
+            &out.join(format!("coverage_{name}.png")),
+        )?;
+    }
+    Ok(())
 }
 
 fn mean_std(v: &[f64]) -> (f64, f64) {

@@ -1,5 +1,6 @@
 //! What an exploration leaves behind: `metrics.json`, `coverage.csv` and `trajectory.png`.
 
+pub mod chart;
 pub mod graph_json;
 pub mod plot;
 pub mod summary;
