@@ -69,9 +69,9 @@ pub struct ExploreArgs {
     /// The world.
     #[command(flatten)]
     pub world: WorldArgs,
-    /// Planner: `nearest` (nearest frontier), `greedy` (utility per metre) or `guided`
-    /// (follows the reasoner's path, falls back to greedy). Default: `guided` with a
-    /// reasoner, `greedy` without.
+    /// Planner: `nearest` (nearest frontier), `greedy` (utility per metre), `guided`
+    /// (follows the reasoner's path, falls back to greedy) or `tare` (TARE-like, experimental).
+    /// Default: `guided` with a reasoner, `greedy` without.
     #[arg(long)]
     pub planner: Option<String>,
     /// Global guidance: `none`, `embedded` (the reasoner service in-process, over a Zenoh

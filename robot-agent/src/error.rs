@@ -30,7 +30,7 @@ pub enum Error {
         message: String,
     },
     /// A planner name that does not exist.
-    #[error("unknown planner {0:?} (nearest, greedy, guided)")]
+    #[error("unknown planner {0:?} (nearest, greedy, guided, tare)")]
     UnknownPlanner(String),
     /// The Zenoh link failed (session, declaration, publication).
     #[error("zenoh link: {0}")]

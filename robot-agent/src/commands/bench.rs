@@ -190,6 +190,7 @@ fn planner_color(p: PlannerKind) -> [u8; 3] {
         PlannerKind::Nearest => [40, 90, 200],
         PlannerKind::Greedy => [230, 120, 20],
         PlannerKind::Guided => [30, 150, 60],
+        PlannerKind::Tare => [170, 40, 160],
     }
 }
 

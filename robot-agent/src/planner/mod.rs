@@ -6,11 +6,14 @@
 //!
 //! - [`nearest`]: go to the nearest frontier node (Yamauchi 1997);
 //! - [`greedy`]: go to the node with the best utility per metre of path;
-//! - [`guided`]: follow the reasoner's global path, fall back to `greedy`.
+//! - [`guided`]: follow the reasoner's global path, fall back to `greedy`;
+//! - [`tare`]: a TARE-like hierarchy: local coverage tour inside a horizon, global tour of
+//!   coarse unexplored cells beyond it.
 
 pub mod greedy;
 pub mod guided;
 pub mod nearest;
+pub mod tare;
 
 use crate::communities::{GlobalGraph, GlobalId};
 use crate::error::{Error, Result};
@@ -93,12 +96,14 @@ pub enum PlannerKind {
     Greedy,
     /// [`guided::GuidedPlanner`].
     Guided,
+    /// [`tare::TareLike`].
+    Tare,
 }
 
 impl PlannerKind {
     /// All planners, in a fixed order.
-    pub const ALL: [PlannerKind; 3] =
-        [PlannerKind::Nearest, PlannerKind::Greedy, PlannerKind::Guided];
+    pub const ALL: [PlannerKind; 4] =
+        [PlannerKind::Nearest, PlannerKind::Greedy, PlannerKind::Guided, PlannerKind::Tare];
 
     /// Name on the command line.
     pub fn name(self) -> &'static str {
@@ -106,6 +111,7 @@ impl PlannerKind {
             PlannerKind::Nearest => "nearest",
             PlannerKind::Greedy => "greedy",
             PlannerKind::Guided => "guided",
+            PlannerKind::Tare => "tare",
         }
     }
 
@@ -115,6 +121,7 @@ impl PlannerKind {
             PlannerKind::Nearest => Box::new(nearest::NearestFrontier),
             PlannerKind::Greedy => Box::new(greedy::GreedyUtility),
             PlannerKind::Guided => Box::new(guided::GuidedPlanner),
+            PlannerKind::Tare => Box::new(tare::TareLike::default()),
         }
     }
 }
