@@ -39,27 +39,45 @@ impl OccupancyGrid {
         self.occupied.iter().filter(|o| !**o).count()
     }
 
-    /// Free cells 4-connected to `start` (row-major mask). Empty if `start` is not free.
-    pub fn reachable_from(&self, start: CellIndex) -> Vec<bool> {
-        let mut seen = vec![false; self.spec.len()];
-        let Some(s) = self.spec.index(start).filter(|&i| !self.occupied[i]) else {
-            return seen;
-        };
-        seen[s] = true;
-        let mut queue = VecDeque::from([start]);
-        while let Some(c) = queue.pop_front() {
-            for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
-                let n = CellIndex::new(c.x + dx, c.y + dy);
-                if let Some(i) = self.spec.index(n)
-                    && !self.occupied[i]
-                    && !seen[i]
-                {
-                    seen[i] = true;
-                    queue.push_back(n);
+    /// Labels the 4-connected free regions: per cell the region index (`u32::MAX` for
+    /// occupied cells), and each region's size in cells. One pass over the grid.
+    pub fn components(&self) -> (Vec<u32>, Vec<usize>) {
+        let mut label = vec![u32::MAX; self.spec.len()];
+        let mut sizes = Vec::new();
+        let mut queue = VecDeque::new();
+        for i in 0..self.spec.len() {
+            if self.occupied[i] || label[i] != u32::MAX {
+                continue;
+            }
+            let id = sizes.len() as u32;
+            let mut size = 0;
+            label[i] = id;
+            queue.push_back(self.spec.cell_of_index(i));
+            while let Some(c) = queue.pop_front() {
+                size += 1;
+                for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
+                    let n = CellIndex::new(c.x + dx, c.y + dy);
+                    if let Some(j) = self.spec.index(n)
+                        && !self.occupied[j]
+                        && label[j] == u32::MAX
+                    {
+                        label[j] = id;
+                        queue.push_back(n);
+                    }
                 }
             }
+            sizes.push(size);
         }
-        seen
+        (label, sizes)
+    }
+
+    /// Free cells 4-connected to `start` (row-major mask). Empty if `start` is not free.
+    pub fn reachable_from(&self, start: CellIndex) -> Vec<bool> {
+        let Some(s) = self.spec.index(start).filter(|&i| !self.occupied[i]) else {
+            return vec![false; self.spec.len()];
+        };
+        let (label, _) = self.components();
+        label.iter().map(|&l| l == label[s]).collect()
     }
 
     /// A canonical byte encoding (header + one byte per cell), used to compare worlds exactly.

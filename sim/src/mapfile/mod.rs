@@ -31,41 +31,19 @@ pub(crate) fn err(path: &Path, source: MapFileError) -> Error {
 /// 4-connected free region.
 pub(crate) fn auto_start(grid: &OccupancyGrid) -> Option<Point2> {
     let spec = grid.spec;
-    let mut label = vec![u32::MAX; spec.len()];
-    let mut best: Option<(usize, Vec<bool>)> = None;
-    let mut next = 0u32;
-    for i in 0..spec.len() {
-        if grid.occupied[i] || label[i] != u32::MAX {
-            continue;
-        }
-        let region = grid.reachable_from(spec.cell_of_index(i));
-        let size = region.iter().filter(|r| **r).count();
-        for (j, r) in region.iter().enumerate() {
-            if *r {
-                label[j] = next;
-            }
-        }
-        next += 1;
-        if best.as_ref().is_none_or(|(s, _)| size > *s) {
-            best = Some((size, region));
-        }
-    }
-    let (size, region) = best?;
-    let (mut sx, mut sy) = (0.0, 0.0);
-    for (j, r) in region.iter().enumerate() {
-        if *r {
-            let c = spec.center(spec.cell_of_index(j));
-            sx += c.x;
-            sy += c.y;
-        }
-    }
-    let centroid = Point2::new(sx / size as f64, sy / size as f64);
-    region
-        .iter()
-        .enumerate()
-        .filter(|(_, r)| **r)
-        .map(|(j, _)| spec.center(spec.cell_of_index(j)))
-        .min_by(|a, b| a.distance(centroid).total_cmp(&b.distance(centroid)))
+    let (labels, sizes) = grid.components();
+    let label = &labels;
+    // Largest region; the first one found on a tie.
+    let best = (0..sizes.len()).max_by(|&a, &b| sizes[a].cmp(&sizes[b]).then(b.cmp(&a)))? as u32;
+    let members = || {
+        (0..spec.len())
+            .filter(move |&j| label[j] == best)
+            .map(|j| spec.center(spec.cell_of_index(j)))
+    };
+    let (sx, sy) = members().fold((0.0, 0.0), |(x, y), c| (x + c.x, y + c.y));
+    let n = sizes[best as usize] as f64;
+    let centroid = Point2::new(sx / n, sy / n);
+    members().min_by(|a, b| a.distance(centroid).total_cmp(&b.distance(centroid)))
 }
 
 /// The free cell nearest `c` within `max_cells` (Chebyshev rings), if any.
