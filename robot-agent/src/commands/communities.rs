@@ -6,7 +6,9 @@
 //! "modularity": Q, "community_q": […], "louvain_ms_mean": …, "repeat": n}`.
 
 use crate::cli::CommunitiesArgs;
-use crate::communities::{community_terms, edge_count, louvain, total_modularity};
+use crate::communities::{
+    community_shares, community_terms, edge_count, louvain, total_modularity,
+};
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -85,7 +87,7 @@ pub fn run(args: &CommunitiesArgs) -> Result<Output> {
         partition = louvain(&adj, args.seed);
     }
     let louvain_ms_mean = t0.elapsed().as_secs_f64() * 1e3 / repeat as f64;
-    let m = edge_count(&adj) as f64;
+    let m = edge_count(&adj);
     let out = Output {
         communities: partition
             .members()
@@ -93,13 +95,10 @@ pub fn run(args: &CommunitiesArgs) -> Result<Output> {
             .map(|c| c.into_iter().map(|i| ids[i as usize]).collect())
             .collect(),
         modularity: total_modularity(&adj, &partition),
-        community_q: community_terms(&adj, &partition)
-            .iter()
-            .map(|t| if m > 0.0 { t.q / m } else { 0.0 })
-            .collect(),
+        community_q: community_shares(&community_terms(&adj, &partition), m),
         louvain_ms_mean,
         repeat,
-        size: (adj.len(), m as usize),
+        size: (adj.len(), m),
     };
     let text = serde_json::to_string(&out)
         .map_err(|e| Error::Output { path: args.out.clone(), message: e.to_string() })?;

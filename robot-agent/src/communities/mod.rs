@@ -31,4 +31,6 @@ pub use global_graph::{
     GlobalEdge, GlobalGraph, GlobalGraphConfig, GlobalGraphState, GlobalId, GlobalNode,
 };
 pub use louvain::{DEFAULT_THRESHOLD, Partition, louvain, louvain_with_threshold};
-pub use modularity::{CommunityTerm, community_terms, edge_count, total_modularity};
+pub use modularity::{
+    CommunityTerm, community_shares, community_terms, edge_count, total_modularity,
+};

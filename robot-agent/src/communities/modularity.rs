@@ -40,6 +40,13 @@ pub struct CommunityTerm {
     pub q: f64,
 }
 
+/// Each community's share of the modularity, `q_c / m` (they sum to the total; all 0 for a
+/// graph without edges).
+pub fn community_shares(terms: &[CommunityTerm], edge_count: usize) -> Vec<f64> {
+    let m = edge_count as f64;
+    terms.iter().map(|t| if m > 0.0 { t.q / m } else { 0.0 }).collect()
+}
+
 /// Number of undirected edges `m`: half the total length of the adjacency lists.
 pub fn edge_count(adjacency: &[Vec<u32>]) -> usize {
     adjacency.iter().map(Vec::len).sum::<usize>() / 2

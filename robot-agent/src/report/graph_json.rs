@@ -1,7 +1,7 @@
 //! `graph.json`: G_t, its Louvain communities and modularity, and the global graph as
 //! published to the reasoner. External tools (the networkx checks) read this file.
 
-use crate::communities::GlobalGraph;
+use crate::communities::{GlobalGraph, community_shares, edge_count};
 use crate::decision::Agent;
 use crate::error::{Error, Result};
 use serde::Serialize;
@@ -157,7 +157,7 @@ impl GraphExport {
     /// Collects the export from an agent and its current global graph.
     pub fn new(world: &str, seed: u64, steps: u32, agent: &Agent, g: &GlobalGraph) -> Self {
         let a = &g.analysis;
-        let m = crate::communities::edge_count(&a.adjacency) as f64;
+        let prompt = PromptGraph::of(g);
         let nodes = a
             .nodes
             .iter()
@@ -176,6 +176,7 @@ impl GraphExport {
                     .map(move |&v| [a.nodes[u].0, a.nodes[v as usize].0])
             })
             .collect();
+        let prompt_bytes = prompt.json_bytes();
         GraphExport {
             world: world.to_string(),
             seed,
@@ -189,7 +190,7 @@ impl GraphExport {
                 .map(|c| c.into_iter().map(|n| n.0).collect())
                 .collect(),
             modularity: a.modularity,
-            community_q: a.terms.iter().map(|t| if m > 0.0 { t.q / m } else { 0.0 }).collect(),
+            community_q: community_shares(&a.terms, edge_count(&a.adjacency)),
             kept: a.kept.clone(),
             global_graph: JsonGlobalGraph {
                 robot: g.robot.0,
@@ -207,9 +208,9 @@ impl GraphExport {
                         communities: n.communities.clone(),
                     })
                     .collect(),
-                edges: PromptGraph::of(g).edges,
+                edges: prompt.edges,
             },
-            prompt_bytes: PromptGraph::of(g).json_bytes(),
+            prompt_bytes,
         }
     }
 
