@@ -7,7 +7,7 @@
 use crate::config::AgentConfig;
 use crate::decision::{Agent, StageTimings};
 use crate::error::Result;
-use crate::link::Link;
+use crate::link::GuidanceSource;
 use crate::planner::Planner;
 use fare_sim::{Point2, Scan, Simulator, World};
 use serde::Serialize;
@@ -106,9 +106,9 @@ impl Episode {
         Ok(self.done)
     }
 
-    /// One step with the Zenoh link around the decision (see [`Link::before_decision`] and
-    /// [`Link::after_decision`]).
-    pub fn step_linked(&mut self, link: &mut Link) -> Result<Option<DoneReason>> {
+    /// One step with a source of reasoner paths around the decision (see
+    /// [`GuidanceSource`]: the Zenoh link or the inline reasoner).
+    pub fn step_linked(&mut self, link: &mut dyn GuidanceSource) -> Result<Option<DoneReason>> {
         link.before_decision(&mut self.agent);
         let before = self.decisions.len();
         let r = self.step()?;
@@ -119,9 +119,22 @@ impl Episode {
     }
 
     /// Steps until done, calling `on_step` after every step.
-    pub fn run(&mut self, mut on_step: impl FnMut(&Episode)) -> Result<DoneReason> {
+    pub fn run(&mut self, on_step: impl FnMut(&Episode)) -> Result<DoneReason> {
+        self.run_with(None, on_step)
+    }
+
+    /// Steps until done with an optional source of reasoner paths, calling `on_step` after
+    /// every step.
+    pub fn run_with(
+        &mut self,
+        mut source: Option<&mut dyn GuidanceSource>,
+        mut on_step: impl FnMut(&Episode),
+    ) -> Result<DoneReason> {
         loop {
-            let r = self.step()?;
+            let r = match source.as_deref_mut() {
+                Some(s) => self.step_linked(s)?,
+                None => self.step()?,
+            };
             on_step(self);
             if let Some(r) = r {
                 return Ok(r);

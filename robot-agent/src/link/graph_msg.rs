@@ -37,3 +37,50 @@ pub fn changed_meaningfully(old: &GlobalGraphMsg, new: &GlobalGraphMsg) -> bool 
             .any(|(a, b)| a.id != b.id || a.explored != b.explored || a.members != b.members)
         || old.edges.iter().zip(&new.edges).any(|(a, b)| (a.a, a.b) != (b.a, b.b))
 }
+
+/// When the global graph is worth (re)sending: after a refresh, a meaningful change, or every
+/// [`RESEND_EVERY`](GraphSchedule::RESEND_EVERY) decisions (so a reasoner that just started
+/// gets one soon). Shared by the Zenoh link and the inline reasoner.
+#[derive(Debug, Clone)]
+pub struct GraphSchedule {
+    robot: String,
+    seq: u64,
+    last_sent: Option<(GlobalGraphMsg, u64)>,
+    refreshes_seen: u32,
+}
+
+impl GraphSchedule {
+    /// Decisions after which an unchanged graph is sent again.
+    pub const RESEND_EVERY: u64 = 10;
+
+    /// A schedule for `robot` that has sent nothing yet.
+    pub fn new(robot: &str) -> Self {
+        Self { robot: robot.into(), seq: 0, last_sent: None, refreshes_seen: 0 }
+    }
+
+    /// The message to send now for `g`, if one is due; it counts as sent.
+    pub fn due(
+        &mut self,
+        g: &GlobalGraph,
+        refreshes: u32,
+        decision: u64,
+        stamp_ms: u64,
+    ) -> Option<GlobalGraphMsg> {
+        let candidate = to_msg(g, &self.robot, self.seq + 1, stamp_ms);
+        let due = match &self.last_sent {
+            None => true,
+            Some((old, at)) => {
+                refreshes != self.refreshes_seen
+                    || changed_meaningfully(old, &candidate)
+                    || decision >= at + Self::RESEND_EVERY
+            }
+        };
+        if !due {
+            return None;
+        }
+        self.seq += 1;
+        self.refreshes_seen = refreshes;
+        self.last_sent = Some((candidate.clone(), decision));
+        Some(candidate)
+    }
+}

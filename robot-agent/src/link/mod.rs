@@ -1,6 +1,7 @@
 //! The robot's side of the Zenoh link: publish the global graph, receive paths, watch the
 //! reasoner's liveliness ([`session::Link`]); run the reasoner in-process over the same
-//! session for the demo ([`embedded::EmbeddedReasoner`]).
+//! session for the demo ([`embedded::EmbeddedReasoner`]); or answer in the decision loop
+//! without Zenoh, deterministically ([`inline::InlineReasoner`], for bench and training).
 //!
 //! Keys (robot id in every key, so one reasoner serves many robots; see `fare_protocol::keys`):
 //! `fare/<robot>/graph` out, `fare/<robot>/path` in, `fare/<robot>/status` out, liveliness
@@ -8,10 +9,24 @@
 
 pub mod embedded;
 pub mod graph_msg;
+pub mod inline;
 pub mod session;
 
 pub use embedded::EmbeddedReasoner;
+pub use inline::InlineReasoner;
 pub use session::Link;
+
+use crate::decision::Agent;
+
+/// Whatever brings reasoner paths to a decision: the Zenoh [`Link`] or the synchronous
+/// [`InlineReasoner`].
+pub trait GuidanceSource {
+    /// Before a decision: hand what arrived to the agent's guidance.
+    fn before_decision(&mut self, agent: &mut Agent);
+
+    /// After a decision: send the global graph when it is due (and telemetry).
+    fn after_decision(&mut self, agent: &mut Agent, coverage: Option<f64>, pose: fare_sim::Point2);
+}
 
 use crate::error::{Error, Result};
 use std::path::Path;

@@ -1,13 +1,14 @@
 //! The robot's Zenoh endpoints, polled from the (synchronous) decision loop.
 
-use super::graph_msg::{changed_meaningfully, to_msg};
+use super::graph_msg::GraphSchedule;
 use crate::communities::GlobalGraph;
+use super::GuidanceSource;
 use crate::decision::Agent;
 use crate::error::{Error, Result};
 use crate::guidance::{Guidance, Mode};
 use fare_protocol::codec::{decode, encode};
 use fare_protocol::{
-    GlobalGraphMsg, GlobalPathMsg, GuidanceMode, Header, PROTOCOL_VERSION, Point, StatusMsg, keys,
+    GlobalPathMsg, GuidanceMode, Header, PROTOCOL_VERSION, Point, StatusMsg, keys,
 };
 use zenoh::Wait;
 use zenoh::handlers::FifoChannelHandler;
@@ -28,12 +29,10 @@ pub struct LinkStats {
 pub struct Link {
     session: zenoh::Session,
     robot: String,
-    seq: u64,
     paths: Subscriber<FifoChannelHandler<Sample>>,
     alive: Subscriber<FifoChannelHandler<Sample>>,
     _token: LivelinessToken,
-    last_sent: Option<(GlobalGraphMsg, u64)>,
-    refreshes_seen: u32,
+    schedule: GraphSchedule,
     /// Counters.
     pub stats: LinkStats,
 }
@@ -42,7 +41,6 @@ impl std::fmt::Debug for Link {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Link")
             .field("robot", &self.robot)
-            .field("seq", &self.seq)
             .field("stats", &self.stats)
             .finish()
     }
@@ -81,12 +79,10 @@ impl Link {
         Ok(Self {
             session,
             robot: robot.into(),
-            seq: 0,
             paths,
             alive,
             _token: token,
-            last_sent: None,
-            refreshes_seen: 0,
+            schedule: GraphSchedule::new(robot),
             stats: LinkStats::default(),
         })
     }
@@ -113,7 +109,7 @@ impl Link {
     }
 
     /// Publishes the global graph when it was rebuilt, changed meaningfully, or every
-    /// `resend_every` decisions (so a reasoner that just started gets one soon).
+    /// [`GraphSchedule::RESEND_EVERY`] decisions.
     pub fn publish_graph(
         &mut self,
         g: &GlobalGraph,
@@ -121,47 +117,31 @@ impl Link {
         decision: u64,
         guidance: &mut Guidance,
     ) -> Result<()> {
-        const RESEND_EVERY: u64 = 10;
-        let candidate = to_msg(g, &self.robot, self.seq + 1, now_ms());
-        let due = match &self.last_sent {
-            None => true,
-            Some((old, at)) => {
-                refreshes != self.refreshes_seen
-                    || changed_meaningfully(old, &candidate)
-                    || decision >= at + RESEND_EVERY
-            }
-        };
-        if !due {
+        let Some(msg) = self.schedule.due(g, refreshes, decision, now_ms()) else {
             return Ok(());
-        }
-        let payload =
-            encode(&candidate).map_err(|e| Error::Link(format!("encoding the graph: {e}")))?;
+        };
+        let payload = encode(&msg).map_err(|e| Error::Link(format!("encoding the graph: {e}")))?;
         self.session
             .put(keys::graph(&self.robot), payload)
             .wait()
             .map_err(link_err("publishing the graph"))?;
-        self.seq += 1;
-        self.refreshes_seen = refreshes;
         self.stats.graphs_sent += 1;
-        guidance.record_published(candidate.clone());
-        self.last_sent = Some((candidate, decision));
+        guidance.record_published(msg);
         Ok(())
     }
 
-    /// What the link does before a decision: hand arrivals to the agent's guidance.
-    pub fn before_decision(&mut self, agent: &mut Agent) {
+}
+
+impl GuidanceSource for Link {
+    /// Hands what arrived since the last call to the agent's guidance.
+    fn before_decision(&mut self, agent: &mut Agent) {
         self.poll(&mut agent.guidance);
     }
 
     /// What the link does after a decision: publish the global graph when it changed and,
     /// every 10 decisions, the status. Failures are logged and survived: the robot keeps
     /// exploring on local guidance.
-    pub fn after_decision(
-        &mut self,
-        agent: &mut Agent,
-        coverage: Option<f64>,
-        pose: fare_sim::Point2,
-    ) {
+    fn after_decision(&mut self, agent: &mut Agent, coverage: Option<f64>, pose: fare_sim::Point2) {
         let decision = agent.guidance.decision();
         if let Some(g) = agent.global.current()
             && let Err(e) =
@@ -175,7 +155,9 @@ impl Link {
             tracing::warn!(decision, "{e}");
         }
     }
+}
 
+impl Link {
     /// Publishes telemetry on `fare/<robot>/status`.
     pub fn publish_status(
         &mut self,
