@@ -18,7 +18,7 @@ use std::hint::black_box;
 fn midway(size: WorldSize) -> Episode {
     let cfg = AgentConfig::embedded(ConfigBase::Indoor).expect("embedded config");
     let world = generate(WorldKind::Indoor, size, 1).expect("world");
-    let mut ep = Episode::new(world, &cfg, PlannerKind::Greedy.build());
+    let mut ep = Episode::new(world, &cfg, PlannerKind::Greedy.build().unwrap());
     while ep.sim.coverage() < 0.5 {
         if ep.step().expect("step").is_some() {
             break;

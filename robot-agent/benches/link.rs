@@ -20,7 +20,7 @@ fn graph_of(kind: WorldKind, base: ConfigBase) -> GlobalGraphMsg {
     let mut ep = Episode::new(
         generate(kind, WorldSize::Medium, 1).expect("world"),
         &cfg,
-        PlannerKind::Greedy.build(),
+        PlannerKind::Greedy.build().unwrap(),
     );
     for _ in 0..300 {
         if ep.step().expect("step").is_some() {

@@ -41,6 +41,29 @@ pub enum Command {
     /// Run on a robot: map updates and poses in over Zenoh, waypoints out (`sim` plays the
     /// robot for tests and demos).
     Run(RunArgs),
+    /// Train the attention policy (imitation warm-up, then discrete SAC) in the simulator:
+    /// train.csv, learning_curve.png, checkpoint/ and policy.fpm.
+    Train(TrainArgs),
+}
+
+/// `robot-agent train`.
+#[derive(Debug, Clone, Args)]
+pub struct TrainArgs {
+    /// Training config (TOML, every key required); default: the embedded configs/train.toml.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Output folder; a folder holding a checkpoint is resumed.
+    #[arg(long, default_value = "runs/train")]
+    pub out: PathBuf,
+    /// Map files (DungeonMaps .png, map_server .yaml) mixed into the episodes.
+    #[arg(long)]
+    pub maps: Option<PathBuf>,
+    /// Stop after this many episodes in this invocation (resume later with the same --out).
+    #[arg(long)]
+    pub max_episodes: Option<u64>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Which world to explore and how the agent is configured.
@@ -69,15 +92,20 @@ pub struct ExploreArgs {
     /// The world.
     #[command(flatten)]
     pub world: WorldArgs,
-    /// Planner: `nearest` (nearest frontier), `greedy` (utility per metre), `guided`
-    /// (follows the reasoner's path, falls back to greedy) or `tare` (TARE-like, experimental).
-    /// Default: `guided` with a reasoner, `greedy` without.
+    /// Planner: `fare` (the attention policy steered by the reasoner's path), `rl` (the
+    /// policy on local frontier guidance only), `nearest` (nearest frontier), `greedy`
+    /// (utility per metre), `guided` (greedy weighted toward the reasoner's target) or `tare`
+    /// (TARE-like). Default: `fare` with a reasoner, `rl` without.
     #[arg(long)]
     pub planner: Option<String>,
-    /// Global guidance: `none`, `embedded` (the reasoner service in-process, over a Zenoh
-    /// session) or `remote` (a reasoner-service reached through --zenoh-config).
-    #[arg(long, default_value = "none")]
+    /// Global guidance: `inline` (the heuristic reasoner in the decision loop, deterministic),
+    /// `embedded` (the reasoner service in-process, over a Zenoh session), `remote` (a
+    /// reasoner-service reached through --zenoh-config) or `none`.
+    #[arg(long, default_value = "inline")]
     pub reasoner: String,
+    /// Policy model file for `rl` and `fare` (default: the shipped models/policy.fpm).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
     /// Zenoh session config (JSON5), e.g. configs/zenoh/robot-client.json5.
     #[arg(long)]
     pub zenoh_config: Option<PathBuf>,
@@ -179,6 +207,9 @@ pub struct BenchArgs {
     /// Parallel episodes (default: one per core).
     #[arg(long)]
     pub jobs: Option<usize>,
+    /// Policy model file for `rl` and `fare` (default: the shipped models/policy.fpm).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
     /// Output folder.
     #[arg(long, default_value = "runs/bench")]
     pub out: PathBuf,

@@ -119,6 +119,11 @@ impl Agent {
         self.planner.name()
     }
 
+    /// Whether the planner follows the reasoner's path.
+    pub fn follows_reasoner(&self) -> bool {
+        self.planner.follows_reasoner()
+    }
+
     /// Integrates `scans` (taken since the last decision) and picks the next waypoint.
     pub fn decide(&mut self, scans: &[Scan]) -> Decision {
         self.decide_on(Sensing::Scans(scans))

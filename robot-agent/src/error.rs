@@ -30,8 +30,19 @@ pub enum Error {
         message: String,
     },
     /// A planner name that does not exist.
-    #[error("unknown planner {0:?} (nearest, greedy, guided, tare)")]
+    #[error("unknown planner {0:?} (one of: {list})", list = crate::planner::PlannerKind::names())]
     UnknownPlanner(String),
+    /// A policy model file is missing, corrupt or does not fit this build.
+    #[error("policy model {path}: {message}")]
+    Model {
+        /// The file (or `<embedded>` for the shipped weights).
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// Training failed (bad training config, checkpoint, output).
+    #[error("training: {0}")]
+    Train(String),
     /// The Zenoh link failed (session, declaration, publication).
     #[error("zenoh link: {0}")]
     Link(String),

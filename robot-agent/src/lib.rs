@@ -10,7 +10,8 @@
 //! 5. [`communities`] — the global belief graph: Louvain communities, top-k by modularity;
 //! 6. [`guidance`] — the reasoner's path while alive, fresh and still useful, else local
 //!    frontier guidance; [`link`] carries graphs and paths over Zenoh;
-//! 7. [`planner`] — the next waypoint (`nearest`, `greedy`; `rl` and `fare` later);
+//! 7. [`planner`] — the next waypoint (`nearest`, `greedy`, `tare`, and the attention
+//!    [`policy`] as `rl` and `fare`);
 //! 8. motion — the simulator moves along the chosen edge, sensing on the way.
 //!
 //! [`report`] writes what a run leaves behind; [`commands`] holds the CLI subcommands.
@@ -20,7 +21,7 @@
 //! use fare_sim::generate::{generate, WorldKind, WorldSize};
 //! let world = generate(WorldKind::Indoor, WorldSize::Small, 1).unwrap();
 //! let cfg = AgentConfig::embedded(ConfigBase::Indoor).unwrap();
-//! let mut ep = Episode::new(world, &cfg, PlannerKind::Nearest.build());
+//! let mut ep = Episode::new(world, &cfg, PlannerKind::Nearest.build().unwrap());
 //! for _ in 0..5 { ep.step().unwrap(); }
 //! assert!(ep.sim.metrics().distance_m > 0.0);
 //! ```
@@ -41,6 +42,8 @@ pub mod guidance;
 pub mod io;
 pub mod link;
 pub mod planner;
+pub mod policy;
 pub mod report;
+pub mod train;
 
 pub use error::{Error, Result};

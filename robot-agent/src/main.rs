@@ -69,6 +69,14 @@ fn run(command: Command) -> anyhow::Result<()> {
                 r.paths_received
             );
         }
+        Command::Train(args) => {
+            let logs = fare_agent::commands::train::run(&args)?;
+            println!(
+                "{} -> {}",
+                fare_agent::train::summary(&logs),
+                args.out.join("policy.fpm").display()
+            );
+        }
         Command::Communities(args) => {
             let c = fare_agent::commands::communities::run(&args)?;
             println!(

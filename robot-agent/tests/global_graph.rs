@@ -73,7 +73,7 @@ proptest! {
     fn global_graph_invariants_hold_on_random_worlds(seed in 0u64..10_000, steps in 1usize..80, top_k in 1usize..20) {
         let mut cfg = AgentConfig::embedded(ConfigBase::Indoor).unwrap();
         cfg.communities.top_k = top_k;
-        let ep = explored(Episode::new(random_world(seed), &cfg, PlannerKind::Greedy.build()), steps);
+        let ep = explored(Episode::new(random_world(seed), &cfg, PlannerKind::Greedy.build().unwrap()), steps);
         check_invariants(&ep, top_k)?;
     }
 }

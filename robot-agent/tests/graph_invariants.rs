@@ -16,7 +16,7 @@ proptest! {
         let mut cfg = AgentConfig::embedded(ConfigBase::Indoor).unwrap();
         cfg.node_resolution_m = node_res;
         let planner = if greedy { PlannerKind::Greedy } else { PlannerKind::Nearest };
-        let mut ep = Episode::new(random_world(seed), &cfg, planner.build());
+        let mut ep = Episode::new(random_world(seed), &cfg, planner.build().unwrap());
         for _ in 0..steps {
             if ep.step().unwrap().is_some() {
                 break;

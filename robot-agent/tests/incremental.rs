@@ -81,7 +81,7 @@ fn incremental_state_matches_brute_force_on_random_worlds_and_resolutions() {
     for seed in 0..6u64 {
         let mut cfg = AgentConfig::embedded(ConfigBase::Indoor).unwrap();
         cfg.node_resolution_m = [0.4, 0.8, 1.2, 1.6, 2.0, 2.8][seed as usize];
-        let mut ep = Episode::new(random_world(seed), &cfg, PlannerKind::Nearest.build());
+        let mut ep = Episode::new(random_world(seed), &cfg, PlannerKind::Nearest.build().unwrap());
         for _ in 0..25 {
             if ep.step().unwrap().is_some() {
                 break;

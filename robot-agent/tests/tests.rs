@@ -4,4 +4,5 @@ mod global_graph;
 mod graph_invariants;
 mod guidance;
 mod incremental;
+mod policy;
 mod util;

@@ -16,7 +16,7 @@ pub fn episode(kind: WorldKind, size: WorldSize, seed: u64, planner: PlannerKind
         WorldKind::Warehouse => ConfigBase::Warehouse,
     };
     let cfg = AgentConfig::embedded(base).unwrap();
-    Episode::new(generate(kind, size, seed).unwrap(), &cfg, planner.build())
+    Episode::new(generate(kind, size, seed).unwrap(), &cfg, planner.build().unwrap())
 }
 
 /// A random 30 m × 24 m world of scattered boxes and discs, start in a cleared middle.

@@ -9,7 +9,9 @@ use crate::cli::BenchArgs;
 use crate::commands::world_and_config;
 use crate::episode::{DoneReason, Episode};
 use crate::error::{Error, Result};
+use crate::link::{GuidanceSource, InlineReasoner};
 use crate::planner::PlannerKind;
+use fare_reasoner::service::ServiceConfig;
 use crate::report::chart::{Series, coverage_chart};
 use crate::report::{RunSummary, draw_trajectory};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -171,8 +173,10 @@ fn map_files(dir: &Path) -> Result<Vec<String>> {
 /// One episode: its summary and exploration curve; the first seed also leaves its picture.
 fn episode(args: &BenchArgs, job: &Job) -> Result<(RunSummary, Vec<(f64, f64)>)> {
     let (world, cfg) = world_and_config(&args.world_args(&job.world, job.seed))?;
-    let mut ep = Episode::new(world, &cfg, job.planner.build());
-    let done = ep.run(|_| {})?;
+    let mut ep = Episode::new(world, &cfg, job.planner.build_with_model(args.model.as_deref())?);
+    // Planners that follow the reasoner get the deterministic inline one.
+    let mut inline = ep.agent.follows_reasoner().then(|| InlineReasoner::new(ServiceConfig::default()));
+    let done = ep.run_with(inline.as_mut().map(|r| r as &mut dyn GuidanceSource), |_| {})?;
     let summary = RunSummary::from_episode(&ep, job.seed, done, cfg.node_resolution_m);
     if job.seed == args.seed_base || args.maps.is_some() {
         draw_trajectory(
@@ -191,6 +195,8 @@ fn planner_color(p: PlannerKind) -> [u8; 3] {
         PlannerKind::Greedy => [230, 120, 20],
         PlannerKind::Guided => [30, 150, 60],
         PlannerKind::Tare => [170, 40, 160],
+        PlannerKind::Rl => [120, 120, 120],
+        PlannerKind::Fare => [220, 30, 40],
     }
 }
 

@@ -3,7 +3,7 @@
 use crate::cli::ExploreArgs;
 use crate::episode::Episode;
 use crate::error::{Error, Result};
-use crate::link::{EmbeddedReasoner, Link, zenoh_config};
+use crate::link::{EmbeddedReasoner, InlineReasoner, Link, zenoh_config};
 use crate::planner::PlannerKind;
 use crate::report::{RunSummary, draw_trajectory, write_coverage_csv};
 use fare_reasoner::service::ServiceConfig;
@@ -14,12 +14,12 @@ use zenoh::Wait;
 /// Runs the exploration described by `args` and writes its outputs.
 pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
     let reasoner = args.reasoner.as_str();
-    if !matches!(reasoner, "none" | "embedded" | "remote") {
+    if !matches!(reasoner, "none" | "inline" | "embedded" | "remote") {
         return Err(Error::Link(format!(
-            "--reasoner must be none, embedded or remote, got {reasoner:?}"
+            "--reasoner must be inline, embedded, remote or none, got {reasoner:?}"
         )));
     }
-    let default_planner = if reasoner == "none" { "greedy" } else { "guided" };
+    let default_planner = if reasoner == "none" { "rl" } else { "fare" };
     let planner: PlannerKind = args.planner.as_deref().unwrap_or(default_planner).parse()?;
     let period = match args.decision_hz {
         Some(hz) if hz.is_finite() && hz > 0.0 => Some(Duration::from_secs_f64(1.0 / hz)),
@@ -46,10 +46,11 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
         .unwrap_or_else(|_| ProgressStyle::default_bar())
         .progress_chars("=> "),
     );
-    let mut ep = Episode::new(world, &cfg, planner.build());
+    let mut ep = Episode::new(world, &cfg, planner.build_with_model(args.model.as_deref())?);
     // The link (and, for `embedded`, the reasoner on the same session) lives for the run.
+    let mut inline = (reasoner == "inline").then(|| InlineReasoner::new(ServiceConfig::default()));
     let (mut link, embedded) = match reasoner {
-        "none" => (None, None),
+        "none" | "inline" => (None, None),
         _ => {
             let zcfg = zenoh_config(args.zenoh_config.as_deref())?;
             let session = zenoh::open(zcfg)
@@ -66,9 +67,10 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
     };
     let done = loop {
         let t0 = Instant::now();
-        let r = match link.as_mut() {
-            Some(l) => ep.step_linked(l)?,
-            None => ep.step()?,
+        let r = match (link.as_mut(), inline.as_mut()) {
+            (Some(l), _) => ep.step_linked(l)?,
+            (None, Some(i)) => ep.step_linked(i)?,
+            (None, None) => ep.step()?,
         };
         let m = ep.sim.metrics();
         bar.set_position((ep.sim.coverage() * 1000.0) as u64);

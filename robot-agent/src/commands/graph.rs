@@ -14,7 +14,7 @@ pub fn run(args: &GraphArgs) -> Result<GraphExport> {
     std::fs::create_dir_all(&args.out)
         .map_err(|e| Error::Output { path: args.out.clone(), message: e.to_string() })?;
     let name = world.name.clone();
-    let mut ep = Episode::new(world, &cfg, PlannerKind::Greedy.build());
+    let mut ep = Episode::new(world, &cfg, PlannerKind::Greedy.build()?);
     while ep.sim.metrics().steps < args.steps {
         if ep.step()?.is_some() {
             break;

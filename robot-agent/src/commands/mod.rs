@@ -5,6 +5,7 @@ pub mod communities;
 pub mod explore;
 pub mod graph;
 pub mod run;
+pub mod train;
 
 use crate::cli::WorldArgs;
 use crate::config::{AgentConfig, ConfigBase};

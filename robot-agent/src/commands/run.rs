@@ -7,7 +7,7 @@ use crate::config::{AgentConfig, ConfigBase};
 use crate::decision::{Agent, Sensing};
 use crate::error::{Error, Result};
 use crate::io::ZenohRobot;
-use crate::link::{EmbeddedReasoner, Link, zenoh_config};
+use crate::link::{EmbeddedReasoner, GuidanceSource, Link, zenoh_config};
 use crate::planner::PlannerKind;
 use fare_reasoner::service::ServiceConfig;
 use fare_sim::{GridSpec, Point2};
@@ -76,7 +76,7 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
         resolution_m: map.resolution_m,
         origin: Point2::new(map.origin.x, map.origin.y),
     };
-    let mut agent = Agent::new(spec, Point2::new(pose.x, pose.y), &cfg, planner.build());
+    let mut agent = Agent::new(spec, Point2::new(pose.x, pose.y), &cfg, planner.build()?);
     tracing::info!(robot = %args.robot_id, width = map.width, height = map.height, "robot connected");
     let done_reason = loop {
         if let Some(l) = link.as_mut() {

@@ -76,6 +76,11 @@ impl ViewpointGraph {
         }
     }
 
+    /// Geometry of the map the graph lives on.
+    pub fn spec(&self) -> &GridSpec {
+        &self.spec
+    }
+
     /// Lattice stride, cells.
     pub fn stride(&self) -> i64 {
         self.stride

@@ -21,6 +21,10 @@ impl Planner for GuidedPlanner {
         "guided"
     }
 
+    fn follows_reasoner(&self) -> bool {
+        true
+    }
+
     fn choose(&mut self, view: &PlanView<'_>) -> Option<Choice> {
         if let (Some(target), Some(global)) = (view.target, view.global)
             && let Some(node) = global.node(target)

@@ -8,17 +8,22 @@
 //! - [`greedy`]: go to the node with the best utility per metre of path;
 //! - [`guided`]: follow the reasoner's global path, fall back to `greedy`;
 //! - [`tare`]: a TARE-like hierarchy: local coverage tour inside a horizon, global tour of
-//!   coarse unexplored cells beyond it.
+//!   coarse unexplored cells beyond it;
+//! - [`rl`]: the attention policy (`rl` on local guidance only, `fare` steered by the
+//!   reasoner's global path).
 
 pub mod greedy;
 pub mod guided;
 pub mod nearest;
+pub mod rl;
 pub mod tare;
 
 use crate::communities::{GlobalGraph, GlobalId};
 use crate::error::{Error, Result};
 use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph};
+use crate::policy::Policy;
 use std::fmt;
+use std::path::Path;
 use std::str::FromStr;
 
 /// What a planner may look at.
@@ -71,6 +76,12 @@ pub trait Planner: Send {
     /// The next waypoint, or `None` when nothing worth visiting is reachable.
     fn choose(&mut self, view: &PlanView<'_>) -> Option<Choice>;
 
+    /// Whether the planner uses the reasoner's path (then bench and training run it with a
+    /// reasoner, and `explore` defaults to one).
+    fn follows_reasoner(&self) -> bool {
+        false
+    }
+
     /// A boxed copy (planners may keep state between decisions).
     fn clone_box(&self) -> Box<dyn Planner>;
 }
@@ -98,12 +109,27 @@ pub enum PlannerKind {
     Guided,
     /// [`tare::TareLike`].
     Tare,
+    /// [`rl::RlPlanner`] on local guidance only.
+    Rl,
+    /// [`rl::RlPlanner`] steered by the reasoner.
+    Fare,
 }
 
 impl PlannerKind {
     /// All planners, in a fixed order.
-    pub const ALL: [PlannerKind; 4] =
-        [PlannerKind::Nearest, PlannerKind::Greedy, PlannerKind::Guided, PlannerKind::Tare];
+    pub const ALL: [PlannerKind; 6] = [
+        PlannerKind::Nearest,
+        PlannerKind::Greedy,
+        PlannerKind::Guided,
+        PlannerKind::Tare,
+        PlannerKind::Rl,
+        PlannerKind::Fare,
+    ];
+
+    /// All names, comma-separated (for messages).
+    pub fn names() -> String {
+        Self::ALL.map(|k| k.name()).join(", ")
+    }
 
     /// Name on the command line.
     pub fn name(self) -> &'static str {
@@ -112,17 +138,35 @@ impl PlannerKind {
             PlannerKind::Greedy => "greedy",
             PlannerKind::Guided => "guided",
             PlannerKind::Tare => "tare",
+            PlannerKind::Rl => "rl",
+            PlannerKind::Fare => "fare",
         }
     }
 
-    /// A fresh planner of this kind.
-    pub fn build(self) -> Box<dyn Planner> {
-        match self {
+    /// Whether this planner needs a policy model.
+    pub fn uses_policy(self) -> bool {
+        matches!(self, PlannerKind::Rl | PlannerKind::Fare)
+    }
+
+    /// A fresh planner of this kind (learned planners get the shipped model).
+    pub fn build(self) -> Result<Box<dyn Planner>> {
+        self.build_with_model(None)
+    }
+
+    /// A fresh planner of this kind; learned planners load `model` (or the shipped one).
+    pub fn build_with_model(self, model: Option<&Path>) -> Result<Box<dyn Planner>> {
+        let policy = || match model {
+            Some(p) => Policy::from_file(p),
+            None => Policy::shipped(),
+        };
+        Ok(match self {
             PlannerKind::Nearest => Box::new(nearest::NearestFrontier),
             PlannerKind::Greedy => Box::new(greedy::GreedyUtility),
             PlannerKind::Guided => Box::new(guided::GuidedPlanner),
             PlannerKind::Tare => Box::new(tare::TareLike::default()),
-        }
+            PlannerKind::Rl => Box::new(rl::RlPlanner::new(policy()?, false)),
+            PlannerKind::Fare => Box::new(rl::RlPlanner::new(policy()?, true)),
+        })
     }
 }
 

@@ -33,8 +33,23 @@ fn value_at(run: &[(f64, f64)], x: f64) -> f64 {
     run.iter().take_while(|s| s.0 <= x).last().or(run.first()).map_or(0.0, |s| s.1)
 }
 
-/// Draws `text` with its top-left corner at (x, y), each font pixel `scale` pixels.
+/// Draws `text` with its top-left corner at (x, y), each font pixel `scale` pixels, into an
+/// RGB buffer `W` pixels wide and `H` high.
 fn text(buf: &mut [u8], x: i32, y: i32, s: &str, scale: i32, color: [u8; 3]) {
+    text_in(buf, (W, H), x, y, s, scale, color)
+}
+
+/// [`text`] into an RGB buffer of `size` (width, height) pixels.
+pub(crate) fn text_in(
+    buf: &mut [u8],
+    size: (u32, u32),
+    x: i32,
+    y: i32,
+    s: &str,
+    scale: i32,
+    color: [u8; 3],
+) {
+    let (w, h) = size;
     for (k, ch) in s.chars().enumerate() {
         let Some(glyph) = BASIC_FONTS.get(ch) else { continue };
         for (row, bits) in glyph.iter().enumerate() {
@@ -44,8 +59,8 @@ fn text(buf: &mut [u8], x: i32, y: i32, s: &str, scale: i32, color: [u8; 3]) {
                         for dx in 0..scale {
                             let px = x + (k as i32 * 8 + col) * scale + dx;
                             let py = y + row as i32 * scale + dy;
-                            if (0..W as i32).contains(&px) && (0..H as i32).contains(&py) {
-                                let o = ((py as u32 * W + px as u32) * 3) as usize;
+                            if (0..w as i32).contains(&px) && (0..h as i32).contains(&py) {
+                                let o = ((py as u32 * w + px as u32) * 3) as usize;
                                 buf[o..o + 3].copy_from_slice(&color);
                             }
                         }
@@ -57,7 +72,7 @@ fn text(buf: &mut [u8], x: i32, y: i32, s: &str, scale: i32, color: [u8; 3]) {
 }
 
 /// A tick step giving about five ticks over `span`.
-fn nice_step(span: f64) -> f64 {
+pub(crate) fn nice_step(span: f64) -> f64 {
     let raw = span / 5.0;
     let mag = 10f64.powf(raw.log10().floor());
     [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * mag).find(|s| *s >= raw).unwrap_or(raw)

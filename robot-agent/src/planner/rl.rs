@@ -1,0 +1,169 @@
+//! The learned planners: the attention policy picks the next neighbouring viewpoint.
+//!
+//! - `rl`: guideposts from local frontier guidance only (the policy alone);
+//! - `fare`: guideposts from the reasoner's global path while guidance allows it, local
+//!   frontier guidance otherwise (fast + slow thinking).
+//!
+//! Acting is greedy (the most probable slot). A safety net keeps episodes finite (the idea of
+//! CogniPlan's safe mode): when the next move would close an A-B-A-B loop — the policy's, or
+//! the guidance's when a reasoner target and local frontiers pull in turn — the robot commits
+//! to the best local frontier viewpoint and follows the shortest path to it until it is
+//! reached or has nothing left to see. Training uses the same planner with sampling on and a
+//! [`Trace`] that records every decision.
+
+use super::{Choice, PlanView, Planner};
+use crate::graph::NodeId;
+use crate::policy::guidepost::{Guideposts, deviation, guideposts};
+use crate::policy::{Observation, Policy, argmax, observe};
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+use std::collections::VecDeque;
+use std::sync::{Arc, Mutex};
+
+/// One decision as training needs it.
+#[derive(Debug, Clone)]
+pub struct TraceStep {
+    /// What the policy saw.
+    pub obs: Observation,
+    /// The slot taken.
+    pub action: usize,
+    /// The slot of the guidepost waypoint w_t*, if it is a neighbour.
+    pub teacher: Option<usize>,
+    /// d_t of the step (0 when there is no guidepost).
+    pub deviation: f64,
+    /// Whether the safety net overrode the policy.
+    pub overridden: bool,
+}
+
+/// Where a training run collects decisions.
+pub type Trace = Arc<Mutex<Vec<TraceStep>>>;
+
+/// The attention-policy planner.
+#[derive(Debug, Clone)]
+pub struct RlPlanner {
+    policy: Policy,
+    follow_reasoner: bool,
+    sampling: Option<ChaCha8Rng>,
+    trace: Option<Trace>,
+    teacher_forcing: bool,
+    recent: VecDeque<NodeId>,
+    escape_goal: Option<NodeId>,
+    /// Decisions in which the safety net replaced the policy's choice.
+    pub overrides: u64,
+}
+
+impl RlPlanner {
+    /// A planner acting greedily with `policy`; `follow_reasoner` makes it `fare`.
+    pub fn new(policy: Policy, follow_reasoner: bool) -> Self {
+        Self {
+            policy,
+            follow_reasoner,
+            sampling: None,
+            trace: None,
+            teacher_forcing: false,
+            recent: VecDeque::new(),
+            escape_goal: None,
+            overrides: 0,
+        }
+    }
+
+    /// Samples actions from the policy with `rng` and records every decision into `trace`.
+    pub fn for_training(mut self, rng: ChaCha8Rng, trace: Trace) -> Self {
+        self.sampling = Some(rng);
+        self.trace = Some(trace);
+        self
+    }
+
+    /// Takes the guidepost waypoint instead of the policy's choice (imitation warm-up).
+    pub fn teacher_forcing(mut self, on: bool) -> Self {
+        self.teacher_forcing = on;
+        self
+    }
+
+    /// Whether moving from the robot's node to `next` repeats the last two moves (A-B-A-B).
+    fn loops_back(&self, view: &PlanView<'_>, next: NodeId) -> bool {
+        let n = self.recent.len();
+        n >= 2 && self.recent[n - 2] == view.robot && self.recent[n - 1] == next
+    }
+}
+
+impl Planner for RlPlanner {
+    fn name(&self) -> &'static str {
+        if self.follow_reasoner { "fare" } else { "rl" }
+    }
+
+    fn follows_reasoner(&self) -> bool {
+        self.follow_reasoner
+    }
+
+    fn choose(&mut self, view: &PlanView<'_>) -> Option<Choice> {
+        // A committed escape lasts while its goal is reachable and still has utility.
+        self.escape_goal = self
+            .escape_goal
+            .filter(|&g| g != view.robot && view.utility.value(g) > 0 && view.paths.reachable(g));
+        let gp = match self.escape_goal {
+            Some(g) => Guideposts::towards(view, g),
+            None => guideposts(view, self.follow_reasoner),
+        };
+        let goal = *gp.path.last()?;
+        let obs = observe(view, &gp.path, self.policy.meta().window_m)?;
+        let p = self.policy.probabilities(&obs);
+        let mut action = match &mut self.sampling {
+            Some(rng) => {
+                let x: f32 = rng.random();
+                let mut acc = 0.0;
+                p.iter()
+                    .position(|&q| {
+                        acc += q;
+                        x < acc
+                    })
+                    .unwrap_or(p.len().saturating_sub(1))
+            }
+            None => argmax(&p)?,
+        };
+        let mut teacher = gp.next().and_then(|n| obs.slot_of(n));
+        let mut overridden = false;
+        if let Some(t) = teacher
+            && (self.teacher_forcing || self.escape_goal.is_some())
+        {
+            overridden = self.escape_goal.is_some() && t != action;
+            action = t;
+        }
+        if self.escape_goal.is_none() && self.loops_back(view, obs.slot_nodes[action]) {
+            let escape = guideposts(view, false);
+            if let Some(&g) = escape.path.last()
+                && let Some(t) = escape.next().and_then(|n| obs.slot_of(n))
+            {
+                self.escape_goal = Some(g);
+                overridden = t != action;
+                teacher = Some(t);
+                action = t;
+            }
+        }
+        if overridden {
+            self.overrides += 1;
+        }
+        self.recent.push_back(view.robot);
+        if self.recent.len() > 4 {
+            self.recent.pop_front();
+        }
+        let waypoint = *obs.slot_nodes.get(action)?;
+        let d = gp
+            .next()
+            .map(|g| {
+                let node_res = view.graph.stride() as f64 * view.graph.spec().resolution_m;
+                deviation(view.graph.node(waypoint).pos, view.graph.node(g).pos, node_res)
+            })
+            .unwrap_or(0.0);
+        if let Some(trace) = &self.trace
+            && let Ok(mut t) = trace.lock()
+        {
+            t.push(TraceStep { obs, action, teacher, deviation: d, overridden });
+        }
+        Some(Choice { waypoint, goal: self.escape_goal.unwrap_or(goal) })
+    }
+
+    fn clone_box(&self) -> Box<dyn Planner> {
+        Box::new(self.clone())
+    }
+}

@@ -1,0 +1,77 @@
+//! The fast-thinking policy (paper §"Fast-Thinking Module"): an attention network over the
+//! local informative graph that picks the next neighbouring viewpoint, steered by guideposts.
+//!
+//! - [`observation`]: the local graph as fixed-size arrays (features, edge mask, slots);
+//! - [`guidepost`]: which nodes carry the guidepost flag g_i — the path the guidance points
+//!   along (the reasoner's target while guided, the best local frontier otherwise);
+//! - [`network`]: the burn networks (policy pointer and SAC critics);
+//! - [`model`]: the model file (metadata + burnpack weights) and the shipped weights.
+//!
+//! Inference runs on burn's `flex` CPU backend by default.
+
+pub mod guidepost;
+pub mod model;
+pub mod network;
+pub mod observation;
+
+pub use guidepost::Guideposts;
+pub use model::{ModelMeta, PolicyModel};
+pub use network::{Batch, NetConfig, PolicyNet, QNet};
+pub use observation::{Observation, observe};
+
+use crate::error::Result;
+use burn::prelude::*;
+use std::path::Path;
+
+/// The device inference runs on: burn's pure-Rust CPU backend.
+pub fn cpu() -> Device {
+    Device::flex()
+}
+
+/// A loaded policy, ready to act.
+#[derive(Debug, Clone)]
+pub struct Policy {
+    model: PolicyModel,
+    device: Device,
+}
+
+impl Policy {
+    /// The shipped policy on the CPU.
+    pub fn shipped() -> Result<Self> {
+        let device = cpu();
+        Ok(Self { model: PolicyModel::shipped(&device)?, device })
+    }
+
+    /// A policy from a model file on the CPU.
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let device = cpu();
+        Ok(Self { model: PolicyModel::load(path, &device)?, device })
+    }
+
+    /// Wraps a model already on `device`.
+    pub fn from_model(model: PolicyModel, device: Device) -> Self {
+        Self { model, device }
+    }
+
+    /// The model's metadata.
+    pub fn meta(&self) -> &ModelMeta {
+        &self.model.meta
+    }
+
+    /// Probabilities of the observation's real slots (they sum to 1).
+    pub fn probabilities(&self, obs: &Observation) -> Vec<f32> {
+        let batch = Batch::new(&[obs], &self.device);
+        let logp = self.model.net.forward(&batch);
+        let v: Vec<f32> = logp.exp().into_data().try_to_vec::<f32>().unwrap_or_default();
+        v.into_iter().take(obs.slot_count()).collect()
+    }
+}
+
+/// The index of the largest value (the first on ties), `None` when empty.
+pub fn argmax(p: &[f32]) -> Option<usize> {
+    p.iter().enumerate().fold(None, |best: Option<(usize, f32)>, (i, &x)| match best {
+        Some((_, b)) if b >= x => best,
+        _ => Some((i, x)),
+    })
+    .map(|(i, _)| i)
+}

@@ -1,0 +1,119 @@
+//! The policy model file: a small header (magic, JSON metadata) followed by the burnpack
+//! record of the policy network's weights.
+//!
+//! ```text
+//! b"FAREPOL1" | u32 LE metadata length | metadata JSON | burnpack bytes
+//! ```
+//!
+//! The shipped model (`models/policy.fpm`, the output of `robot-agent train` with
+//! `configs/train.toml`) is embedded in the binary; `--model FILE` loads another one.
+
+use super::network::{NetConfig, PolicyNet};
+use crate::error::{Error, Result};
+use burn::module::Module;
+use burn::prelude::*;
+use burn::store::ModuleRecord;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+const MAGIC: &[u8; 8] = b"FAREPOL1";
+/// Metadata larger than this is not a model file of ours.
+const MAX_META: usize = 64 * 1024;
+
+/// The shipped model file.
+pub const SHIPPED: &[u8] = include_bytes!("../../../models/policy.fpm");
+
+/// What a model file says about itself.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelMeta {
+    /// Network sizes the weights belong to.
+    pub net: NetConfig,
+    /// Window half-size the observation positions were normalised by, metres.
+    pub window_m: f64,
+    /// Episodes of training behind the weights.
+    pub episodes: u64,
+    /// Gradient steps behind the weights.
+    pub updates: u64,
+    /// A free-form note (the command and config that produced it).
+    pub note: String,
+}
+
+/// A policy network with the metadata it was saved with.
+#[derive(Debug, Clone)]
+pub struct PolicyModel {
+    /// The weights.
+    pub net: PolicyNet,
+    /// Its metadata.
+    pub meta: ModelMeta,
+}
+
+fn err(path: &Path, message: impl Into<String>) -> Error {
+    Error::Model { path: path.to_path_buf(), message: message.into() }
+}
+
+impl PolicyModel {
+    /// Encodes the model.
+    pub fn to_bytes(&self) -> Result<Vec<u8>> {
+        let meta = serde_json::to_vec(&self.meta)
+            .map_err(|e| err(Path::new("<memory>"), format!("metadata: {e}")))?;
+        let record = self
+            .net
+            .clone()
+            .into_record()
+            .into_bytes()
+            .map_err(|e| err(Path::new("<memory>"), format!("weights: {e}")))?;
+        let mut out = Vec::with_capacity(12 + meta.len() + record.len());
+        out.extend_from_slice(MAGIC);
+        out.extend_from_slice(&(meta.len() as u32).to_le_bytes());
+        out.extend_from_slice(&meta);
+        out.extend_from_slice(&record);
+        Ok(out)
+    }
+
+    /// Decodes a model from `bytes`; `path` names the source in errors.
+    pub fn from_bytes(bytes: &[u8], path: &Path, device: &Device) -> Result<Self> {
+        if bytes.len() < 12 || &bytes[..8] != MAGIC {
+            return Err(err(path, "not a FARE policy model (bad magic; expected FAREPOL1)"));
+        }
+        let len = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]) as usize;
+        if len > MAX_META || 12 + len > bytes.len() {
+            return Err(err(path, format!("truncated or corrupt header (metadata {len} bytes)")));
+        }
+        let meta: ModelMeta = serde_json::from_slice(&bytes[12..12 + len])
+            .map_err(|e| err(path, format!("metadata: {e}")))?;
+        meta.net.validate().map_err(|e| err(path, e))?;
+        if !(meta.window_m.is_finite() && meta.window_m > 0.0) {
+            return Err(err(path, format!("window_m {} must be positive", meta.window_m)));
+        }
+        let record = ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes[12 + len..].to_vec()))
+            .map_err(|e| err(path, format!("weights: {e}")))?;
+        // A record that does not match the network's shapes is refused by the loader; burn
+        // panics on some malformed buffers instead of returning an error, so catch that too.
+        let skeleton = PolicyNet::new(&meta.net, device);
+        let loaded = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            skeleton.try_load_record(record)
+        }))
+        .map_err(|_| err(path, "weights: corrupt record"))?
+        .map_err(|e| err(path, format!("weights do not fit the network in the metadata: {e}")))?;
+        Ok(Self { net: loaded, meta })
+    }
+
+    /// Writes the model to `path`.
+    pub fn save(&self, path: &Path) -> Result<()> {
+        let bytes = self.to_bytes()?;
+        std::fs::write(path, bytes)
+            .map_err(|e| Error::Output { path: path.into(), message: e.to_string() })
+    }
+
+    /// Reads a model from `path`.
+    pub fn load(path: &Path, device: &Device) -> Result<Self> {
+        let bytes = std::fs::read(path).map_err(|e| err(path, format!("cannot read: {e}")))?;
+        Self::from_bytes(&bytes, path, device)
+    }
+
+    /// The model shipped in the binary.
+    pub fn shipped(device: &Device) -> Result<Self> {
+        Self::from_bytes(SHIPPED, &PathBuf::from("<embedded models/policy.fpm>"), device)
+    }
+}

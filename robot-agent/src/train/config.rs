@@ -1,0 +1,165 @@
+//! The training configuration (`configs/train.toml`): every key is required, so a run is
+//! fully described by its file.
+
+use crate::error::{Error, Result};
+use crate::policy::NetConfig;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Everything a training run needs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrainConfig {
+    /// Seed of network initialisation, world choice and action sampling.
+    pub seed: u64,
+    /// Which worlds episodes run on.
+    pub worlds: WorldsConfig,
+    /// Network sizes.
+    pub net: NetConfig,
+    /// Window half-size that normalises positions in the observation, metres.
+    pub window_m: f64,
+    /// Imitation warm-up before SAC.
+    pub imitation: ImitationConfig,
+    /// Discrete soft actor-critic.
+    pub sac: SacConfig,
+    /// Reward terms.
+    pub reward: RewardConfig,
+}
+
+/// Worlds of the training episodes, cycled in order: episode `e` uses kind `e mod kinds`,
+/// size `(e / kinds) mod sizes`, seed `seed_base + e` (or map `e mod maps` when a maps folder
+/// is given, every `map_every`-th episode).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorldsConfig {
+    /// `indoor`, `forest`, `warehouse`.
+    pub kinds: Vec<String>,
+    /// `small`, `medium`, `large` or `WxH`.
+    pub sizes: Vec<String>,
+    /// First world seed; keep it far from the evaluation seeds (bench uses 1–10).
+    pub seed_base: u64,
+    /// Share of episodes whose guideposts come from the inline reasoner (`fare` mode); the
+    /// rest use local frontier guidance only (`rl` mode).
+    pub reasoner_share: f64,
+    /// With `--maps`, every this-many-th episode runs on a map file instead (0 = never).
+    pub map_every: u64,
+}
+
+/// Imitation warm-up: the guidepost waypoint w_t* acts, the policy learns to predict it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImitationConfig {
+    /// Warm-up episodes (0 = none).
+    pub episodes: u64,
+    /// Gradient steps after each warm-up episode.
+    pub updates_per_episode: u64,
+    /// Learning rate.
+    pub lr: f64,
+}
+
+/// Discrete SAC with twin critics, hard target copies and automatic entropy tuning.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SacConfig {
+    /// SAC episodes after the warm-up.
+    pub episodes: u64,
+    /// Discount factor.
+    pub gamma: f64,
+    /// Policy learning rate (Adam).
+    pub lr_policy: f64,
+    /// Critic learning rate (Adam).
+    pub lr_q: f64,
+    /// Entropy temperature learning rate (on log α).
+    pub lr_alpha: f64,
+    /// Initial log α.
+    pub init_log_alpha: f64,
+    /// Target entropy as a fraction of ln(slots) (0.05 in the reference).
+    pub entropy_fraction: f64,
+    /// Transitions per gradient step.
+    pub batch: usize,
+    /// Replay buffer capacity (FIFO).
+    pub buffer: usize,
+    /// Transitions needed before gradient steps start.
+    pub min_buffer: usize,
+    /// Gradient steps after each episode, per decision of the episode.
+    pub updates_per_decision: f64,
+    /// At most this many gradient steps after one episode.
+    pub max_updates_per_episode: u64,
+    /// Target critics are copied every this many gradient steps.
+    pub target_every: u64,
+    /// Gradient norm clip of the policy.
+    pub clip_policy: f32,
+    /// Gradient norm clip of the critics.
+    pub clip_q: f32,
+    /// Checkpoint every this many episodes.
+    pub checkpoint_every: u64,
+}
+
+/// Reward of one decision: −distance/`distance_scale` + observed frontier
+/// points/`frontier_scale` + `dev_weight`·r_dev, plus `completion_bonus` when the map is done.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RewardConfig {
+    /// Metres per unit of distance penalty.
+    pub distance_scale: f64,
+    /// Frontier points per unit of reward.
+    pub frontier_scale: f64,
+    /// Weight of the instruction-following reward r_dev.
+    pub dev_weight: f64,
+    /// Bonus when the episode completes.
+    pub completion_bonus: f64,
+}
+
+impl TrainConfig {
+    /// Reads and checks a config file.
+    pub fn load(path: &Path) -> Result<Self> {
+        let name = path.display().to_string();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::Config { source_name: name.clone(), message: e.to_string() })?;
+        Self::parse(&text, &name)
+    }
+
+    /// Parses and checks config text; `name` labels errors.
+    pub fn parse(text: &str, name: &str) -> Result<Self> {
+        let err = |m: String| Error::Config { source_name: name.into(), message: m };
+        let cfg: TrainConfig = toml::from_str(text).map_err(|e| err(e.to_string()))?;
+        cfg.net.validate().map_err(|m| err(format!("net: {m}")))?;
+        let positive = [
+            ("window_m", cfg.window_m),
+            ("sac.lr_policy", cfg.sac.lr_policy),
+            ("sac.lr_q", cfg.sac.lr_q),
+            ("imitation.lr", cfg.imitation.lr),
+            ("reward.distance_scale", cfg.reward.distance_scale),
+            ("reward.frontier_scale", cfg.reward.frontier_scale),
+        ];
+        for (k, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(err(format!("{k} must be a positive number, got {v}")));
+            }
+        }
+        if !(0.0..=1.0).contains(&cfg.sac.gamma) {
+            return Err(err(format!("sac.gamma must be in [0, 1], got {}", cfg.sac.gamma)));
+        }
+        if !(0.0..=1.0).contains(&cfg.worlds.reasoner_share) {
+            return Err(err("worlds.reasoner_share must be in [0, 1]".into()));
+        }
+        if cfg.sac.batch == 0 || cfg.sac.buffer < cfg.sac.batch || cfg.sac.min_buffer > cfg.sac.buffer {
+            return Err(err("need 0 < sac.batch <= sac.buffer and sac.min_buffer <= sac.buffer".into()));
+        }
+        if cfg.sac.target_every == 0 || cfg.sac.checkpoint_every == 0 {
+            return Err(err("sac.target_every and sac.checkpoint_every must be positive".into()));
+        }
+        if cfg.worlds.kinds.is_empty() || cfg.worlds.sizes.is_empty() {
+            return Err(err("worlds.kinds and worlds.sizes must not be empty".into()));
+        }
+        for k in &cfg.worlds.kinds {
+            k.parse::<fare_sim::generate::WorldKind>()
+                .map_err(|e| err(format!("worlds.kinds: {e}")))?;
+        }
+        for s in &cfg.worlds.sizes {
+            s.parse::<fare_sim::generate::WorldSize>()
+                .map_err(|e| err(format!("worlds.sizes: {e}")))?;
+        }
+        Ok(cfg)
+    }
+}

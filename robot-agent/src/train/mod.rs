@@ -1,0 +1,285 @@
+//! `robot-agent train`: the attention policy learnt with discrete SAC in the bundled
+//! simulator, after an imitation warm-up on the guidepost waypoints.
+//!
+//! Episodes cycle through the configured world kinds and sizes on seeds from
+//! `worlds.seed_base` (and DungeonMaps from a folder, when given), half of them (by
+//! `worlds.reasoner_share`) with guideposts from the inline reasoner and the rest with local
+//! frontier guidance only, so the policy works in both modes. The planner that acts is the
+//! same [`RlPlanner`](crate::planner::rl::RlPlanner) that `explore` and `bench` run, with
+//! sampling on.
+//!
+//! Output folder: `train.csv` (one row per episode), `learning_curve.png`, `checkpoint/`
+//! (networks, optimisers, counters; a run given the same folder resumes from it) and
+//! `policy.fpm` (the policy as a model file, refreshed at every checkpoint).
+
+pub mod config;
+pub mod curve;
+pub mod replay;
+pub mod rollout;
+pub mod sac;
+
+pub use config::TrainConfig;
+
+use crate::cli::WorldArgs;
+use crate::commands::world_and_config;
+use crate::error::{Error, Result};
+use crate::policy::{ModelMeta, Policy};
+use indicatif::{ProgressBar, ProgressStyle};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use replay::Replay;
+use rollout::{Acting, rollout};
+use sac::{Learner, StepStats};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// One row of `train.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EpisodeLog {
+    /// Episode index (0-based, over the whole run including resumed parts).
+    pub episode: u64,
+    /// `imitation` or `sac`.
+    pub phase: &'static str,
+    /// World kind or map file.
+    pub world: String,
+    /// World size.
+    pub size: String,
+    /// World seed.
+    pub seed: u64,
+    /// `fare` (reasoner guideposts) or `rl` (local guidance).
+    pub mode: &'static str,
+    /// Sum of rewards.
+    pub ret: f64,
+    /// Distance travelled, metres.
+    pub distance_m: f64,
+    /// Decisions.
+    pub decisions: usize,
+    /// Why the episode ended.
+    pub done: &'static str,
+    /// Mean d_t.
+    pub mean_deviation: f64,
+    /// Mean losses over the episode's gradient steps.
+    pub stats: StepStats,
+    /// Entropy temperature after the episode.
+    pub alpha: f64,
+    /// Seconds since the start of this invocation.
+    pub wall_s: f64,
+}
+
+const CSV_HEADER: &str = "episode,phase,world,size,seed,mode,return,distance_m,decisions,done_reason,mean_deviation,q_loss,policy_loss,imitation_loss,entropy,alpha,wall_s\n";
+
+impl EpisodeLog {
+    fn csv_row(&self) -> String {
+        format!(
+            "{},{},{},{},{},{},{:.4},{:.3},{},{},{:.5},{:.6},{:.6},{:.6},{:.5},{:.6},{:.1}\n",
+            self.episode,
+            self.phase,
+            self.world,
+            self.size,
+            self.seed,
+            self.mode,
+            self.ret,
+            self.distance_m,
+            self.decisions,
+            self.done,
+            self.mean_deviation,
+            self.stats.q_loss,
+            self.stats.policy_loss,
+            self.stats.imitation_loss,
+            self.stats.entropy,
+            self.alpha,
+            self.wall_s
+        )
+    }
+}
+
+/// Options of a run besides the config file.
+#[derive(Debug, Clone)]
+pub struct TrainOptions {
+    /// Output folder (resumed from when it holds a checkpoint).
+    pub out: PathBuf,
+    /// DungeonMaps / map_server files mixed into the episodes.
+    pub maps: Option<PathBuf>,
+    /// Stop after this many episodes in this invocation (for short tests).
+    pub max_episodes: Option<u64>,
+    /// Hide the progress bar.
+    pub quiet: bool,
+    /// The config file's path, recorded in the model's note.
+    pub config_name: String,
+}
+
+/// The device training runs on: the first NVIDIA GPU when built with `cuda`, else the CPU.
+fn train_device() -> burn::prelude::Device {
+    #[cfg(feature = "cuda")]
+    let d = burn::prelude::Device::cuda(0);
+    #[cfg(not(feature = "cuda"))]
+    let d = crate::policy::cpu();
+    d.autodiff()
+}
+
+fn map_list(dir: &Path) -> Result<Vec<String>> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .map_err(|e| Error::Train(format!("maps folder {}: {e}", dir.display())))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "png" || e == "yaml" || e == "yml"))
+        .filter_map(|p| p.to_str().map(str::to_string))
+        .collect();
+    v.sort();
+    if v.is_empty() {
+        return Err(Error::Train(format!("maps folder {} holds no .png or .yaml", dir.display())));
+    }
+    Ok(v)
+}
+
+/// Trains as `cfg` says; returns the episode logs of this invocation.
+pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> {
+    let out = &opts.out;
+    std::fs::create_dir_all(out)
+        .map_err(|e| Error::Output { path: out.clone(), message: e.to_string() })?;
+    let maps = opts.maps.as_deref().map(map_list).transpose()?;
+    let device = train_device();
+    device.seed(cfg.seed);
+    let ck = out.join("checkpoint");
+    let mut learner = if ck.join("state.json").exists() {
+        tracing::info!(checkpoint = %ck.display(), "resuming");
+        Learner::load(&ck, cfg.net, &cfg.sac, device.clone())?
+    } else {
+        Learner::new(cfg.net, &cfg.sac, device.clone())
+    };
+    let csv_path = out.join("train.csv");
+    if learner.state.episodes == 0 || !csv_path.exists() {
+        std::fs::write(&csv_path, CSV_HEADER)
+            .map_err(|e| Error::Output { path: csv_path.clone(), message: e.to_string() })?;
+    }
+    let total = cfg.imitation.episodes + cfg.sac.episodes;
+    let first = learner.state.episodes;
+    let last = opts.max_episodes.map_or(total, |m| total.min(first + m));
+    let bar = if opts.quiet { ProgressBar::hidden() } else { ProgressBar::new(total) };
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} episodes  {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.set_position(first);
+    // The replay buffer is not checkpointed: a resumed run refills it before SAC steps.
+    let mut replay = Replay::new(cfg.sac.buffer);
+    let mut logs = Vec::new();
+    let started = Instant::now();
+    let meta = |l: &Learner| ModelMeta {
+        net: cfg.net,
+        window_m: cfg.window_m,
+        episodes: l.state.episodes,
+        updates: l.state.updates,
+        note: format!("robot-agent train --config {}", opts.config_name),
+    };
+    for e in first..last {
+        let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed ^ e.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        let w = &cfg.worlds;
+        let kinds = w.kinds.len() as u64;
+        let on_map = maps.as_ref().filter(|_| w.map_every > 0 && (e + 1).is_multiple_of(w.map_every));
+        let (world_name, size) = match on_map {
+            Some(m) => (m[(e / w.map_every) as usize % m.len()].clone(), "map".to_string()),
+            None => (
+                w.kinds[(e % kinds) as usize].clone(),
+                w.sizes[((e / kinds) % w.sizes.len() as u64) as usize].clone(),
+            ),
+        };
+        let seed = w.seed_base + e;
+        let wa = WorldArgs { world: world_name.clone(), size: size.clone(), seed, config: None, max_steps: None };
+        let (world, agent_cfg) = world_and_config(&wa)?;
+        let follow = rng.random::<f64>() < w.reasoner_share;
+        let imitation = e < cfg.imitation.episodes;
+        let policy = Policy::from_model(
+            learner.model(meta(&learner)),
+            learner.device().clone().without_autodiff(),
+        );
+        let acting = if imitation { Acting::Teacher } else { Acting::Policy };
+        let r = rollout(world, &agent_cfg, policy, follow, acting, rng.clone(), &cfg.reward)?;
+        for t in &r.transitions {
+            replay.push(t.clone());
+        }
+        let updates = if imitation {
+            cfg.imitation.updates_per_episode
+        } else if replay.len() >= cfg.sac.min_buffer {
+            ((r.decisions as f64 * cfg.sac.updates_per_decision) as u64)
+                .min(cfg.sac.max_updates_per_episode)
+        } else {
+            0
+        };
+        let mut sum = StepStats::default();
+        for _ in 0..updates {
+            let batch = replay.sample(cfg.sac.batch, &mut rng);
+            let s = if imitation {
+                learner.imitation_step(&batch, cfg.imitation.lr, &cfg.sac)
+            } else {
+                learner.sac_step(&batch, &cfg.sac)
+            };
+            sum.q_loss += s.q_loss;
+            sum.policy_loss += s.policy_loss;
+            sum.entropy += s.entropy;
+            sum.imitation_loss += s.imitation_loss;
+        }
+        let k = updates.max(1) as f64;
+        let stats = StepStats {
+            q_loss: sum.q_loss / k,
+            policy_loss: sum.policy_loss / k,
+            entropy: sum.entropy / k,
+            imitation_loss: sum.imitation_loss / k,
+        };
+        learner.state.episodes = e + 1;
+        let log = EpisodeLog {
+            episode: e,
+            phase: if imitation { "imitation" } else { "sac" },
+            world: world_name,
+            size,
+            seed,
+            mode: if follow { "fare" } else { "rl" },
+            ret: r.ret,
+            distance_m: r.distance_m,
+            decisions: r.decisions,
+            done: r.done.name(),
+            mean_deviation: r.mean_deviation,
+            stats,
+            alpha: learner.state.log_alpha.exp(),
+            wall_s: started.elapsed().as_secs_f64(),
+        };
+        append(&csv_path, &log.csv_row())?;
+        bar.inc(1);
+        bar.set_message(format!(
+            "{} {} {:.0} m ret {:.1} q {:.3}",
+            log.phase, log.mode, log.distance_m, log.ret, log.stats.q_loss
+        ));
+        tracing::debug!(?log, "episode");
+        logs.push(log);
+        if (e + 1).is_multiple_of(cfg.sac.checkpoint_every) || e + 1 == last {
+            learner.save(&ck)?;
+            learner.model(meta(&learner)).save(&out.join("policy.fpm"))?;
+            curve::draw(&csv_path, &out.join("learning_curve.png"))?;
+        }
+    }
+    bar.finish_and_clear();
+    Ok(logs)
+}
+
+fn append(path: &Path, line: &str) -> Result<()> {
+    use std::io::Write;
+    let mut f = std::fs::OpenOptions::new()
+        .append(true)
+        .open(path)
+        .map_err(|e| Error::Output { path: path.into(), message: e.to_string() })?;
+    f.write_all(line.as_bytes())
+        .map_err(|e| Error::Output { path: path.into(), message: e.to_string() })
+}
+
+/// A one-line summary of logs (for the command's final message).
+pub fn summary(logs: &[EpisodeLog]) -> String {
+    let mut s = String::new();
+    if let (Some(a), Some(b)) = (logs.first(), logs.last()) {
+        let _ = write!(
+            s,
+            "episodes {}..={} in {:.0} s; last: {} {:.0} m return {:.1}",
+            a.episode, b.episode, b.wall_s, b.done, b.distance_m, b.ret
+        );
+    }
+    s
+}

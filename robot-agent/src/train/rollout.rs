@@ -1,0 +1,107 @@
+//! One training episode: the ordinary [`Episode`] loop with the policy planner sampling and
+//! recording, then the recorded decisions turned into rewarded transitions.
+
+use super::config::RewardConfig;
+use super::replay::Transition;
+use crate::config::AgentConfig;
+use crate::episode::{DoneReason, Episode};
+use crate::error::Result;
+use crate::link::{GuidanceSource, InlineReasoner};
+use crate::planner::rl::{RlPlanner, Trace};
+use crate::policy::Policy;
+use crate::policy::guidepost::deviation_reward;
+use fare_reasoner::service::ServiceConfig;
+use fare_sim::World;
+use rand_chacha::ChaCha8Rng;
+use std::collections::HashSet;
+use std::sync::{Arc, Mutex};
+
+/// How the episode's actions are chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Acting {
+    /// Sample from the policy (SAC).
+    Policy,
+    /// Take the guidepost waypoint w_t* (imitation warm-up); the policy's slot when there is
+    /// none.
+    Teacher,
+}
+
+/// What one episode gave.
+#[derive(Debug, Clone)]
+pub struct Rollout {
+    /// Rewarded transitions in order.
+    pub transitions: Vec<Transition>,
+    /// Sum of rewards.
+    pub ret: f64,
+    /// Distance travelled, metres.
+    pub distance_m: f64,
+    /// Mean d_t over decisions.
+    pub mean_deviation: f64,
+    /// Why the episode ended.
+    pub done: DoneReason,
+    /// Decisions made.
+    pub decisions: usize,
+}
+
+/// Runs one episode on `world` and returns its transitions.
+pub fn rollout(
+    world: World,
+    cfg: &AgentConfig,
+    policy: Policy,
+    follow_reasoner: bool,
+    acting: Acting,
+    rng: ChaCha8Rng,
+    reward: &RewardConfig,
+) -> Result<Rollout> {
+    let trace: Trace = Arc::new(Mutex::new(Vec::new()));
+    let planner = RlPlanner::new(policy, follow_reasoner)
+        .for_training(rng, trace.clone())
+        .teacher_forcing(acting == Acting::Teacher);
+    let mut ep = Episode::new(world, cfg, Box::new(planner));
+    let mut inline = follow_reasoner.then(|| InlineReasoner::new(ServiceConfig::default()));
+    // After every step: the frontier points the last decision saw and the distance so far.
+    let mut after: Vec<(HashSet<(i64, i64)>, f64)> = Vec::new();
+    let done = ep.run_with(inline.as_mut().map(|r| r as &mut dyn GuidanceSource), |e| {
+        let pts = e.agent.frontiers.points().map(|c| (c.x, c.y)).collect();
+        after.push((pts, e.sim.metrics().distance_m));
+    })?;
+    let steps = std::mem::take(&mut *trace.lock().map_err(|_| {
+        crate::error::Error::Train("the decision trace was poisoned".into())
+    })?);
+    let distance_m = ep.sim.metrics().distance_m;
+    // `after[t]` follows decision t (the last entry may follow no decision when the episode
+    // ended by coverage). A transition t is rewarded with the distance of its move and the
+    // frontier points that decision t saw and decision t+1 no longer does.
+    let obs: Vec<Arc<_>> = steps.iter().map(|s| Arc::new(s.obs.clone())).collect();
+    let mut transitions = Vec::with_capacity(steps.len());
+    let mut ret = 0.0;
+    let mut prev_dist = 0.0;
+    for (t, s) in steps.iter().enumerate() {
+        let Some((seen, dist)) = after.get(t) else { break };
+        let last = t + 1 == steps.len();
+        let observed = after.get(t + 1).map_or(0, |(next, _)| seen.difference(next).count());
+        let finished = last && done == DoneReason::Complete;
+        let mut r = -(dist - prev_dist) / reward.distance_scale
+            + observed as f64 / reward.frontier_scale
+            + reward.dev_weight * deviation_reward(s.deviation);
+        if finished {
+            r += reward.completion_bonus;
+        }
+        prev_dist = *dist;
+        ret += r;
+        if last && !matches!(done, DoneReason::Complete | DoneReason::NoUtility) {
+            break; // cut by the step cap: no terminal transition
+        }
+        transitions.push(Transition {
+            obs: obs[t].clone(),
+            action: s.action,
+            teacher: s.teacher,
+            reward: r as f32,
+            next: obs.get(t + 1).unwrap_or(&obs[t]).clone(),
+            done: last,
+        });
+    }
+    let mean_deviation =
+        steps.iter().map(|s| s.deviation).sum::<f64>() / steps.len().max(1) as f64;
+    Ok(Rollout { transitions, ret, distance_m, mean_deviation, done, decisions: steps.len() })
+}

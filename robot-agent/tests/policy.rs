@@ -1,0 +1,244 @@
+//! The attention policy: masking, model files, r_dev, a short training run, and the learned
+//! planners finishing episodes.
+
+use crate::util::episode;
+use fare_agent::config::{AgentConfig, ConfigBase};
+use fare_agent::episode::DoneReason;
+use fare_agent::planner::PlannerKind;
+use fare_agent::policy::guidepost::{deviation, deviation_reward};
+use fare_agent::policy::observation::MAX_SLOTS;
+use fare_agent::policy::{ModelMeta, NetConfig, Policy, PolicyModel, PolicyNet, argmax, cpu};
+use fare_agent::train::config::{RewardConfig, SacConfig};
+use fare_agent::train::rollout::{Acting, rollout};
+use fare_agent::train::sac::Learner;
+use fare_agent::train::{TrainConfig, TrainOptions, train};
+use fare_sim::Point2;
+use fare_sim::generate::{WorldKind, WorldSize, generate};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use std::path::Path;
+
+fn small_net() -> NetConfig {
+    NetConfig { embed_dim: 16, heads: 2, layers: 2 }
+}
+
+fn untrained(seed: u64) -> PolicyModel {
+    let dev = cpu();
+    dev.seed(seed);
+    PolicyModel {
+        net: PolicyNet::new(&small_net(), &dev),
+        meta: ModelMeta {
+            net: small_net(),
+            window_m: 12.0,
+            episodes: 0,
+            updates: 0,
+            note: "test".into(),
+        },
+    }
+}
+
+fn reward() -> RewardConfig {
+    RewardConfig { distance_scale: 10.0, frontier_scale: 50.0, dev_weight: 0.5, completion_bonus: 20.0 }
+}
+
+fn sac() -> SacConfig {
+    let cfg = TrainConfig::parse(
+        fare_agent::commands::train::EMBEDDED_CONFIG,
+        "embedded",
+    )
+    .unwrap();
+    SacConfig { batch: 32, min_buffer: 32, ..cfg.sac }
+}
+
+/// Observations from a few decisions of a real episode.
+fn observations() -> Vec<fare_agent::policy::Observation> {
+    let world = generate(WorldKind::Indoor, WorldSize::Small, 3).unwrap();
+    let cfg = AgentConfig::embedded(ConfigBase::Indoor).unwrap();
+    let policy = Policy::from_model(untrained(1), cpu());
+    let r = rollout(world, &cfg, policy, false, Acting::Teacher, ChaCha8Rng::seed_from_u64(1), &reward())
+        .unwrap();
+    r.transitions.iter().take(40).map(|t| (*t.obs).clone()).collect()
+}
+
+#[test]
+fn masked_neighbours_never_get_probability() {
+    let policy = Policy::from_model(untrained(2), cpu());
+    let mut obs = observations();
+    assert!(obs.len() >= 10);
+    for o in &mut obs {
+        // Padding slots are masked; additionally mask every other real slot.
+        let real = o.slot_count();
+        assert!(real >= 1 && real <= MAX_SLOTS);
+        let p = policy.probabilities(o);
+        assert_eq!(p.len(), real);
+        assert!((p.iter().sum::<f32>() - 1.0).abs() < 1e-4, "{p:?}");
+        if real >= 2 {
+            for k in (0..real).step_by(2) {
+                o.slot_mask[k] = true;
+            }
+            // `probabilities` reports the real slots; masked ones must be exactly 0.
+            let p = policy.probabilities(o);
+            for k in 0..real {
+                if k % 2 == 0 {
+                    assert_eq!(p[k], 0.0, "masked slot {k} got {}", p[k]);
+                }
+            }
+            assert!((p.iter().sum::<f32>() - 1.0).abs() < 1e-4);
+        }
+    }
+}
+
+#[test]
+fn model_file_round_trip_gives_the_same_actions() {
+    let model = untrained(3);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("m.fpm");
+    model.save(&path).unwrap();
+    let a = Policy::from_model(model, cpu());
+    let b = Policy::from_file(&path).unwrap();
+    for o in observations() {
+        let (pa, pb) = (a.probabilities(&o), b.probabilities(&o));
+        assert_eq!(argmax(&pa), argmax(&pb));
+        for (x, y) in pa.iter().zip(&pb) {
+            assert!((x - y).abs() < 1e-6);
+        }
+    }
+}
+
+#[test]
+fn missing_or_corrupt_model_files_are_named_in_the_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("nope.fpm");
+    let e = Policy::from_file(&missing).unwrap_err().to_string();
+    assert!(e.contains("nope.fpm"), "{e}");
+
+    let garbage = dir.path().join("garbage.fpm");
+    std::fs::write(&garbage, b"hello, not a model").unwrap();
+    let e = Policy::from_file(&garbage).unwrap_err().to_string();
+    assert!(e.contains("garbage.fpm") && e.contains("magic"), "{e}");
+
+    // A real model with its weights cut short.
+    let bytes = untrained(4).to_bytes().unwrap();
+    let cut = dir.path().join("cut.fpm");
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+    let e = Policy::from_file(&cut).unwrap_err().to_string();
+    assert!(e.contains("cut.fpm") && e.contains("weights"), "{e}");
+
+    // Weights of another network size.
+    let mut other = untrained(5);
+    other.meta.net = NetConfig { embed_dim: 32, heads: 2, layers: 2 };
+    let wrong = dir.path().join("wrong.fpm");
+    std::fs::write(&wrong, other.to_bytes().unwrap()).unwrap();
+    let e = Policy::from_file(&wrong).unwrap_err().to_string();
+    assert!(e.contains("wrong.fpm"), "{e}");
+
+    // The CLI path: a learned planner with a bad model file fails to build, naming it.
+    let e = PlannerKind::Fare.build_with_model(Some(&garbage)).unwrap_err().to_string();
+    assert!(e.contains("garbage.fpm"), "{e}");
+}
+
+#[test]
+fn deviation_reward_is_zero_on_the_guidepost_and_minus_one_at_d_one() {
+    assert_eq!(deviation_reward(0.0), 0.0);
+    assert!((deviation_reward(1.0) + 1.0).abs() < 1e-12);
+    assert!(deviation_reward(0.5) < 0.0 && deviation_reward(0.5) > -1.0);
+    // d = 1 is 4 Δnode √2 away: two opposite corners of the 5 × 5 neighbourhood.
+    let r = 1.2;
+    let a = Point2::new(-2.0 * r, -2.0 * r);
+    let b = Point2::new(2.0 * r, 2.0 * r);
+    assert!((deviation(a, b, r) - 1.0).abs() < 1e-12);
+    assert_eq!(deviation(a, a, r), 0.0);
+}
+
+#[test]
+fn a_short_training_run_lowers_the_critic_loss() {
+    let world = generate(WorldKind::Forest, WorldSize::Small, 5).unwrap();
+    let cfg = AgentConfig::embedded(ConfigBase::Forest).unwrap();
+    let policy = Policy::from_model(untrained(6), cpu());
+    let r = rollout(world, &cfg, policy, false, Acting::Teacher, ChaCha8Rng::seed_from_u64(2), &reward())
+        .unwrap();
+    assert!(r.transitions.len() >= 32);
+    let dev = cpu().autodiff();
+    dev.seed(9);
+    let sac = sac();
+    let mut learner = Learner::new(small_net(), &sac, dev);
+    let batch: Vec<_> = r.transitions.iter().take(64).collect();
+    let first = learner.sac_step(&batch, &sac).q_loss;
+    let mut last = first;
+    for _ in 0..40 {
+        last = learner.sac_step(&batch, &sac).q_loss;
+    }
+    assert!(first.is_finite() && last.is_finite());
+    assert!(last < 0.5 * first, "critic loss {first} -> {last}");
+}
+
+#[test]
+fn train_command_writes_its_outputs_and_resumes() {
+    let mut cfg =
+        TrainConfig::parse(fare_agent::commands::train::EMBEDDED_CONFIG, "embedded").unwrap();
+    cfg.net = small_net();
+    cfg.worlds.sizes = vec!["24x18".into()];
+    cfg.imitation.episodes = 1;
+    cfg.imitation.updates_per_episode = 3;
+    cfg.sac.episodes = 2;
+    cfg.sac.min_buffer = 10;
+    cfg.sac.batch = 8;
+    cfg.sac.max_updates_per_episode = 3;
+    cfg.sac.checkpoint_every = 1;
+    let dir = tempfile::tempdir().unwrap();
+    let opts = |max| TrainOptions {
+        out: dir.path().to_path_buf(),
+        maps: None,
+        max_episodes: max,
+        quiet: true,
+        config_name: "test".into(),
+    };
+    let logs = train(&cfg, &opts(Some(2))).unwrap();
+    assert_eq!(logs.len(), 2);
+    assert_eq!(logs[0].phase, "imitation");
+    let logs = train(&cfg, &opts(None)).unwrap();
+    assert_eq!(logs.iter().map(|l| l.episode).collect::<Vec<_>>(), vec![2]);
+    let csv = std::fs::read_to_string(dir.path().join("train.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 4, "{csv}");
+    assert!(dir.path().join("learning_curve.png").exists());
+    let p = Policy::from_file(&dir.path().join("policy.fpm")).unwrap();
+    assert_eq!(p.meta().episodes, 3);
+    assert!(Path::new(&dir.path().join("checkpoint/state.json")).exists());
+}
+
+#[test]
+fn bad_training_configs_are_rejected_with_the_key() {
+    let base = fare_agent::commands::train::EMBEDDED_CONFIG;
+    let e = TrainConfig::parse(&base.replace("gamma = 0.97", "gamma = 1.5"), "t.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("t.toml") && e.contains("gamma"), "{e}");
+    let e = TrainConfig::parse(&base.replace("heads = 4", "heads = 5"), "t.toml").unwrap_err();
+    assert!(e.to_string().contains("heads"), "{e}");
+    let e = TrainConfig::parse(&base.replace("\"forest\"", "\"moon\""), "t.toml").unwrap_err();
+    assert!(e.to_string().contains("moon"), "{e}");
+    assert!(TrainConfig::parse("seed = 1", "t.toml").is_err());
+}
+
+#[test]
+fn the_shipped_policy_finishes_episodes_in_both_modes() {
+    for (kind, planner) in [
+        (WorldKind::Indoor, PlannerKind::Rl),
+        (WorldKind::Warehouse, PlannerKind::Fare),
+        (WorldKind::Forest, PlannerKind::Rl),
+    ] {
+        let mut ep = episode(kind, WorldSize::Small, 11, planner);
+        let mut inline = fare_agent::link::InlineReasoner::new(Default::default());
+        let done = ep
+            .run_with(
+                (planner == PlannerKind::Fare)
+                    .then_some(&mut inline as &mut dyn fare_agent::link::GuidanceSource),
+                |_| {},
+            )
+            .unwrap();
+        assert_eq!(done, DoneReason::Complete, "{kind:?} {planner}");
+        if planner == PlannerKind::Fare {
+            assert!(ep.agent.guidance.counters.guided_steps > 0);
+        }
+    }
+}
