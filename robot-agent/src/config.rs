@@ -7,6 +7,9 @@
 use crate::communities::GlobalGraphConfig;
 use crate::error::{Error, Result};
 use crate::guidance::GuidanceConfig;
+use crate::planner::PlannerParams;
+use crate::planner::dsvp::DsvpParams;
+use crate::planner::tare::TareParams;
 use fare_sim::{LidarConfig, SimConfig};
 use serde::Deserialize;
 use std::path::Path;
@@ -57,6 +60,44 @@ pub struct ConfigFile {
     pub sensor: SensorSection,
     /// `[episode]`.
     pub episode: EpisodeSection,
+    /// `[planner.*]`.
+    pub planner: PlannerSection,
+}
+
+/// `[planner]` of the config file: one table per planner that has parameters.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlannerSection {
+    /// `[planner.tare]`.
+    pub tare: TareSection,
+    /// `[planner.dsvp]`.
+    pub dsvp: DsvpSection,
+}
+
+/// `[planner.tare]` of the config file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TareSection {
+    /// Local horizon side, metres.
+    pub horizon_m: f64,
+    /// Global cell side, metres.
+    pub cell_m: f64,
+    /// New frontier points a viewpoint must add to join the local cover.
+    pub min_cover_points: usize,
+}
+
+/// `[planner.dsvp]` of the config file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DsvpSection {
+    /// Local horizon side, metres.
+    pub horizon_m: f64,
+    /// Tree samples per replanning.
+    pub rrt_samples: usize,
+    /// Longest tree edge, metres.
+    pub rrt_step_m: f64,
+    /// Sampler seed.
+    pub seed: u64,
 }
 
 /// `[graph]` of the config file.
@@ -142,6 +183,8 @@ pub struct AgentConfig {
     pub max_steps: u32,
     /// Coverage that ends an episode as complete, 0–1.
     pub complete_coverage: f64,
+    /// Parameters of the planners that have any.
+    pub planner: PlannerParams,
 }
 
 impl AgentConfig {
@@ -259,6 +302,32 @@ impl AgentConfig {
             "in (0, 1]",
             e.complete_coverage,
         )?;
+        let (t, d) = (&file.planner.tare, &file.planner.dsvp);
+        for (key, v) in [
+            ("planner.tare.horizon_m", t.horizon_m),
+            ("planner.tare.cell_m", t.cell_m),
+            ("planner.dsvp.horizon_m", d.horizon_m),
+        ] {
+            check(v.is_finite() && (1.0..=1000.0).contains(&v), key, "between 1 and 1000 metres", v)?;
+        }
+        check(
+            (1..=10_000).contains(&t.min_cover_points),
+            "planner.tare.min_cover_points",
+            "between 1 and 10000",
+            t.min_cover_points as f64,
+        )?;
+        check(
+            (1..=100_000).contains(&d.rrt_samples),
+            "planner.dsvp.rrt_samples",
+            "between 1 and 100000",
+            d.rrt_samples as f64,
+        )?;
+        check(
+            d.rrt_step_m.is_finite() && d.rrt_step_m >= 0.1 && d.rrt_step_m <= d.horizon_m,
+            "planner.dsvp.rrt_step_m",
+            "at least 0.1 metres and at most planner.dsvp.horizon_m",
+            d.rrt_step_m,
+        )?;
         Ok(AgentConfig {
             node_resolution_m: g.node_resolution_m,
             utility_range_m: g.utility_range_m,
@@ -281,6 +350,19 @@ impl AgentConfig {
             },
             max_steps: e.max_steps,
             complete_coverage: e.complete_coverage,
+            planner: PlannerParams {
+                tare: TareParams {
+                    horizon_m: t.horizon_m,
+                    cell_m: t.cell_m,
+                    min_cover_points: t.min_cover_points,
+                },
+                dsvp: DsvpParams {
+                    horizon_m: d.horizon_m,
+                    rrt_samples: d.rrt_samples,
+                    rrt_step_m: d.rrt_step_m,
+                    seed: d.seed,
+                },
+            },
         })
     }
 
@@ -317,6 +399,8 @@ mod tests {
         for b in [ConfigBase::Indoor, ConfigBase::Forest, ConfigBase::Warehouse, ConfigBase::Map] {
             let c = AgentConfig::embedded(b).unwrap();
             assert!(c.node_resolution_m >= 0.4);
+            // `PlannerKind::build` uses the built-in parameters: they must be the embedded ones.
+            assert_eq!(c.planner, PlannerParams::default(), "{b:?}");
         }
     }
 
@@ -337,6 +421,9 @@ mod tests {
                 "graph.utility_range_m must be positive and at most sensor.range_m",
             ),
             ("[episode]\ncomplete_coverage = 1.5\n", "episode.complete_coverage"),
+            ("[planner.tare]\nhorizon_m = 0.0\n", "planner.tare.horizon_m must be"),
+            ("[planner.dsvp]\nrrt_step_m = 50.0\n", "planner.dsvp.rrt_step_m must be"),
+            ("[planner.dsvp]\nbranches = 3\n", "unknown key planner.dsvp.branches"),
             ("[graph\n", "my.toml"),
             ("graph = 3\n", "graph must be a table"),
         ];

@@ -175,6 +175,8 @@ impl Agent {
             robot: self.robot,
             global: self.global.current(),
             target,
+            belief: &self.belief,
+            frontiers: &self.frontiers,
         };
         let choice = self.planner.choose(&view);
         self.guidance.end_decision(target.is_some());

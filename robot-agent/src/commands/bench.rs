@@ -171,7 +171,7 @@ fn map_files(dir: &Path) -> Result<Vec<String>> {
 /// One episode: its summary and exploration curve; the first seed also leaves its picture.
 fn episode(args: &BenchArgs, job: &Job) -> Result<(RunSummary, Vec<(f64, f64)>)> {
     let (world, cfg) = world_and_config(&args.world_args(&job.world, job.seed))?;
-    let mut ep = Episode::new(world, &cfg, job.planner.build());
+    let mut ep = Episode::new(world, &cfg, job.planner.build_with(&cfg.planner));
     let done = ep.run(|_| {})?;
     let summary = RunSummary::from_episode(&ep, job.seed, done, cfg.node_resolution_m);
     if job.seed == args.seed_base || args.maps.is_some() {
@@ -191,6 +191,7 @@ fn planner_color(p: PlannerKind) -> [u8; 3] {
         PlannerKind::Greedy => [230, 120, 20],
         PlannerKind::Guided => [30, 150, 60],
         PlannerKind::Tare => [170, 40, 160],
+        PlannerKind::Dsvp => [200, 40, 40],
     }
 }
 

@@ -7,14 +7,27 @@
 //! - [`nearest`]: go to the nearest frontier node (Yamauchi 1997);
 //! - [`greedy`]: go to the node with the best utility per metre of path;
 //! - [`guided`]: follow the reasoner's global path, fall back to `greedy`;
-//! - [`tare`]: a TARE-like hierarchy: local coverage tour inside a horizon, global tour of
-//!   coarse unexplored cells beyond it.
+//! - [`tare`]: a TARE-like hierarchy (Cao et al. 2021): a set cover of the local frontier by
+//!   viewpoints, toured by path length inside a horizon, and a global tour of coarse
+//!   unexplored cells beyond it;
+//! - [`dsvp`]: a DSVP-like dual stage (Zhu et al. 2021): a seeded rapidly-exploring random
+//!   tree in a local horizon picks the branch with the best gain per metre; when local gain is
+//!   exhausted, the robot relocates along the viewpoint graph to the best remaining frontier.
+//!
+//! Helpers shared by planners: [`tour`] (open travelling-salesman tours) and [`visibility`]
+//! (which frontier points a position sees).
 
+pub mod dsvp;
 pub mod greedy;
 pub mod guided;
 pub mod nearest;
 pub mod tare;
+#[cfg(test)]
+mod testutil;
+pub mod tour;
+pub mod visibility;
 
+use crate::belief::{BeliefGrid, FrontierMap};
 use crate::communities::{GlobalGraph, GlobalId};
 use crate::error::{Error, Result};
 use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph};
@@ -36,6 +49,11 @@ pub struct PlanView<'a> {
     pub global: Option<&'a GlobalGraph>,
     /// The global node the reasoner's path leads to, while guidance allows following it.
     pub target: Option<GlobalId>,
+    /// The belief grid (free / occupied / unknown), for planners that check lines of sight
+    /// or grow trees in known free space.
+    pub belief: &'a BeliefGrid,
+    /// Frontier cells and their down-sampled points.
+    pub frontiers: &'a FrontierMap,
 }
 
 impl PlanView<'_> {
@@ -98,12 +116,28 @@ pub enum PlannerKind {
     Guided,
     /// [`tare::TareLike`].
     Tare,
+    /// [`dsvp::DsvpLike`].
+    Dsvp,
+}
+
+/// Parameters of the planners that have any (`[planner.*]` in the planner TOML).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlannerParams {
+    /// `[planner.tare]`.
+    pub tare: tare::TareParams,
+    /// `[planner.dsvp]`.
+    pub dsvp: dsvp::DsvpParams,
 }
 
 impl PlannerKind {
-    /// All planners, in a fixed order.
-    pub const ALL: [PlannerKind; 4] =
-        [PlannerKind::Nearest, PlannerKind::Greedy, PlannerKind::Guided, PlannerKind::Tare];
+    /// All planners, in a fixed order (the order of tables and chart colours).
+    pub const ALL: [PlannerKind; 5] = [
+        PlannerKind::Nearest,
+        PlannerKind::Greedy,
+        PlannerKind::Guided,
+        PlannerKind::Tare,
+        PlannerKind::Dsvp,
+    ];
 
     /// Name on the command line.
     pub fn name(self) -> &'static str {
@@ -112,16 +146,24 @@ impl PlannerKind {
             PlannerKind::Greedy => "greedy",
             PlannerKind::Guided => "guided",
             PlannerKind::Tare => "tare",
+            PlannerKind::Dsvp => "dsvp",
         }
     }
 
-    /// A fresh planner of this kind.
+    /// A fresh planner of this kind with the built-in parameters ([`PlannerParams::default`],
+    /// the values of the embedded planner TOMLs).
     pub fn build(self) -> Box<dyn Planner> {
+        self.build_with(&PlannerParams::default())
+    }
+
+    /// A fresh planner of this kind with the given parameters (from the planner TOML).
+    pub fn build_with(self, params: &PlannerParams) -> Box<dyn Planner> {
         match self {
             PlannerKind::Nearest => Box::new(nearest::NearestFrontier),
             PlannerKind::Greedy => Box::new(greedy::GreedyUtility),
             PlannerKind::Guided => Box::new(guided::GuidedPlanner),
-            PlannerKind::Tare => Box::new(tare::TareLike::default()),
+            PlannerKind::Tare => Box::new(tare::TareLike::new(params.tare)),
+            PlannerKind::Dsvp => Box::new(dsvp::DsvpLike::new(params.dsvp)),
         }
     }
 }
