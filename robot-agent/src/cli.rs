@@ -158,9 +158,9 @@ pub struct BenchArgs {
     /// Comma-separated generated worlds.
     #[arg(long, default_value = "indoor,forest,warehouse")]
     pub worlds: String,
-    /// Comma-separated planners.
-    #[arg(long, default_value = "nearest,greedy")]
-    pub planners: String,
+    /// Comma-separated planners (default: every planner this build offers).
+    #[arg(long)]
+    pub planners: Option<String>,
     /// Runs (seeds) per world and planner.
     #[arg(long, default_value_t = 10)]
     pub runs: u32,
@@ -176,6 +176,12 @@ pub struct BenchArgs {
     /// Planner TOML overriding the embedded defaults.
     #[arg(long)]
     pub config: Option<PathBuf>,
+    /// Episode rules: `native` (the planner TOML's sensor, cap and 99 % coverage), `ariadne`
+    /// (ARiADNE's test rules in DungeonMaps pixels: 80 px sensor with 720 beams, 128
+    /// decisions, done at ≤ 250 unknown free pixels), or `auto`: `ariadne` when `--maps`
+    /// holds DungeonMaps PNGs, else `native`.
+    #[arg(long, default_value = "auto")]
+    pub protocol: String,
     /// Parallel episodes (default: one per core).
     #[arg(long)]
     pub jobs: Option<usize>,

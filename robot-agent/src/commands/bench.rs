@@ -3,37 +3,145 @@
 //! and `table.md` (mean ± std of distance and time per world and planner, success rate,
 //! decision time and its per-stage split), `coverage_<world>.png` (explored fraction against
 //! distance, mean and min–max band per planner) and one trajectory picture per world and
-//! planner (first seed).
+//! planner (first seed, or first map).
+//!
+//! With `--maps FOLDER` every map file is one episode per planner and the table has one row
+//! per planner over all maps. On DungeonMaps PNGs the default [`Protocol`] is ARiADNE's test
+//! rules, and distances are also given in pixels (1 px = 0.1 m, the map loader's scale), so
+//! the figures sit beside ARiADNE's.
 
 use crate::cli::BenchArgs;
 use crate::commands::world_and_config;
+use crate::config::AgentConfig;
 use crate::episode::{DoneReason, Episode};
 use crate::error::{Error, Result};
 use crate::planner::PlannerKind;
 use crate::report::chart::{Series, coverage_chart};
 use crate::report::{RunSummary, draw_trajectory};
+use fare_sim::World;
+use fare_sim::mapfile::dungeon::DungeonOptions;
 use indicatif::{ProgressBar, ProgressStyle};
-use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+/// ARiADNE's sensor range, DungeonMaps pixels (`env.py`: `sensor_range = 80`).
+pub const ARIADNE_SENSOR_PX: f64 = 80.0;
+/// ARiADNE's beams per scan (720 rays at 0.5°).
+pub const ARIADNE_BEAMS: u32 = 720;
+/// ARiADNE's decision cap per test episode (`for i in range(128)`).
+pub const ARIADNE_MAX_DECISIONS: u32 = 128;
+/// ARiADNE's test done rule: at most this many free pixels still unknown.
+pub const ARIADNE_DONE_UNKNOWN_PX: f64 = 250.0;
+/// Viewpoint spacing under the ARiADNE protocol, pixels: the maps' 16 px room module, near
+/// ARiADNE's 22 × 16.5 px lattice, so that one decision (an edge of the 5 × 5 lattice
+/// neighbourhood, up to 45 px) reaches about as far as a move to one of ARiADNE's k = 20
+/// nearest nodes; at the TOML's 8 px most maps cannot be finished in 128 decisions.
+pub const ARIADNE_NODE_SPACING_PX: f64 = 16.0;
+
+/// The rules an episode runs under.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Protocol {
+    /// The planner TOML as it is: its sensor, decision cap and `complete_coverage`.
+    Native,
+    /// ARiADNE's test rules on DungeonMaps, in pixels at the loader's scale (1 px = 0.1 m):
+    /// an 80 px (8 m) sensor with 720 beams, a 128-decision cap, and done when at most
+    /// 250 free pixels of the reachable area are unknown (or no viewpoint has utility left,
+    /// ARiADNE's other done rule); viewpoints every 16 px
+    /// ([`ARIADNE_NODE_SPACING_PX`]).
+    Ariadne,
+}
+
+impl Protocol {
+    /// Resolves `--protocol` (`auto`, `native`, `ariadne`) for the episodes' worlds.
+    pub fn resolve(arg: &str, worlds: &[String]) -> Result<Protocol> {
+        let all_png = !worlds.is_empty() && worlds.iter().all(|w| is_dungeon_png(w));
+        match arg {
+            "native" => Ok(Protocol::Native),
+            "auto" if all_png => Ok(Protocol::Ariadne),
+            "auto" => Ok(Protocol::Native),
+            "ariadne" if all_png => Ok(Protocol::Ariadne),
+            "ariadne" => Err(Error::Config {
+                source_name: "--protocol".into(),
+                message: "ariadne runs on DungeonMaps PNGs only: give --maps a folder of .png maps"
+                    .into(),
+            }),
+            other => Err(Error::Config {
+                source_name: "--protocol".into(),
+                message: format!("must be auto, native or ariadne, got {other:?}"),
+            }),
+        }
+    }
+
+    /// Sets the protocol's rules on `cfg` for an episode on `world`.
+    pub fn apply(self, cfg: &mut AgentConfig, world: &World) {
+        if self == Protocol::Native {
+            return;
+        }
+        let px = DungeonOptions::default().pixel_m;
+        cfg.sim.lidar.range_m = ARIADNE_SENSOR_PX * px;
+        cfg.sim.lidar.angle_step_deg = 360.0 / ARIADNE_BEAMS as f64;
+        cfg.utility_range_m = cfg.utility_range_m.min(cfg.sim.lidar.range_m);
+        cfg.max_steps = ARIADNE_MAX_DECISIONS;
+        cfg.node_resolution_m = ARIADNE_NODE_SPACING_PX * px;
+        let spec = world.grid.spec;
+        let reachable_m2 =
+            world.reachable().iter().filter(|r| **r).count() as f64 * spec.cell_area_m2();
+        let done_m2 = ARIADNE_DONE_UNKNOWN_PX * px * px;
+        cfg.complete_coverage = (1.0 - done_m2 / reachable_m2.max(done_m2)).max(f64::EPSILON);
+    }
+
+    /// Whether an episode that ended for `done` counts as a success.
+    pub fn succeeded(self, done: DoneReason) -> bool {
+        match self {
+            Protocol::Native => done == DoneReason::Complete,
+            Protocol::Ariadne => done != DoneReason::StepCap,
+        }
+    }
+
+    /// The name written to the table.
+    pub fn name(self) -> &'static str {
+        match self {
+            Protocol::Native => "native",
+            Protocol::Ariadne => "ariadne",
+        }
+    }
+}
+
+/// Whether `world` names a DungeonMaps PNG file (distances then also go in pixels).
+fn is_dungeon_png(world: &str) -> bool {
+    Path::new(world).extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("png"))
+}
+
 /// One episode to run.
 #[derive(Debug, Clone)]
 struct Job {
     world: String,
+    /// The table row group: the world's name, or the maps folder's.
+    group: String,
     seed: u64,
     planner: PlannerKind,
 }
 
 /// Runs the benchmark; returns the per-episode summaries in job order.
 pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
-    let planners: Vec<PlannerKind> =
-        args.planners.split(',').map(|p| p.trim().parse()).collect::<Result<_>>()?;
+    let planners: Vec<PlannerKind> = match &args.planners {
+        Some(list) => list.split(',').map(|p| p.trim().parse()).collect::<Result<_>>()?,
+        None => PlannerKind::ALL.to_vec(),
+    };
     let worlds: Vec<String> = match &args.maps {
         Some(dir) => map_files(dir)?,
         None => args.worlds.split(',').map(|w| w.trim().to_string()).collect(),
+    };
+    let protocol = Protocol::resolve(&args.protocol, &worlds)?;
+    let group_of = |w: &str| match &args.maps {
+        Some(dir) => format!(
+            "{} ({} maps)",
+            dir.file_name().and_then(|s| s.to_str()).unwrap_or("maps"),
+            worlds.len()
+        ),
+        None => w.to_string(),
     };
     let seeds: Vec<u64> = if args.maps.is_some() {
         vec![0]
@@ -44,7 +152,7 @@ pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
     for w in &worlds {
         for &seed in &seeds {
             for &planner in &planners {
-                jobs.push(Job { world: w.clone(), seed, planner });
+                jobs.push(Job { world: w.clone(), group: group_of(w), seed, planner });
             }
         }
     }
@@ -75,7 +183,7 @@ pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
                 loop {
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     let Some(job) = jobs.get(i) else { break };
-                    let r = episode(args, job).map_err(|e| format!("{e:#}"));
+                    let r = episode(args, protocol, job, &worlds[0]).map_err(|e| format!("{e:#}"));
                     bar.inc(1);
                     bar.set_message(format!("{} {} seed {}", job.world, job.planner, job.seed));
                     if let Ok(mut v) = results.lock() {
@@ -93,20 +201,23 @@ pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
     let mut summaries = Vec::new();
     let mut curves = Vec::new();
     let mut csv = String::from(
-        "world,seed,planner,distance_m,time_s,steps,coverage,done_reason,decision_ms_mean,fallback_share,error\n",
+        "world,seed,planner,distance_m,distance_px,time_s,steps,coverage,done_reason,decision_ms_mean,fallback_share,error\n",
     );
     for (job, r) in jobs.iter().zip(results) {
         match r {
             Some(Ok((s, curve))) => {
                 curves.push(Some(curve));
                 let decisions = (s.guided_steps + s.fallback_steps).max(1) as f64;
+                let px = distance_px(&job.world, s.distance_m)
+                    .map_or(String::new(), |d| format!("{d:.1}"));
                 let _ = writeln!(
                     csv,
-                    "{},{},{},{:.3},{:.3},{},{:.6},{},{:.4},{:.4},",
+                    "{},{},{},{:.3},{},{:.3},{},{:.6},{},{:.4},{:.4},",
                     job.world,
                     job.seed,
                     s.planner,
                     s.distance_m,
+                    px,
                     s.time_s,
                     s.steps,
                     s.coverage,
@@ -114,13 +225,13 @@ pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
                     s.decision_ms_mean,
                     s.fallback_steps as f64 / decisions
                 );
-                summaries.push(s);
+                summaries.push((job.clone(), s));
             }
             Some(Err(e)) => {
                 curves.push(None);
                 let _ = writeln!(
                     csv,
-                    "{},{},{},,,,,error,,,\"{}\"",
+                    "{},{},{},,,,,,error,,,\"{}\"",
                     job.world,
                     job.seed,
                     job.planner,
@@ -131,16 +242,21 @@ pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
                 curves.push(None);
                 let _ = writeln!(
                     csv,
-                    "{},{},{},,,,,error,,,\"not run\"",
+                    "{},{},{},,,,,,error,,,\"not run\"",
                     job.world, job.seed, job.planner
                 );
             }
         }
     }
     write(&args.out.join("results.csv"), &csv)?;
-    write(&args.out.join("table.md"), &table(&jobs, &summaries, args))?;
+    write(&args.out.join("table.md"), &table(&jobs, &summaries, &planners, protocol, args))?;
     charts(&jobs, &curves, &planners, &args.out)?;
-    Ok(summaries)
+    Ok(summaries.into_iter().map(|(_, s)| s).collect())
+}
+
+/// The distance in DungeonMaps pixels, for episodes on a PNG map.
+fn distance_px(world: &str, distance_m: f64) -> Option<f64> {
+    is_dungeon_png(world).then(|| distance_m / DungeonOptions::default().pixel_m)
 }
 
 fn write(path: &Path, text: &str) -> Result<()> {
@@ -168,13 +284,21 @@ fn map_files(dir: &Path) -> Result<Vec<String>> {
     Ok(v)
 }
 
-/// One episode: its summary and exploration curve; the first seed also leaves its picture.
-fn episode(args: &BenchArgs, job: &Job) -> Result<(RunSummary, Vec<(f64, f64)>)> {
-    let (world, cfg) = world_and_config(&args.world_args(&job.world, job.seed))?;
+/// One episode: its summary and exploration curve; the first seed (or the first map) also
+/// leaves its picture.
+fn episode(
+    args: &BenchArgs,
+    protocol: Protocol,
+    job: &Job,
+    first_world: &str,
+) -> Result<(RunSummary, Vec<(f64, f64)>)> {
+    let (world, mut cfg) = world_and_config(&args.world_args(&job.world, job.seed))?;
+    protocol.apply(&mut cfg, &world);
     let mut ep = Episode::new(world, &cfg, job.planner.build_with(&cfg.planner));
     let done = ep.run(|_| {})?;
     let summary = RunSummary::from_episode(&ep, job.seed, done, cfg.node_resolution_m);
-    if job.seed == args.seed_base || args.maps.is_some() {
+    let first = if args.maps.is_some() { job.world == first_world } else { job.seed == args.seed_base };
+    if first {
         draw_trajectory(
             &ep,
             &args.out.join(format!("trajectory_{}_{}.png", summary.world, job.planner)),
@@ -184,15 +308,23 @@ fn episode(args: &BenchArgs, job: &Job) -> Result<(RunSummary, Vec<(f64, f64)>)>
     Ok((summary, curve))
 }
 
-/// Line colour of a planner in the charts.
+/// Chart colours, told apart at a glance (after the Okabe–Ito and Tableau palettes).
+const PALETTE: [[u8; 3]; 8] = [
+    [31, 100, 200],
+    [230, 120, 20],
+    [30, 150, 60],
+    [200, 40, 40],
+    [140, 70, 190],
+    [120, 80, 40],
+    [220, 80, 170],
+    [90, 90, 90],
+];
+
+/// Line colour of a planner: its position in [`PlannerKind::ALL`] picks a palette entry, so
+/// a planner keeps its colour whichever planners a run compares.
 fn planner_color(p: PlannerKind) -> [u8; 3] {
-    match p {
-        PlannerKind::Nearest => [40, 90, 200],
-        PlannerKind::Greedy => [230, 120, 20],
-        PlannerKind::Guided => [30, 150, 60],
-        PlannerKind::Tare => [170, 40, 160],
-        PlannerKind::Dsvp => [200, 40, 40],
-    }
+    let i = PlannerKind::ALL.iter().position(|&k| k == p).unwrap_or(0);
+    PALETTE[i % PALETTE.len()]
 }
 
 /// `coverage_<world>.png`: explored fraction against distance, one band per planner.
@@ -202,9 +334,9 @@ fn charts(
     planners: &[PlannerKind],
     out: &Path,
 ) -> Result<()> {
-    let mut worlds: Vec<&str> = jobs.iter().map(|j| j.world.as_str()).collect();
-    worlds.dedup();
-    for w in worlds {
+    let mut groups: Vec<&str> = jobs.iter().map(|j| j.group.as_str()).collect();
+    groups.dedup();
+    for g in groups {
         let series: Vec<Series> = planners
             .iter()
             .map(|&p| Series {
@@ -213,14 +345,14 @@ fn charts(
                 runs: jobs
                     .iter()
                     .zip(curves)
-                    .filter(|(j, _)| j.world == w && j.planner == p)
+                    .filter(|(j, _)| j.group == g && j.planner == p)
                     .filter_map(|(_, c)| c.clone())
                     .collect(),
             })
             .collect();
-        let name = Path::new(w).file_stem().and_then(|s| s.to_str()).unwrap_or(w);
+        let name = g.split(' ').next().unwrap_or(g);
         coverage_chart(
-            &format!("{name}: explored fraction vs distance"),
+            &format!("{g}: explored fraction vs distance"),
             &series,
             &out.join(format!("coverage_{name}.png")),
         )?;
@@ -241,59 +373,85 @@ fn mean_std(v: &[f64]) -> (f64, f64) {
     (m, var.sqrt())
 }
 
-/// The paper-style table: distance and time over successful runs, success rate over all.
-fn table(jobs: &[Job], runs: &[RunSummary], args: &BenchArgs) -> String {
-    let mut by: BTreeMap<(String, String), Vec<&RunSummary>> = BTreeMap::new();
-    for r in runs {
-        by.entry((r.world.clone(), r.planner.clone())).or_default().push(r);
-    }
-    let mut attempted: BTreeMap<(String, String), usize> = BTreeMap::new();
-    for j in jobs {
-        let world = Path::new(&j.world)
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .unwrap_or(&j.world)
-            .to_string();
-        *attempted.entry((world, j.planner.name().to_string())).or_default() += 1;
-    }
+/// The paper-style table: one row per world (or maps folder) and planner, in the order
+/// given; distance and time over successful runs, success over all runs.
+fn table(
+    jobs: &[Job],
+    runs: &[(Job, RunSummary)],
+    planners: &[PlannerKind],
+    protocol: Protocol,
+    args: &BenchArgs,
+) -> String {
+    let pixels = jobs.iter().any(|j| is_dungeon_png(&j.world));
+    let mut groups: Vec<&str> = jobs.iter().map(|j| j.group.as_str()).collect();
+    groups.dedup();
     let mut t = String::new();
     let _ = writeln!(t, "# Exploration benchmark\n");
+    let planner_list: Vec<&str> = planners.iter().map(|p| p.name()).collect();
+    let what = match &args.maps {
+        Some(dir) => format!("--maps {}", dir.display()),
+        None => format!(
+            "--worlds {} --runs {} --seed-base {} --size {}",
+            args.worlds, args.runs, args.seed_base, args.size
+        ),
+    };
     let _ = writeln!(
         t,
-        "`robot-agent bench --worlds {} --planners {} --runs {} --seed-base {} --size {}`\n",
-        args.worlds, args.planners, args.runs, args.seed_base, args.size
+        "`robot-agent bench {what} --planners {} --protocol {}`\n",
+        planner_list.join(","),
+        protocol.name()
     );
+    let success = match protocol {
+        Protocol::Native => "runs that ended `complete` (≥ the TOML's coverage)",
+        Protocol::Ariadne => {
+            "runs that ended within 128 decisions with ≤ 250 unknown free px or no utility left (ARiADNE's done rules); 1 px = 0.1 m, sensor 80 px"
+        }
+    };
     let _ = writeln!(
         t,
-        "Distance and time: mean ± std over runs that ended `complete`. Success: complete runs / runs (failures and errors count against it).\n"
+        "Distance and time: mean ± std over successful runs: {success}. Success: successful runs / runs (failures and errors count against it). Decision time per stage, mean ms: graph = viewpoint graph + utility + shortest paths; policy = the planner's choice.\n"
     );
+    let px_head = if pixels { " distance (px) |" } else { "" };
     let _ = writeln!(
         t,
-        "| world | planner | distance (m) | time (s) | success | steps | decision ms (mean) | mapping / graph / utility / paths / communities / guidance / planning ms |"
+        "| world | planner | distance (m) |{px_head} time (s) | success | steps | decision ms | mapping | graph | communities | guidance | policy |"
     );
-    let _ = writeln!(t, "|---|---|---|---|---|---|---|---|");
-    for ((world, planner), n) in &attempted {
-        let rs = by.get(&(world.clone(), planner.clone())).cloned().unwrap_or_default();
-        let ok: Vec<&&RunSummary> =
-            rs.iter().filter(|r| r.done_reason == DoneReason::Complete).collect();
-        let (d, ds) = mean_std(&ok.iter().map(|r| r.distance_m).collect::<Vec<_>>());
-        let (tm, ts) = mean_std(&ok.iter().map(|r| r.time_s).collect::<Vec<_>>());
-        let (st, _) = mean_std(&ok.iter().map(|r| r.steps as f64).collect::<Vec<_>>());
-        let (dm, _) = mean_std(&rs.iter().map(|r| r.decision_ms_mean).collect::<Vec<_>>());
-        let stage =
-            |f: fn(&RunSummary) -> f64| mean_std(&rs.iter().map(|r| f(r)).collect::<Vec<_>>()).0;
-        let _ = writeln!(
-            t,
-            "| {world} | {planner} | {d:.1} ± {ds:.1} | {tm:.1} ± {ts:.1} | {}/{n} | {st:.0} | {dm:.2} | {:.2} / {:.2} / {:.2} / {:.2} / {:.2} / {:.2} / {:.2} |",
-            ok.len(),
-            stage(|r| r.stage_ms_mean.mapping),
-            stage(|r| r.stage_ms_mean.graph),
-            stage(|r| r.stage_ms_mean.utility),
-            stage(|r| r.stage_ms_mean.paths),
-            stage(|r| r.stage_ms_mean.communities),
-            stage(|r| r.stage_ms_mean.guidance),
-            stage(|r| r.stage_ms_mean.planning),
-        );
+    let _ = writeln!(t, "|---|---|---|{}---|---|---|---|---|---|---|---|---|", if pixels { "---|" } else { "" });
+    for g in groups {
+        for &p in planners {
+            let n = jobs.iter().filter(|j| j.group == g && j.planner == p).count();
+            let rs: Vec<&RunSummary> = runs
+                .iter()
+                .filter(|(j, _)| j.group == g && j.planner == p)
+                .map(|(_, s)| s)
+                .collect();
+            let ok: Vec<&&RunSummary> =
+                rs.iter().filter(|r| protocol.succeeded(r.done_reason)).collect();
+            let stat = |f: &dyn Fn(&RunSummary) -> f64| {
+                mean_std(&ok.iter().map(|r| f(r)).collect::<Vec<_>>())
+            };
+            let (d, ds) = stat(&|r| r.distance_m);
+            let (tm, ts) = stat(&|r| r.time_s);
+            let (st, _) = stat(&|r| r.steps as f64);
+            let all = |f: fn(&RunSummary) -> f64| mean_std(&rs.iter().map(|r| f(r)).collect::<Vec<_>>()).0;
+            let px = if pixels {
+                let k = 1.0 / DungeonOptions::default().pixel_m;
+                format!(" {:.0} ± {:.0} |", d * k, ds * k)
+            } else {
+                String::new()
+            };
+            let _ = writeln!(
+                t,
+                "| {g} | {p} | {d:.1} ± {ds:.1} |{px} {tm:.1} ± {ts:.1} | {}/{n} | {st:.0} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |",
+                ok.len(),
+                all(|r| r.decision_ms_mean),
+                all(|r| r.stage_ms_mean.mapping),
+                all(|r| r.stage_ms_mean.graph + r.stage_ms_mean.utility + r.stage_ms_mean.paths),
+                all(|r| r.stage_ms_mean.communities),
+                all(|r| r.stage_ms_mean.guidance),
+                all(|r| r.stage_ms_mean.planning),
+            );
+        }
     }
     t
 }

@@ -2,7 +2,8 @@
 //! over runs) with a band from the lowest to the highest run.
 //!
 //! Lines come from plotters; text from an 8 × 8 bitmap font, so nothing depends on system
-//! font libraries.
+//! font libraries. Bands are translucent and drawn before every mean curve, so each
+//! planner's curve stays visible where bands overlap.
 
 use crate::error::{Error, Result};
 use font8x8::{BASIC_FONTS, UnicodeFonts};
@@ -88,10 +89,12 @@ pub fn coverage_chart(title: &str, series: &[Series], path: &Path) -> Result<()>
             ))
             .map_err(e)?;
         }
+        // Every band first (translucent, so overlapping bands stay visible), then every
+        // mean curve on top, so no planner's curve hides under another's band.
+        let n = pw.max(1);
+        let mut means = Vec::new();
         for s in series {
             let [r, g, b] = s.color;
-            let light = RGBColor(255 - (255 - r) / 4, 255 - (255 - g) / 4, 255 - (255 - b) / 4);
-            let n = pw.max(1);
             let mut mean = Vec::new();
             for i in 0..=n {
                 let x = x_max * i as f64 / n as f64;
@@ -104,11 +107,17 @@ pub fn coverage_chart(title: &str, series: &[Series], path: &Path) -> Result<()>
                     .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
                 // One pixel column per sample, so the band has no gaps.
                 let col = LEFT + i;
-                root.draw(&PathElement::new(vec![(col, px(x, lo).1), (col, px(x, hi).1)], light))
-                    .map_err(e)?;
+                root.draw(&PathElement::new(
+                    vec![(col, px(x, lo).1), (col, px(x, hi).1)],
+                    RGBColor(r, g, b).mix(0.12),
+                ))
+                .map_err(e)?;
                 mean.push((col, px(x, vals.iter().sum::<f64>() / vals.len() as f64).1));
             }
-            root.draw(&PathElement::new(mean, RGBColor(r, g, b).stroke_width(2))).map_err(e)?;
+            means.push((RGBColor(r, g, b), mean));
+        }
+        for (color, mean) in means {
+            root.draw(&PathElement::new(mean, color.stroke_width(3))).map_err(e)?;
         }
         let axis = BLACK.stroke_width(1);
         root.draw(&PathElement::new(vec![px(0.0, 1.0), px(0.0, 0.0), px(x_max, 0.0)], axis))
