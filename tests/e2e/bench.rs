@@ -1,6 +1,7 @@
 //! `robot-agent bench`: one row per episode, failures reported (never dropped), and a table.
 
 use fare_e2e::robot_agent;
+use std::path::Path;
 
 #[test]
 fn bench_writes_every_episode_and_a_table() {
@@ -88,6 +89,95 @@ fn bad_planner_or_world_fails_before_running() {
         (["--worlds", "indoor,moon"], "moon"),
     ] {
         let mut a = vec!["bench", "--quiet", "--runs", "1", "--out", "b"];
+        a.extend(args);
+        let run = robot_agent(&a, dir.path());
+        assert!(!run.ok());
+        assert!(run.stderr().contains(want), "{}", run.stderr());
+        assert!(!dir.path().join("b/results.csv").exists());
+    }
+}
+
+#[test]
+fn the_default_planners_are_every_planner() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let args = ["bench", "--quiet", "--worlds", "warehouse", "--runs", "1", "--size", "small"];
+    let run = robot_agent(&[&args[..], &["--out", "b"]].concat(), d);
+    assert!(run.ok(), "{}", run.stderr());
+    let table = std::fs::read_to_string(d.join("b/table.md")).unwrap();
+    for p in ["nearest", "greedy", "guided", "tare", "dsvp"] {
+        assert!(table.contains(&format!("| warehouse | {p} |")), "{p} missing:\n{table}");
+    }
+    assert!(table.contains("| mapping | graph | communities | guidance | policy |"), "{table}");
+    let csv = std::fs::read_to_string(d.join("b/results.csv")).unwrap();
+    assert_eq!(csv.lines().filter(|l| l.contains(",complete,")).count(), 5, "{csv}");
+}
+
+/// Writes two small generated worlds as DungeonMaps PNGs (the sim's own writer).
+fn write_dungeon_maps(dir: &Path) {
+    use fare_sim::generate::{WorldKind, WorldSize, generate};
+    std::fs::create_dir_all(dir).unwrap();
+    for (kind, name) in [(WorldKind::Indoor, "img_1.png"), (WorldKind::Warehouse, "img_2.png")] {
+        let world = generate(kind, WorldSize::Custom { width_m: 24.0, height_m: 18.0 }, 3).unwrap();
+        fare_sim::mapfile::dungeon::save(&world, &dir.join(name), &Default::default()).unwrap();
+    }
+}
+
+#[test]
+fn dungeon_maps_run_under_ariadne_rules_with_pixel_distances() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write_dungeon_maps(&d.join("maps"));
+    let run = robot_agent(
+        &["bench", "--quiet", "--maps", "maps", "--planners", "nearest,tare", "--out", "b"],
+        d,
+    );
+    assert!(run.ok(), "{}", run.stderr());
+    let csv = std::fs::read_to_string(d.join("b/results.csv")).unwrap();
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 2 * 2, "{csv}");
+    for r in &rows {
+        let m: f64 = r[col("distance_m")].parse().unwrap();
+        let px: f64 = r[col("distance_px")].parse().unwrap();
+        assert!((px - m * 10.0).abs() < 0.1, "1 px = 0.1 m: {r:?}");
+        let steps: u32 = r[col("steps")].parse().unwrap();
+        assert!(steps <= 128, "ARiADNE's cap: {r:?}");
+        // Done at ≤ 250 unknown free px, or failed at the cap — never dropped.
+        let coverage: f64 = r[col("coverage")].parse().unwrap();
+        match r[col("done_reason")] {
+            "complete" => assert!(coverage > 0.9, "{r:?}"),
+            "no_utility" => {}
+            "step_cap" => assert_eq!(steps, 128),
+            other => panic!("unexpected {other}: {r:?}"),
+        }
+    }
+    let table = std::fs::read_to_string(d.join("b/table.md")).unwrap();
+    assert!(table.contains("--protocol ariadne"), "{table}");
+    assert!(table.contains("| distance (px) |"), "{table}");
+    assert!(table.contains("| maps (2 maps) | nearest |"), "{table}");
+    assert!(d.join("b/coverage_maps.png").exists());
+
+    // The native protocol drops the cap: the same maps may take more than 128 decisions.
+    let native = robot_agent(
+        &["bench", "--quiet", "--maps", "maps", "--planners", "nearest", "--protocol", "native",
+          "--out", "n"],
+        d,
+    );
+    assert!(native.ok(), "{}", native.stderr());
+    let t = std::fs::read_to_string(d.join("n/table.md")).unwrap();
+    assert!(t.contains("--protocol native") && t.contains("| 2/2 |"), "{t}");
+}
+
+#[test]
+fn the_ariadne_protocol_needs_dungeon_maps() {
+    let dir = tempfile::tempdir().unwrap();
+    for (args, want) in [
+        (vec!["--protocol", "ariadne"], "DungeonMaps PNGs only"),
+        (vec!["--protocol", "pixels"], "must be auto, native or ariadne"),
+    ] {
+        let mut a = vec!["bench", "--quiet", "--runs", "1", "--worlds", "indoor", "--out", "b"];
         a.extend(args);
         let run = robot_agent(&a, dir.path());
         assert!(!run.ok());

@@ -74,6 +74,40 @@ complete_on_defaults! {
     warehouse_greedy_completes_seeds_1_to_3: "warehouse", "greedy";
 }
 
+/// The benchmark baselines, on the small worlds to keep the suite quick.
+macro_rules! complete_on_small_worlds {
+    ($($name:ident: $world:expr, $planner:expr;)*) => {$(
+        #[test]
+        fn $name() {
+            for seed in ["1", "2", "3"] {
+                let m = explore_ok(&[
+                    "--world", $world, "--size", "small", "--planner", $planner, "--seed", seed,
+                ]);
+                assert_complete(&m);
+                assert_eq!(m["planner"], $planner);
+            }
+        }
+    )*};
+}
+
+complete_on_small_worlds! {
+    small_indoor_tare_completes_seeds_1_to_3: "indoor", "tare";
+    small_indoor_dsvp_completes_seeds_1_to_3: "indoor", "dsvp";
+    small_forest_tare_completes_seeds_1_to_3: "forest", "tare";
+    small_forest_dsvp_completes_seeds_1_to_3: "forest", "dsvp";
+    small_warehouse_tare_completes_seeds_1_to_3: "warehouse", "tare";
+    small_warehouse_dsvp_completes_seeds_1_to_3: "warehouse", "dsvp";
+}
+
+#[test]
+fn dsvp_explores_the_same_way_every_time() {
+    let run = || {
+        let m = explore_ok(&["--world", "forest", "--size", "small", "--planner", "dsvp"]);
+        (m["distance_m"].as_f64().unwrap(), m["steps"].as_u64().unwrap())
+    };
+    assert_eq!(run(), run());
+}
+
 #[test]
 fn the_bare_command_works_on_embedded_defaults() {
     let dir = tempfile::tempdir().unwrap();
@@ -101,7 +135,7 @@ fn write_map(dir: &Path, kind: &str, file: &str) -> String {
 fn dungeon_map_by_path_completes_with_each_planner() {
     let dir = tempfile::tempdir().unwrap();
     let map = write_map(dir.path(), "indoor", "img_office.png");
-    for planner in ["nearest", "greedy"] {
+    for planner in ["nearest", "greedy", "tare", "dsvp"] {
         let m = explore_ok(&["--world", &map, "--planner", planner]);
         assert_complete(&m);
         assert_eq!(m["world"], "img_office");
