@@ -189,3 +189,11 @@ impl fmt::Display for PlannerKind {
 pub(crate) fn towards(view: &PlanView<'_>, goal: NodeId) -> Option<Choice> {
     view.paths.first_hop(goal).map(|waypoint| Choice { waypoint, goal })
 }
+
+/// The choice for staying on course to `goal`, a goal chosen earlier, while it is still worth
+/// it: not yet reached, utility left, reachable. Planners that commit to a goal until then
+/// (TARE-like, DSVP-like) use it, so near-equal plans cannot alternate edge by edge.
+pub(crate) fn keep_goal(view: &PlanView<'_>, goal: Option<NodeId>) -> Option<Choice> {
+    let g = goal.filter(|&g| g != view.robot && view.utility.value(g) > 0)?;
+    towards(view, g)
+}

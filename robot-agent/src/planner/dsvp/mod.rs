@@ -19,8 +19,9 @@
 
 pub mod rrt;
 
+use super::greedy::GreedyUtility;
 use super::visibility::visible_frontier;
-use super::{Choice, PlanView, Planner, towards};
+use super::{Choice, PlanView, Planner, keep_goal, towards};
 use crate::belief::CellBox;
 use crate::graph::NodeId;
 use crate::graph::edge_check::segment_is_free;
@@ -137,12 +138,10 @@ impl DsvpLike {
     }
 }
 
-/// Global stage: the frontier viewpoint with the best utility per metre of path.
+/// Global stage: the frontier viewpoint with the best utility per metre of path (the greedy
+/// planner's pick).
 fn global_goal(view: &PlanView<'_>) -> Option<NodeId> {
-    let score = |u: u32, d: f64| u as f64 / d.max(1e-6);
-    view.frontier_nodes()
-        .max_by(|a, b| score(a.1, a.2).total_cmp(&score(b.1, b.2)).then(b.0.cmp(&a.0)))
-        .map(|f| f.0)
+    GreedyUtility.choose(view).map(|c| c.goal)
 }
 
 impl Planner for DsvpLike {
@@ -151,11 +150,7 @@ impl Planner for DsvpLike {
     }
 
     fn choose(&mut self, view: &PlanView<'_>) -> Option<Choice> {
-        if let Some(g) = self.goal
-            && g != view.robot
-            && view.utility.value(g) > 0
-            && let Some(c) = towards(view, g)
-        {
+        if let Some(c) = keep_goal(view, self.goal) {
             return Some(c);
         }
         let goal = match self.local_goal(view) {

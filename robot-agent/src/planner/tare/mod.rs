@@ -23,7 +23,7 @@ pub mod set_cover;
 
 use super::tour::{TourCosts, open_tour};
 use super::visibility::visible_frontier;
-use super::{Choice, PlanView, Planner, towards};
+use super::{Choice, PlanView, Planner, keep_goal, towards};
 use crate::belief::CellBox;
 use crate::graph::NodeId;
 use fare_sim::{CellIndex, Point2};
@@ -210,11 +210,7 @@ impl Planner for TareLike {
     }
 
     fn choose(&mut self, view: &PlanView<'_>) -> Option<Choice> {
-        if let Some(g) = self.goal
-            && g != view.robot
-            && view.utility.value(g) > 0
-            && let Some(c) = towards(view, g)
-        {
+        if let Some(c) = keep_goal(view, self.goal) {
             return Some(c);
         }
         let exit = self.global_first(view);
