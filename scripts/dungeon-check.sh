@@ -12,7 +12,7 @@ bin="$target/debug/robot-agent"
 out=$(mktemp -d)
 fail=0
 for map in $(ls "$dir"/*.png | sort | head -n "$n"); do
-  for planner in nearest greedy; do
+  for planner in nearest greedy tare dsvp; do
     run="$out/$(basename "$map" .png)-$planner"
     line=$("$bin" --log warn explore --quiet --world "$map" --planner "$planner" --out "$run")
     echo "$line"
