@@ -6,7 +6,7 @@
 //! planner's curve stays visible where bands overlap.
 
 use crate::error::{Error, Result};
-use font8x8::{BASIC_FONTS, UnicodeFonts};
+use super::text::draw_text;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -34,27 +34,9 @@ fn value_at(run: &[(f64, f64)], x: f64) -> f64 {
     run.iter().take_while(|s| s.0 <= x).last().or(run.first()).map_or(0.0, |s| s.1)
 }
 
-/// Draws `text` with its top-left corner at (x, y), each font pixel `scale` pixels.
+/// Draws `s` on the chart's buffer (see [`draw_text`]).
 fn text(buf: &mut [u8], x: i32, y: i32, s: &str, scale: i32, color: [u8; 3]) {
-    for (k, ch) in s.chars().enumerate() {
-        let Some(glyph) = BASIC_FONTS.get(ch) else { continue };
-        for (row, bits) in glyph.iter().enumerate() {
-            for col in 0..8 {
-                if bits >> col & 1 == 1 {
-                    for dy in 0..scale {
-                        for dx in 0..scale {
-                            let px = x + (k as i32 * 8 + col) * scale + dx;
-                            let py = y + row as i32 * scale + dy;
-                            if (0..W as i32).contains(&px) && (0..H as i32).contains(&py) {
-                                let o = ((py as u32 * W + px as u32) * 3) as usize;
-                                buf[o..o + 3].copy_from_slice(&color);
-                            }
-                        }
-                    }
-                }
-            }
-        }
-    }
+    draw_text(buf, (W, H), (x, y), s, scale, color);
 }
 
 /// A tick step giving about five ticks over `span`.

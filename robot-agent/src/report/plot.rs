@@ -9,6 +9,7 @@ use crate::communities::GlobalGraph;
 use crate::decision::Agent;
 use crate::episode::Episode;
 use crate::error::{Error, Result};
+use crate::report::text::{draw_text, text_width};
 use fare_sim::{GridSpec, Point2};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -59,6 +60,27 @@ impl Canvas {
         Self { map: PixelMap { spec, scale, h }, w, buf }
     }
 
+    /// Writes `lines` in the top-left corner on a white panel, so the picture says what it
+    /// shows.
+    fn caption(&mut self, lines: &[String]) {
+        let (w, h) = (self.w, self.map.h);
+        let widest = |scale| lines.iter().map(|l| text_width(l, scale)).max().unwrap_or(0);
+        // Large type where it fits, small where the picture is narrow.
+        let scale = if widest(2) + 12 <= w as i32 { 2 } else { 1 };
+        let (pad, step) = (3 * scale, 10 * scale);
+        let width = widest(scale) + 2 * pad;
+        let height = lines.len() as i32 * step + pad;
+        for y in 0..height.min(h as i32) {
+            for x in 0..width.min(w as i32) {
+                let o = ((y as u32 * w + x as u32) * 3) as usize;
+                self.buf[o..o + 3].copy_from_slice(&[255, 255, 255]);
+            }
+        }
+        for (i, l) in lines.iter().enumerate() {
+            draw_text(&mut self.buf, (w, h), (pad, pad + i as i32 * step), l, scale, [20, 20, 20]);
+        }
+    }
+
     /// Draws with plotters, then writes the PNG.
     fn finish(
         mut self,
@@ -84,21 +106,41 @@ impl Canvas {
     }
 }
 
-/// Draws the episode to `path`.
+/// Draws the episode to `path`, captioned with the world, planner, distance, decisions and
+/// explored fraction.
 pub fn draw_trajectory(ep: &Episode, path: &Path) -> Result<()> {
     let world = ep.sim.world();
     let observed = ep.sim.observed();
-    let canvas = Canvas::new(world.grid.spec, |i| match (world.grid.occupied[i], observed[i]) {
+    let m = ep.sim.metrics();
+    let mut canvas = Canvas::new(world.grid.spec, |i| match (world.grid.occupied[i], observed[i]) {
         (true, true) => OBSERVED_WALL,
         (true, false) => OCCUPIED,
         (false, true) => EXPLORED,
         (false, false) => UNEXPLORED,
     });
+    canvas.caption(&[
+        format!(
+            "{} - {}: {:.0} m, {} decisions, {:.1}% explored",
+            world.name,
+            ep.agent.planner_name(),
+            m.distance_m,
+            m.steps,
+            ep.sim.coverage() * 100.0
+        ),
+        "path red, start green, end blue".to_string(),
+    ]);
     canvas.finish(path, |root, px, scale| {
         let pts: Vec<(i32, i32)> = ep.trajectory.iter().map(|&p| px(p)).collect();
-        let stroke = (scale as u32 / 2).max(1);
-        root.draw(&PathElement::new(pts.clone(), RGBColor(220, 30, 30).stroke_width(stroke)))
-            .map_err(|e| e.to_string())?;
+        // A thick path as shifted one-pixel polylines (a square brush): plotters' wide
+        // strokes break up on near-axis-parallel segments.
+        let half = (scale / 4).max(0);
+        for dy in -half..=half {
+            for dx in -half..=half {
+                let shifted: Vec<(i32, i32)> = pts.iter().map(|&(x, y)| (x + dx, y + dy)).collect();
+                root.draw(&PathElement::new(shifted, RGBColor(220, 30, 30)))
+                    .map_err(|e| e.to_string())?;
+            }
+        }
         let r = (scale * 3).max(5);
         if let (Some(&s), Some(&e)) = (pts.first(), pts.last()) {
             root.draw(&Circle::new(e, r, RGBColor(30, 90, 230).filled()))
