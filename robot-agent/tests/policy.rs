@@ -133,7 +133,7 @@ fn missing_or_corrupt_model_files_are_named_in_the_error() {
     assert!(e.contains("wrong.fpm"), "{e}");
 
     // The CLI path: a learned planner with a bad model file fails to build, naming it.
-    let e = PlannerKind::Fare.build_with_model(Some(&garbage)).unwrap_err().to_string();
+    let e = PlannerKind::Fare.build_with(&Default::default(), Some(&garbage)).unwrap_err().to_string();
     assert!(e.contains("garbage.fpm"), "{e}");
 }
 

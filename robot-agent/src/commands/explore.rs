@@ -46,7 +46,7 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
         .unwrap_or_else(|_| ProgressStyle::default_bar())
         .progress_chars("=> "),
     );
-    let mut ep = Episode::new(world, &cfg, planner.build_with_model(args.model.as_deref())?);
+    let mut ep = Episode::new(world, &cfg, planner.build_with(&cfg.planner, args.model.as_deref())?);
     // The link (and, for `embedded`, the reasoner on the same session) lives for the run.
     let mut inline = (reasoner == "inline").then(|| InlineReasoner::new(ServiceConfig::default()));
     let (mut link, embedded) = match reasoner {

@@ -7,17 +7,30 @@
 //! - [`nearest`]: go to the nearest frontier node (Yamauchi 1997);
 //! - [`greedy`]: go to the node with the best utility per metre of path;
 //! - [`guided`]: follow the reasoner's global path, fall back to `greedy`;
-//! - [`tare`]: a TARE-like hierarchy: local coverage tour inside a horizon, global tour of
-//!   coarse unexplored cells beyond it;
+//! - [`tare`]: a TARE-like hierarchy (Cao et al. 2021): a set cover of the local frontier by
+//!   viewpoints, toured by path length inside a horizon, and a global tour of coarse
+//!   unexplored cells beyond it;
+//! - [`dsvp`]: a DSVP-like dual stage (Zhu et al. 2021): a seeded rapidly-exploring random
+//!   tree in a local horizon picks the branch with the best gain per metre; when local gain is
+//!   exhausted, the robot relocates along the viewpoint graph to the best remaining frontier;
 //! - [`rl`]: the attention policy (`rl` on local guidance only, `fare` steered by the
 //!   reasoner's global path).
+//!
+//! Helpers shared by planners: [`tour`] (open travelling-salesman tours) and [`visibility`]
+//! (which frontier points a position sees).
 
+pub mod dsvp;
 pub mod greedy;
 pub mod guided;
 pub mod nearest;
 pub mod rl;
 pub mod tare;
+#[cfg(test)]
+mod testutil;
+pub mod tour;
+pub mod visibility;
 
+use crate::belief::{BeliefGrid, FrontierMap};
 use crate::communities::{GlobalGraph, GlobalId};
 use crate::error::{Error, Result};
 use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph};
@@ -41,6 +54,11 @@ pub struct PlanView<'a> {
     pub global: Option<&'a GlobalGraph>,
     /// The global node the reasoner's path leads to, while guidance allows following it.
     pub target: Option<GlobalId>,
+    /// The belief grid (free / occupied / unknown), for planners that check lines of sight
+    /// or grow trees in known free space.
+    pub belief: &'a BeliefGrid,
+    /// Frontier cells and their down-sampled points.
+    pub frontiers: &'a FrontierMap,
 }
 
 impl PlanView<'_> {
@@ -109,19 +127,31 @@ pub enum PlannerKind {
     Guided,
     /// [`tare::TareLike`].
     Tare,
+    /// [`dsvp::DsvpLike`].
+    Dsvp,
     /// [`rl::RlPlanner`] on local guidance only.
     Rl,
     /// [`rl::RlPlanner`] steered by the reasoner.
     Fare,
 }
 
+/// Parameters of the planners that have any (`[planner.*]` in the planner TOML).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlannerParams {
+    /// `[planner.tare]`.
+    pub tare: tare::TareParams,
+    /// `[planner.dsvp]`.
+    pub dsvp: dsvp::DsvpParams,
+}
+
 impl PlannerKind {
-    /// All planners, in a fixed order.
-    pub const ALL: [PlannerKind; 6] = [
+    /// All planners, in a fixed order (the order of tables and chart colours).
+    pub const ALL: [PlannerKind; 7] = [
         PlannerKind::Nearest,
         PlannerKind::Greedy,
         PlannerKind::Guided,
         PlannerKind::Tare,
+        PlannerKind::Dsvp,
         PlannerKind::Rl,
         PlannerKind::Fare,
     ];
@@ -138,6 +168,7 @@ impl PlannerKind {
             PlannerKind::Greedy => "greedy",
             PlannerKind::Guided => "guided",
             PlannerKind::Tare => "tare",
+            PlannerKind::Dsvp => "dsvp",
             PlannerKind::Rl => "rl",
             PlannerKind::Fare => "fare",
         }
@@ -148,13 +179,19 @@ impl PlannerKind {
         matches!(self, PlannerKind::Rl | PlannerKind::Fare)
     }
 
-    /// A fresh planner of this kind (learned planners get the shipped model).
+    /// A fresh planner of this kind with the built-in parameters ([`PlannerParams::default`],
+    /// the values of the embedded planner TOMLs); learned planners get the shipped model.
     pub fn build(self) -> Result<Box<dyn Planner>> {
-        self.build_with_model(None)
+        self.build_with(&PlannerParams::default(), None)
     }
 
-    /// A fresh planner of this kind; learned planners load `model` (or the shipped one).
-    pub fn build_with_model(self, model: Option<&Path>) -> Result<Box<dyn Planner>> {
+    /// A fresh planner of this kind with the given parameters (from the planner TOML);
+    /// learned planners load `model` (or the shipped one).
+    pub fn build_with(
+        self,
+        params: &PlannerParams,
+        model: Option<&Path>,
+    ) -> Result<Box<dyn Planner>> {
         let policy = || match model {
             Some(p) => Policy::from_file(p),
             None => Policy::shipped(),
@@ -163,7 +200,8 @@ impl PlannerKind {
             PlannerKind::Nearest => Box::new(nearest::NearestFrontier),
             PlannerKind::Greedy => Box::new(greedy::GreedyUtility),
             PlannerKind::Guided => Box::new(guided::GuidedPlanner),
-            PlannerKind::Tare => Box::new(tare::TareLike::default()),
+            PlannerKind::Tare => Box::new(tare::TareLike::new(params.tare)),
+            PlannerKind::Dsvp => Box::new(dsvp::DsvpLike::new(params.dsvp)),
             PlannerKind::Rl => Box::new(rl::RlPlanner::new(policy()?, false)),
             PlannerKind::Fare => Box::new(rl::RlPlanner::new(policy()?, true)),
         })
@@ -190,4 +228,12 @@ impl fmt::Display for PlannerKind {
 /// The choice for heading to `goal` along the shortest path.
 pub(crate) fn towards(view: &PlanView<'_>, goal: NodeId) -> Option<Choice> {
     view.paths.first_hop(goal).map(|waypoint| Choice { waypoint, goal })
+}
+
+/// The choice for staying on course to `goal`, a goal chosen earlier, while it is still worth
+/// it: not yet reached, utility left, reachable. Planners that commit to a goal until then
+/// (TARE-like, DSVP-like) use it, so near-equal plans cannot alternate edge by edge.
+pub(crate) fn keep_goal(view: &PlanView<'_>, goal: Option<NodeId>) -> Option<Choice> {
+    let g = goal.filter(|&g| g != view.robot && view.utility.value(g) > 0)?;
+    towards(view, g)
 }

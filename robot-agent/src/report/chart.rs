@@ -2,10 +2,11 @@
 //! over runs) with a band from the lowest to the highest run.
 //!
 //! Lines come from plotters; text from an 8 × 8 bitmap font, so nothing depends on system
-//! font libraries.
+//! font libraries. Bands are translucent and drawn before every mean curve, so each
+//! planner's curve stays visible where bands overlap.
 
 use crate::error::{Error, Result};
-use font8x8::{BASIC_FONTS, UnicodeFonts};
+use super::text::draw_text;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -33,42 +34,9 @@ fn value_at(run: &[(f64, f64)], x: f64) -> f64 {
     run.iter().take_while(|s| s.0 <= x).last().or(run.first()).map_or(0.0, |s| s.1)
 }
 
-/// Draws `text` with its top-left corner at (x, y), each font pixel `scale` pixels, into an
-/// RGB buffer `W` pixels wide and `H` high.
+/// Draws `s` on the chart's buffer (see [`draw_text`]).
 fn text(buf: &mut [u8], x: i32, y: i32, s: &str, scale: i32, color: [u8; 3]) {
-    text_in(buf, (W, H), x, y, s, scale, color)
-}
-
-/// [`text`] into an RGB buffer of `size` (width, height) pixels.
-pub(crate) fn text_in(
-    buf: &mut [u8],
-    size: (u32, u32),
-    x: i32,
-    y: i32,
-    s: &str,
-    scale: i32,
-    color: [u8; 3],
-) {
-    let (w, h) = size;
-    for (k, ch) in s.chars().enumerate() {
-        let Some(glyph) = BASIC_FONTS.get(ch) else { continue };
-        for (row, bits) in glyph.iter().enumerate() {
-            for col in 0..8 {
-                if bits >> col & 1 == 1 {
-                    for dy in 0..scale {
-                        for dx in 0..scale {
-                            let px = x + (k as i32 * 8 + col) * scale + dx;
-                            let py = y + row as i32 * scale + dy;
-                            if (0..w as i32).contains(&px) && (0..h as i32).contains(&py) {
-                                let o = ((py as u32 * w + px as u32) * 3) as usize;
-                                buf[o..o + 3].copy_from_slice(&color);
-                            }
-                        }
-                    }
-                }
-            }
-        }
-    }
+    draw_text(buf, (W, H), (x, y), s, scale, color);
 }
 
 /// A tick step giving about five ticks over `span`.
@@ -103,10 +71,12 @@ pub fn coverage_chart(title: &str, series: &[Series], path: &Path) -> Result<()>
             ))
             .map_err(e)?;
         }
+        // Every band first (translucent, so overlapping bands stay visible), then every
+        // mean curve on top, so no planner's curve hides under another's band.
+        let n = pw.max(1);
+        let mut means = Vec::new();
         for s in series {
             let [r, g, b] = s.color;
-            let light = RGBColor(255 - (255 - r) / 4, 255 - (255 - g) / 4, 255 - (255 - b) / 4);
-            let n = pw.max(1);
             let mut mean = Vec::new();
             for i in 0..=n {
                 let x = x_max * i as f64 / n as f64;
@@ -119,11 +89,17 @@ pub fn coverage_chart(title: &str, series: &[Series], path: &Path) -> Result<()>
                     .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
                 // One pixel column per sample, so the band has no gaps.
                 let col = LEFT + i;
-                root.draw(&PathElement::new(vec![(col, px(x, lo).1), (col, px(x, hi).1)], light))
-                    .map_err(e)?;
+                root.draw(&PathElement::new(
+                    vec![(col, px(x, lo).1), (col, px(x, hi).1)],
+                    RGBColor(r, g, b).mix(0.12),
+                ))
+                .map_err(e)?;
                 mean.push((col, px(x, vals.iter().sum::<f64>() / vals.len() as f64).1));
             }
-            root.draw(&PathElement::new(mean, RGBColor(r, g, b).stroke_width(2))).map_err(e)?;
+            means.push((RGBColor(r, g, b), mean));
+        }
+        for (color, mean) in means {
+            root.draw(&PathElement::new(mean, color.stroke_width(3))).map_err(e)?;
         }
         let axis = BLACK.stroke_width(1);
         root.draw(&PathElement::new(vec![px(0.0, 1.0), px(0.0, 0.0), px(x_max, 0.0)], axis))

@@ -2,7 +2,8 @@
 //! `train.csv` (a moving average over 10 episodes on top of the raw values).
 
 use crate::error::{Error, Result};
-use crate::report::chart::{nice_step, text_in};
+use crate::report::chart::nice_step;
+use crate::report::text::draw_text;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -74,9 +75,9 @@ pub fn draw(csv: &Path, png: &Path) -> Result<()> {
         root.present().map_err(|e| err(e.to_string()))?;
     }
     for (x, y, s, scale) in labels {
-        text_in(&mut buf, (W, h), x, y, &s, scale, [20, 20, 20]);
+        draw_text(&mut buf, (W, h), (x, y), &s, scale, [20, 20, 20]);
     }
-    text_in(&mut buf, (W, h), LEFT, 8, "training episodes (raw, and mean of the last 10)", 2, [20, 20, 20]);
+    draw_text(&mut buf, (W, h), (LEFT, 8), "training episodes (raw, and mean of the last 10)", 2, [20, 20, 20]);
     image::RgbImage::from_raw(W, h, buf)
         .ok_or_else(|| err("buffer size mismatch".into()))?
         .save(png)
