@@ -177,7 +177,7 @@ fn train_command_writes_its_outputs_and_resumes() {
     let mut cfg =
         TrainConfig::parse(fare_agent::commands::train::EMBEDDED_CONFIG, "embedded").unwrap();
     cfg.net = small_net();
-    cfg.worlds.sizes = vec!["24x18".into()];
+    cfg.worlds.sizes = vec!["24x20".into()];
     cfg.imitation.episodes = 1;
     cfg.imitation.updates_per_episode = 3;
     cfg.sac.episodes = 2;
