@@ -97,6 +97,33 @@ complete_on_small_worlds! {
     small_forest_dsvp_completes_seeds_1_to_3: "forest", "dsvp";
     small_warehouse_tare_completes_seeds_1_to_3: "warehouse", "tare";
     small_warehouse_dsvp_completes_seeds_1_to_3: "warehouse", "dsvp";
+    small_indoor_rl_completes_seeds_1_to_3: "indoor", "rl";
+    small_indoor_fare_completes_seeds_1_to_3: "indoor", "fare";
+    small_forest_rl_completes_seeds_1_to_3: "forest", "rl";
+    small_forest_fare_completes_seeds_1_to_3: "forest", "fare";
+    small_warehouse_rl_completes_seeds_1_to_3: "warehouse", "rl";
+    small_warehouse_fare_completes_seeds_1_to_3: "warehouse", "fare";
+}
+
+#[test]
+fn fare_is_the_default_and_the_inline_reasoner_steers_it() {
+    let m = explore_ok(&["--world", "indoor", "--size", "small"]);
+    assert_complete(&m);
+    assert_eq!(m["planner"], "fare");
+    assert!(m["guided_steps"].as_u64().unwrap() > 0, "{m}");
+}
+
+#[test]
+fn a_bad_model_file_is_named_and_nothing_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("bad.fpm"), b"not a model").unwrap();
+    let run = robot_agent(
+        &["explore", "--quiet", "--planner", "rl", "--model", "bad.fpm", "--out", "out"],
+        dir.path(),
+    );
+    assert!(!run.ok());
+    assert!(run.stderr().contains("bad.fpm"), "{}", run.stderr());
+    assert!(!dir.path().join("out/metrics.json").exists());
 }
 
 #[test]
