@@ -17,8 +17,8 @@ use crate::PROTOCOL_VERSION;
 use crate::error::ProtocolError;
 use crate::keys::check_robot_id;
 use crate::messages::{
-    EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, Header, MapUpdateMsg, PoseMsg, StatusMsg,
-    WaypointMsg,
+    EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, Header, MapUpdateMsg, PoseMsg,
+    ReasonerStatusMsg, StatusMsg, WaypointMsg,
 };
 use crate::validate::{self, ValidationError};
 
@@ -62,6 +62,7 @@ message!(GlobalGraphMsg, "graph", 256 * KIB, validate::graph);
 message!(GlobalPathMsg, "path", 16 * KIB, validate::path);
 message!(EnvironmentMsg, "env", 16 * KIB, validate::env);
 message!(StatusMsg, "status", 4 * KIB, validate::status);
+message!(ReasonerStatusMsg, "reasoner status", 4 * KIB, validate::reasoner_status);
 message!(MapUpdateMsg, "map", 8 * MIB, validate::map);
 message!(PoseMsg, "pose", KIB, validate::pose);
 message!(WaypointMsg, "waypoint", KIB, validate::waypoint);

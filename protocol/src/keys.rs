@@ -18,8 +18,18 @@ pub const ALL_ENVS: &str = "fare/*/env";
 pub const ALL_AGENTS_ALIVE: &str = "fare/*/alive/agent";
 
 /// Topics after `fare/<robot>/`, as [`robot_of`] recognises them.
-const TOPICS: [&str; 9] =
-    ["graph", "path", "env", "status", "map", "pose", "waypoint", "alive/agent", "alive/reasoner"];
+const TOPICS: [&str; 10] = [
+    "graph",
+    "path",
+    "env",
+    "status",
+    "status/reasoner",
+    "map",
+    "pose",
+    "waypoint",
+    "alive/agent",
+    "alive/reasoner",
+];
 
 /// Robot → reasoner: the robot's pruned global belief graph ([`GlobalGraphMsg`](crate::GlobalGraphMsg)).
 pub fn graph(robot: &str) -> String {
@@ -39,6 +49,12 @@ pub fn env(robot: &str) -> String {
 /// Robot → anyone: telemetry ([`StatusMsg`](crate::StatusMsg)).
 pub fn status(robot: &str) -> String {
     format!("fare/{robot}/status")
+}
+
+/// Reasoner → anyone: the reasoner's telemetry for robot `robot`
+/// ([`ReasonerStatusMsg`](crate::ReasonerStatusMsg)).
+pub fn reasoner_status(robot: &str) -> String {
+    format!("fare/{robot}/status/reasoner")
 }
 
 /// Hardware adapter → robot agent: occupancy map update ([`MapUpdateMsg`](crate::MapUpdateMsg)).
@@ -104,6 +120,7 @@ mod tests {
         assert_eq!(path("r7"), "fare/r7/path");
         assert_eq!(env("r7"), "fare/r7/env");
         assert_eq!(status("r7"), "fare/r7/status");
+        assert_eq!(reasoner_status("r7"), "fare/r7/status/reasoner");
         assert_eq!(map("r7"), "fare/r7/map");
         assert_eq!(pose("r7"), "fare/r7/pose");
         assert_eq!(waypoint("r7"), "fare/r7/waypoint");
@@ -113,8 +130,18 @@ mod tests {
 
     #[test]
     fn robot_of_inverts_every_key() {
-        let builders: [fn(&str) -> String; 9] =
-            [graph, path, env, status, map, pose, waypoint, agent_alive, reasoner_alive];
+        let builders: [fn(&str) -> String; 10] = [
+            graph,
+            path,
+            env,
+            status,
+            reasoner_status,
+            map,
+            pose,
+            waypoint,
+            agent_alive,
+            reasoner_alive,
+        ];
         for build in builders {
             assert_eq!(robot_of(&build("robot_1-a")), Some("robot_1-a"));
         }

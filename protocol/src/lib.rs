@@ -6,7 +6,8 @@
 //!   sequence number, timestamp). The robot publishes its pruned global belief graph
 //!   ([`GlobalGraphMsg`]), a description of its environment ([`EnvironmentMsg`]) and telemetry
 //!   ([`StatusMsg`]); the reasoner answers a graph with a global path ([`GlobalPathMsg`]) whose
-//!   `graph_seq` names the graph it was planned on. On a real robot a hardware adapter feeds the
+//!   `graph_seq` names the graph it was planned on, and reports its LLM telemetry
+//!   ([`ReasonerStatusMsg`]). On a real robot a hardware adapter feeds the
 //!   agent occupancy maps ([`MapUpdateMsg`]) and poses ([`PoseMsg`]) and drives to its waypoints
 //!   ([`WaypointMsg`]).
 //! - [`codec`]: [`encode`] and [`decode`], bincode 2 under a size limit per kind
@@ -25,6 +26,7 @@
 //! | `fare/<robot>/path`          | [`GlobalPathMsg`]  | reasoner → robot        | 16 KiB  |
 //! | `fare/<robot>/env`           | [`EnvironmentMsg`] | robot → reasoner        | 16 KiB  |
 //! | `fare/<robot>/status`        | [`StatusMsg`]      | robot → anyone          | 4 KiB   |
+//! | `fare/<robot>/status/reasoner`| [`ReasonerStatusMsg`] | reasoner → anyone   | 4 KiB   |
 //! | `fare/<robot>/map`           | [`MapUpdateMsg`]   | hardware → robot        | 8 MiB   |
 //! | `fare/<robot>/pose`          | [`PoseMsg`]        | hardware → robot        | 1 KiB   |
 //! | `fare/<robot>/waypoint`      | [`WaypointMsg`]    | robot → hardware        | 1 KiB   |
@@ -78,7 +80,8 @@ pub use codec::{MAX_PAYLOAD_BYTES, Message, decode, encode};
 pub use error::ProtocolError;
 pub use messages::{
     EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, GraphEdge, GraphNode, GuidanceMode, Header,
-    MapUpdateMsg, PathSource, Point, PoseMsg, StatusMsg, WaypointMsg,
+    MapUpdateMsg, PathSource, Point, PoseMsg, ReasonerStatusMsg, RejectCount, StatusMsg,
+    WaypointMsg,
 };
 pub use validate::{ValidationError, check_path_against_graph};
 

@@ -111,13 +111,17 @@ pub struct GraphEdge {
 
 /// Who chose a [`GlobalPathMsg`].
 ///
-/// Layout: varint variant index (`Heuristic` 0, `Llm` 1), one byte.
+/// Layout: varint variant index (`Heuristic` 0, `Llm` 1, `RuleFallback` 2), one byte. New
+/// variants go at the end so that older indices keep their meaning.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum PathSource {
-    /// The reasoner's own heuristic (no LLM answer, or the LLM's answer was refused).
+    /// The reasoner's own heuristic: no LLM is configured, or its answer is still pending.
     Heuristic,
     /// The LLM's choice, checked against the graph.
     Llm,
+    /// The heuristic's answer given in place of an LLM answer that failed or was refused
+    /// (after its retry): timeout, HTTP error, truncated or invalid path.
+    RuleFallback,
 }
 
 /// A global path the reasoner proposes to the robot.
@@ -197,6 +201,59 @@ pub struct StatusMsg {
     pub coverage: Option<f64>,
     /// Robot position, metres, world frame.
     pub pose: Point,
+}
+
+/// One reason the reasoner refused or lost LLM answers, and how often.
+///
+/// Layout: `reason` string, `count` varint.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RejectCount {
+    /// Short snake_case reason, e.g. `unknown_id`, `not_adjacent`, `timeout` (≤ 64 bytes).
+    pub reason: String,
+    /// Answers lost for that reason since the reasoner started serving this robot.
+    pub count: u64,
+}
+
+/// The reasoner's telemetry for one robot: its LLM calls and the paths it published.
+///
+/// Key: `fare/<robot>/status/reasoner` (reasoner → anyone, see
+/// [`keys::reasoner_status`](crate::keys::reasoner_status)).
+/// Layout: header, nine counters as varints, `latency_ms_p50`, `latency_ms_p95`,
+/// `latency_ms_max` f64, `rejected` (varint count, then [`RejectCount`]s), `strategy` string.
+/// Limit: 4 KiB encoded, at most [`MAX_REJECT_REASONS`](crate::validate::MAX_REJECT_REASONS)
+/// reasons.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReasonerStatusMsg {
+    /// Common header (`seq` counts this robot's reasoner status messages).
+    pub header: Header,
+    /// HTTP requests sent to the LLM server (retries included).
+    pub llm_calls: u64,
+    /// LLM answers that were valid paths.
+    pub llm_valid: u64,
+    /// Retries sent after a refused answer.
+    pub llm_retries: u64,
+    /// Requests that ran past their timeout.
+    pub llm_timeouts: u64,
+    /// Prompt tokens over all calls, as the server reported them.
+    pub prompt_tokens: u64,
+    /// Completion tokens over all calls, as the server reported them.
+    pub completion_tokens: u64,
+    /// Paths published that the LLM chose.
+    pub paths_llm: u64,
+    /// Paths published from the heuristic while no LLM answer was due.
+    pub paths_heuristic: u64,
+    /// Heuristic paths published because the LLM's answer failed.
+    pub paths_rule_fallback: u64,
+    /// Median LLM call latency, milliseconds (0 before the first call).
+    pub latency_ms_p50: f64,
+    /// 95th-percentile LLM call latency, milliseconds.
+    pub latency_ms_p95: f64,
+    /// Slowest LLM call, milliseconds.
+    pub latency_ms_max: f64,
+    /// Refused or lost answers by reason.
+    pub rejected: Vec<RejectCount>,
+    /// Name of the strategy in force for this robot.
+    pub strategy: String,
 }
 
 /// An occupancy grid from the hardware adapter (a ROS `nav_msgs/OccupancyGrid` in spirit).

@@ -14,8 +14,8 @@ use std::collections::{HashMap, HashSet};
 use thiserror::Error;
 
 use crate::messages::{
-    EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, MapUpdateMsg, Point, PoseMsg, StatusMsg,
-    WaypointMsg,
+    EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, MapUpdateMsg, Point, PoseMsg,
+    ReasonerStatusMsg, StatusMsg, WaypointMsg,
 };
 
 /// Most nodes in a [`GlobalGraphMsg`].
@@ -30,6 +30,12 @@ pub const MAX_STRATEGY_BYTES: usize = 8192;
 pub const MAX_DESCRIPTION_BYTES: usize = 8192;
 /// Most cells in a [`MapUpdateMsg`] (e.g. 4000 × 2000, 400 m × 200 m at 0.1 m).
 pub const MAX_MAP_CELLS: usize = 8_000_000;
+/// Most reasons in a [`ReasonerStatusMsg::rejected`].
+pub const MAX_REJECT_REASONS: usize = 32;
+/// Longest reason in a [`ReasonerStatusMsg::rejected`], in bytes.
+pub const MAX_REASON_BYTES: usize = 64;
+/// Longest [`ReasonerStatusMsg::strategy`], in bytes.
+pub const MAX_STATUS_STRATEGY_BYTES: usize = 256;
 /// Largest distance, per coordinate in metres, between a path waypoint and its node's position.
 pub const WAYPOINT_TOLERANCE_M: f64 = 1e-6;
 
@@ -52,6 +58,14 @@ pub enum ValidationError {
         edge: usize,
         /// The cost found, metres.
         cost_m: f64,
+    },
+    /// A latency in a reasoner status is negative.
+    #[error("{field} is {value} ms, below zero")]
+    NegativeLatency {
+        /// Which field, e.g. `latency_ms_p95`.
+        field: &'static str,
+        /// The value found, milliseconds.
+        value: f64,
     },
     /// Two graph nodes share an id.
     #[error("node id {id} appears more than once")]
@@ -284,6 +298,24 @@ pub(crate) fn status(s: &StatusMsg) -> Result<(), ValidationError> {
         }
     }
     point("pose", &s.pose)
+}
+
+pub(crate) fn reasoner_status(s: &ReasonerStatusMsg) -> Result<(), ValidationError> {
+    for (field, v) in [
+        ("latency_ms_p50", s.latency_ms_p50),
+        ("latency_ms_p95", s.latency_ms_p95),
+        ("latency_ms_max", s.latency_ms_max),
+    ] {
+        finite(|| field.into(), v)?;
+        if v < 0.0 {
+            return Err(ValidationError::NegativeLatency { field, value: v });
+        }
+    }
+    at_most("reject reasons", s.rejected.len(), MAX_REJECT_REASONS)?;
+    for r in &s.rejected {
+        text("rejected.reason", &r.reason, MAX_REASON_BYTES)?;
+    }
+    text("strategy", &s.strategy, MAX_STATUS_STRATEGY_BYTES)
 }
 
 pub(crate) fn map(m: &MapUpdateMsg) -> Result<(), ValidationError> {

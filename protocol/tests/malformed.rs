@@ -563,3 +563,57 @@ proptest! {
         truncations_fail(&w)?;
     }
 }
+
+fn reasoner_status() -> fare_protocol::ReasonerStatusMsg {
+    fare_protocol::ReasonerStatusMsg {
+        header: Header::new("r1", 1, 1_767_225_600_000),
+        llm_calls: 3,
+        llm_valid: 1,
+        llm_retries: 1,
+        llm_timeouts: 0,
+        prompt_tokens: 900,
+        completion_tokens: 40,
+        paths_llm: 1,
+        paths_heuristic: 5,
+        paths_rule_fallback: 1,
+        latency_ms_p50: 800.0,
+        latency_ms_p95: 1200.0,
+        latency_ms_max: 1300.0,
+        rejected: vec![fare_protocol::RejectCount { reason: "unknown_id".into(), count: 2 }],
+        strategy: "rules: warehouse".into(),
+    }
+}
+
+#[test]
+fn reasoner_status_rejects_negative_or_nan_latencies() {
+    assert!(encode(&reasoner_status()).is_ok());
+    let mut s = reasoner_status();
+    s.latency_ms_p95 = -1.0;
+    assert!(matches!(rejected(&s), ValidationError::NegativeLatency { field: "latency_ms_p95", .. }));
+    s.latency_ms_p95 = f64::NAN;
+    assert!(matches!(rejected(&s), ValidationError::NonFinite { .. }));
+}
+
+#[test]
+fn reasoner_status_rejects_more_than_32_reasons_and_long_reasons() {
+    let mut s = reasoner_status();
+    s.rejected = (0..33)
+        .map(|i| fare_protocol::RejectCount { reason: format!("r{i}"), count: 1 })
+        .collect();
+    assert!(matches!(rejected(&s), ValidationError::TooMany { .. }));
+    let mut s = reasoner_status();
+    s.rejected[0].reason = "x".repeat(65);
+    assert!(matches!(rejected(&s), ValidationError::TextTooLong { .. }));
+}
+
+#[test]
+fn path_source_indices_are_stable_on_the_wire() {
+    // Older receivers know 0 and 1; the new variant is appended as 2.
+    for (source, byte) in
+        [(PathSource::Heuristic, 0u8), (PathSource::Llm, 1), (PathSource::RuleFallback, 2)]
+    {
+        let mut p = path_on_grid(&[10, 13]);
+        p.source = source;
+        assert_eq!(*raw(&p).last().unwrap(), byte);
+    }
+}

@@ -2,7 +2,8 @@
 
 use fare_protocol::{
     EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, GraphEdge, GraphNode, GuidanceMode, Header,
-    MapUpdateMsg, Message, PROTOCOL_VERSION, PathSource, Point, PoseMsg, StatusMsg, WaypointMsg,
+    MapUpdateMsg, Message, PROTOCOL_VERSION, PathSource, Point, PoseMsg, ReasonerStatusMsg,
+    RejectCount, StatusMsg, WaypointMsg,
     check_path_against_graph, decode, encode,
 };
 use proptest::prelude::*;
@@ -73,7 +74,7 @@ pub fn graph() -> impl Strategy<Value = GlobalGraphMsg> {
 }
 
 fn source() -> impl Strategy<Value = PathSource> {
-    prop_oneof![Just(PathSource::Heuristic), Just(PathSource::Llm)]
+    prop_oneof![Just(PathSource::Heuristic), Just(PathSource::Llm), Just(PathSource::RuleFallback)]
 }
 
 /// A path valid on its own (not checked against any graph), up to the 256-node limit.
@@ -150,6 +151,31 @@ pub fn status() -> impl Strategy<Value = StatusMsg> {
             }
         },
     )
+}
+
+pub fn reasoner_status() -> impl Strategy<Value = ReasonerStatusMsg> {
+    let reasons = proptest::collection::vec(("[a-z_]{1,64}", any::<u64>()), 0..=32);
+    (header(), [any::<u64>(); 9], [0.0..1e7f64, 0.0..1e7f64, 0.0..1e7f64], reasons, "\\PC{0,64}")
+        .prop_map(|(header, c, [p50, p95, max], reasons, strategy)| ReasonerStatusMsg {
+            header,
+            llm_calls: c[0],
+            llm_valid: c[1],
+            llm_retries: c[2],
+            llm_timeouts: c[3],
+            prompt_tokens: c[4],
+            completion_tokens: c[5],
+            paths_llm: c[6],
+            paths_heuristic: c[7],
+            paths_rule_fallback: c[8],
+            latency_ms_p50: p50,
+            latency_ms_p95: p95,
+            latency_ms_max: max,
+            rejected: reasons
+                .into_iter()
+                .map(|(reason, count)| RejectCount { reason, count })
+                .collect(),
+            strategy,
+        })
 }
 
 pub fn map() -> impl Strategy<Value = MapUpdateMsg> {
@@ -229,6 +255,11 @@ proptest! {
 
     #[test]
     fn statuses_roundtrip(m in status()) {
+        roundtrips(&m)?;
+    }
+
+    #[test]
+    fn reasoner_statuses_roundtrip(m in reasoner_status()) {
         roundtrips(&m)?;
     }
 
