@@ -1,18 +1,128 @@
-//! Configuration of the reasoner service: a TOML file (heuristic weights, strategy name) and
-//! a Zenoh JSON5 file, with command-line overrides applied on top.
+//! Configuration of the reasoner service: a TOML file (heuristic weights, strategy name, the
+//! LLM endpoint) and a Zenoh JSON5 file, with command-line overrides applied on top.
 
 use crate::heuristic::HeuristicWeights;
+use crate::llm::{Dialect, LlmConfig};
 use crate::service::ServiceConfig;
 use serde::Deserialize;
 use std::path::Path;
+use std::time::Duration;
 
 /// The TOML file as written; every key optional.
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct File {
     strategy: Option<String>,
+    status_period_s: Option<f64>,
     #[serde(default)]
     weights: Weights,
+    #[serde(default)]
+    llm: LlmFile,
+}
+
+/// The `[llm]` table; the LLM is used when `url` is set (here or by `--llm-url`).
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LlmFile {
+    url: Option<String>,
+    model: Option<String>,
+    dialect: Option<String>,
+    api_key_env: Option<String>,
+    connect_timeout_s: Option<f64>,
+    timeout_s: Option<f64>,
+    max_tokens_path: Option<u32>,
+    max_tokens_strategy: Option<u32>,
+    temperature: Option<f64>,
+    max_concurrent: Option<usize>,
+    join_hops: Option<bool>,
+    min_interval_s: Option<f64>,
+}
+
+/// Command-line settings of the LLM, applied over the file's `[llm]` table.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LlmOverrides {
+    /// `--llm-url`.
+    pub url: Option<String>,
+    /// `--model`.
+    pub model: Option<String>,
+    /// `--dialect`.
+    pub dialect: Option<String>,
+    /// `--llm-timeout-s`.
+    pub timeout_s: Option<f64>,
+    /// `--max-tokens` (graph reasoning).
+    pub max_tokens: Option<u32>,
+    /// `--llm-concurrency`.
+    pub max_concurrent: Option<usize>,
+}
+
+/// Reads the service configuration and applies `over` on top; the LLM is enabled when a URL
+/// is given by either.
+///
+/// # Errors
+/// A message naming the file (or flag) and the key at fault.
+pub fn load_config_with_llm(path: Option<&Path>, over: &LlmOverrides) -> Result<ServiceConfig, String> {
+    let (mut cfg, file) = read(path)?;
+    let name = path.map_or("command line".to_string(), |p| format!("config {}", p.display()));
+    let f = file.llm;
+    let d = LlmConfig::default();
+    let secs = |v: Option<f64>, dflt: Duration, key: &str, zero_ok: bool| match v {
+        Some(v) if v.is_finite() && (v > 0.0 || (zero_ok && v == 0.0)) && v < 86_400.0 => {
+            Ok(Duration::from_secs_f64(v))
+        }
+        Some(v) => Err(format!("{name}: llm.{key} must be a positive number of seconds, got {v}")),
+        None => Ok(dflt),
+    };
+    let dialect = match over.dialect.as_deref().or(f.dialect.as_deref()) {
+        Some(s) => s.parse::<Dialect>().map_err(|e| format!("{name}: llm.{e}"))?,
+        None => d.dialect,
+    };
+    let max_tokens_path = over.max_tokens.or(f.max_tokens_path).unwrap_or(d.max_tokens_path);
+    let max_tokens_strategy = f.max_tokens_strategy.unwrap_or(d.max_tokens_strategy);
+    for (key, v) in [("max_tokens_path", max_tokens_path), ("max_tokens_strategy", max_tokens_strategy)] {
+        if !(16..=32_768).contains(&v) {
+            return Err(format!("{name}: llm.{key} must be in 16..=32768, got {v}"));
+        }
+    }
+    let max_concurrent = over.max_concurrent.or(f.max_concurrent).unwrap_or(d.max_concurrent);
+    if !(1..=256).contains(&max_concurrent) {
+        return Err(format!("{name}: llm.max_concurrent must be in 1..=256, got {max_concurrent}"));
+    }
+    let temperature = f.temperature.unwrap_or(d.temperature);
+    if !(temperature.is_finite() && (0.0..=2.0).contains(&temperature)) {
+        return Err(format!("{name}: llm.temperature must be in 0..=2, got {temperature}"));
+    }
+    let llm = LlmConfig {
+        url: over.url.clone().or(f.url).unwrap_or_default(),
+        model: over.model.clone().or(f.model).unwrap_or_default(),
+        dialect,
+        api_key_env: f.api_key_env.unwrap_or(d.api_key_env),
+        connect_timeout: secs(f.connect_timeout_s, d.connect_timeout, "connect_timeout_s", false)?,
+        timeout: secs(over.timeout_s.or(f.timeout_s), d.timeout, "timeout_s", false)?,
+        max_tokens_path,
+        max_tokens_strategy,
+        temperature,
+        max_concurrent,
+        join_hops: f.join_hops.unwrap_or(d.join_hops),
+        min_interval: secs(f.min_interval_s, d.min_interval, "min_interval_s", true)?,
+    };
+    if !llm.url.is_empty() {
+        if !(llm.url.starts_with("http://") || llm.url.starts_with("https://")) {
+            return Err(format!("{name}: llm.url must start with http:// or https://, got {:?}", llm.url));
+        }
+        if llm.model.is_empty() {
+            return Err(format!("{name}: an LLM url needs a model name (llm.model or --model)"));
+        }
+        cfg.llm = Some(llm);
+    }
+    Ok(cfg)
+}
+
+/// Reads the service configuration; `None` gives the defaults.
+///
+/// # Errors
+/// A message naming the file and the key at fault.
+pub fn load_service_config(path: Option<&Path>) -> Result<ServiceConfig, String> {
+    load_config_with_llm(path, &LlmOverrides::default())
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -22,12 +132,12 @@ struct Weights {
     distance: Option<f64>,
     periphery: Option<f64>,
     switch_margin: Option<f64>,
+    dead_end: Option<f64>,
 }
 
-/// Reads the service configuration; `None` gives the defaults.
-pub fn load_service_config(path: Option<&Path>) -> Result<ServiceConfig, String> {
+fn read(path: Option<&Path>) -> Result<(ServiceConfig, File), String> {
     let mut cfg = ServiceConfig::default();
-    let Some(path) = path else { return Ok(cfg) };
+    let Some(path) = path else { return Ok((cfg, File::default())) };
     let name = path.display();
     let text = std::fs::read_to_string(path).map_err(|e| format!("config {name}: {e}"))?;
     let f: File = toml::from_str(&text).map_err(|e| format!("config {name}: {}", e.message()))?;
@@ -44,11 +154,24 @@ pub fn load_service_config(path: Option<&Path>) -> Result<ServiceConfig, String>
         distance: pick(f.weights.distance, w.distance, "distance")?,
         periphery: pick(f.weights.periphery, w.periphery, "periphery")?,
         switch_margin: pick(f.weights.switch_margin, w.switch_margin, "switch_margin")?,
+        dead_end: match f.weights.dead_end {
+            Some(v) if v.is_finite() && (-0.9..=10.0).contains(&v) => v,
+            Some(v) => {
+                return Err(format!("config {name}: weights.dead_end must be in -0.9..=10, got {v}"));
+            }
+            None => w.dead_end,
+        },
     };
-    if let Some(s) = f.strategy {
+    if let Some(s) = f.strategy.clone() {
         cfg.strategy = s;
     }
-    Ok(cfg)
+    if let Some(p) = f.status_period_s {
+        if !(p.is_finite() && (0.05..=3600.0).contains(&p)) {
+            return Err(format!("config {name}: status_period_s must be in 0.05..=3600, got {p}"));
+        }
+        cfg.status_period = Duration::from_secs_f64(p);
+    }
+    Ok((cfg, f))
 }
 
 /// A Zenoh config: the JSON5 file if given (else zenoh's defaults with multicast scouting
@@ -102,6 +225,14 @@ mod tests {
             ("[weights]\ndistance = -1.0\n", "weights.distance must be"),
             ("[weights]\nspeed = 1.0\n", "unknown field `speed`"),
             ("strategy = 3\n", "invalid type"),
+            ("[weights]\ndead_end = -2.0\n", "weights.dead_end must be"),
+            ("[llm]\nurl = \"ftp://x\"\nmodel = \"m\"\n", "llm.url must start"),
+            ("[llm]\nurl = \"http://x\"\n", "needs a model name"),
+            ("[llm]\ndialect = \"vllm\"\n", "dialect must be"),
+            ("[llm]\ntimeout_s = 0\n", "llm.timeout_s must be"),
+            ("[llm]\nmax_concurrent = 0\n", "llm.max_concurrent must be"),
+            ("[llm]\nmax_tokens_path = 1\n", "llm.max_tokens_path must be"),
+            ("[llm]\ntemprature = 1\n", "unknown field `temprature`"),
         ] {
             std::fs::write(&p, text).unwrap();
             let e = load_service_config(Some(&p)).unwrap_err();
@@ -112,6 +243,17 @@ mod tests {
                 .unwrap_err()
                 .contains("missing.toml")
         );
+        std::fs::write(&p, "[llm]\ntimeout_s = 90\nmax_concurrent = 2\n").unwrap();
+        assert_eq!(load_service_config(Some(&p)).unwrap().llm, None, "no url: no LLM");
+        let over = LlmOverrides {
+            url: Some("http://127.0.0.1:9/v1".into()),
+            model: Some("qwen3".into()),
+            dialect: Some("ollama".into()),
+            ..LlmOverrides::default()
+        };
+        let llm = load_config_with_llm(Some(&p), &over).unwrap().llm.unwrap();
+        assert_eq!((llm.timeout, llm.max_concurrent), (Duration::from_secs(90), 2));
+        assert_eq!((llm.dialect, llm.model.as_str()), (Dialect::Ollama, "qwen3"));
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -4,14 +4,21 @@
 //! metre of path (`utility` sharpens or flattens the utility term, `distance` adds a fixed
 //! detour cost), boosted towards the periphery of the known graph (finish corners and edges
 //! early rather than leave them for a long backtrack, as the FARE paper observes) — and
-//! returns the shortest path to the best one. It commits to its target: a new one must score
-//! `switch_margin` times better, so the robot is not sent back and forth as utilities change.
+//! returns the shortest path to the best one. Dead ends (unexplored leaves of the global graph)
+//! are cleared first or left for last as `dead_end` says. It commits to its target: a new one
+//! must score `switch_margin` times better, so the robot is not sent back and forth as
+//! utilities change. The weights come from the configuration file or from the environment's
+//! strategy ([`crate::strategy::weights`]).
+//!
+//! [`plan`] is synchronous and deterministic (the same graph, memory and weights give the same
+//! path), so it can also run inline in the robot's own loop.
 
 use fare_protocol::GlobalGraphMsg;
 use std::cmp::Ordering;
 use std::collections::{BTreeSet, BinaryHeap, HashMap, VecDeque};
 
-/// Parameters of the score `utility^u / (cost + distance) × (1 + periphery × r/r_max)`.
+/// Parameters of the score
+/// `utility^u / (cost + distance) × (1 + periphery × r/r_max) × (1 + dead_end if a leaf)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HeuristicWeights {
     /// Exponent of the node's summed utility (1 = gain per metre; 0 = nearest first).
@@ -22,11 +29,27 @@ pub struct HeuristicWeights {
     pub periphery: f64,
     /// A new target must score this many times the current one to replace it (≥ 1).
     pub switch_margin: f64,
+    /// Boost (> 0: clear dead ends while near) or penalty (< 0, down to −0.9: leave them for
+    /// last) for an unexplored node with a single edge; 0 = no difference.
+    pub dead_end: f64,
 }
 
 impl Default for HeuristicWeights {
     fn default() -> Self {
-        Self { utility: 1.0, distance: 4.0, periphery: 0.0, switch_margin: 1.5 }
+        Self { utility: 1.0, distance: 4.0, periphery: 0.0, switch_margin: 1.5, dead_end: 0.0 }
+    }
+}
+
+impl HeuristicWeights {
+    /// The weights as a JSON object (for `characterize` and logs).
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "utility": self.utility,
+            "distance": self.distance,
+            "periphery": self.periphery,
+            "switch_margin": self.switch_margin,
+            "dead_end": self.dead_end,
+        })
     }
 }
 
@@ -109,9 +132,17 @@ pub fn plan(g: &GlobalGraphMsg, memory: &Memory, w: &HeuristicWeights) -> Option
     let (cx, cy) = g.nodes.iter().fold((0.0, 0.0), |(x, y), v| (x + v.x / n, y + v.y / n));
     let radius = |v: &fare_protocol::GraphNode| ((v.x - cx).powi(2) + (v.y - cy).powi(2)).sqrt();
     let rmax = g.nodes.iter().map(radius).fold(1e-9, f64::max);
+    let mut degree: HashMap<u32, usize> = HashMap::new();
+    for e in &g.edges {
+        *degree.entry(e.a).or_default() += 1;
+        *degree.entry(e.b).or_default() += 1;
+    }
+    let dead_end = 1.0 + w.dead_end.max(-0.9);
     let score = |v: &fare_protocol::GraphNode| {
+        let leaf = v.id != g.robot_node && degree.get(&v.id).copied().unwrap_or(0) <= 1;
         (v.utility.max(1) as f64).powf(w.utility) / (dist[&v.id].0 + w.distance.max(1e-3))
             * (1.0 + w.periphery * radius(v) / rmax)
+            * if leaf { dead_end } else { 1.0 }
     };
     let mut best =
         *candidates.iter().max_by(|a, b| score(a).total_cmp(&score(b)).then(b.id.cmp(&a.id)))?;

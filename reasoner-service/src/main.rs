@@ -1,20 +1,27 @@
 //! `reasoner-service`: serves global paths to every robot on the Zenoh network until SIGINT
-//! or SIGTERM.
+//! or SIGTERM; `reasoner-service characterize "<description>"` prints a characterisation and
+//! strategy as JSON.
 
-use clap::Parser;
-use fare_reasoner::config::{load_service_config, zenoh_config};
+use clap::{Parser, Subcommand};
+use fare_reasoner::config::{LlmOverrides, load_config_with_llm, zenoh_config};
+use fare_reasoner::llm::{LlmClient, generate};
+use fare_reasoner::strategy::weights::weights_for;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// FARE reasoner service: subscribes to `fare/*/graph`, publishes `fare/<robot>/path`.
+/// FARE reasoner service: subscribes to `fare/*/graph` and `fare/*/env`, publishes
+/// `fare/<robot>/path` and `fare/<robot>/status/reasoner`.
 #[derive(Debug, Parser)]
 #[command(name = "reasoner-service", version, about)]
 struct Cli {
+    /// Without a subcommand: serve.
+    #[command(subcommand)]
+    command: Option<Cmd>,
     /// Zenoh session config (JSON5), e.g. configs/zenoh/reasoner-client.json5.
     #[arg(long)]
     zenoh_config: Option<PathBuf>,
-    /// Service config (TOML): strategy name and heuristic weights.
-    #[arg(long)]
+    /// Service config (TOML): strategy name, heuristic weights, [llm] endpoint.
+    #[arg(long, global = true)]
     config: Option<PathBuf>,
     /// Zenoh mode override: peer or client.
     #[arg(long)]
@@ -25,9 +32,39 @@ struct Cli {
     /// Endpoints to listen on (override).
     #[arg(long)]
     listen: Vec<String>,
+    /// Base URL of an OpenAI-compatible LLM server (enables the LLM reasoner), e.g.
+    /// http://127.0.0.1:8000.
+    #[arg(long, global = true)]
+    llm_url: Option<String>,
+    /// Model name as the LLM server knows it, e.g. Qwen/Qwen3-14B or qwen3:14b.
+    #[arg(long, global = true)]
+    model: Option<String>,
+    /// Server dialect: openai (vLLM, SGLang, llama-server, Ollama /v1), llama-cpp-python, or
+    /// ollama (native /api/chat).
+    #[arg(long, global = true)]
+    dialect: Option<String>,
+    /// Total timeout of one LLM request, seconds.
+    #[arg(long, global = true)]
+    llm_timeout_s: Option<f64>,
+    /// max_tokens of a path answer.
+    #[arg(long, global = true)]
+    max_tokens: Option<u32>,
+    /// LLM requests in flight at once, over all robots.
+    #[arg(long, global = true)]
+    llm_concurrency: Option<usize>,
     /// Log filter (tracing env-filter syntax).
-    #[arg(long, default_value = "info", env = "FARE_LOG")]
+    #[arg(long, default_value = "info", env = "FARE_LOG", global = true)]
     log: String,
+}
+
+#[derive(Debug, Subcommand)]
+enum Cmd {
+    /// Print the characterisation and strategy of a description as JSON (from the LLM when
+    /// --llm-url is given, else from keywords and the rule table; the JSON says which).
+    Characterize {
+        /// The environment description, e.g. "indoor warehouse with narrow aisles".
+        description: String,
+    },
 }
 
 fn main() -> ExitCode {
@@ -48,11 +85,38 @@ fn main() -> ExitCode {
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
-    let cfg = load_service_config(cli.config.as_deref()).map_err(anyhow::Error::msg)?;
+    let over = LlmOverrides {
+        url: cli.llm_url.clone(),
+        model: cli.model.clone(),
+        dialect: cli.dialect.clone(),
+        timeout_s: cli.llm_timeout_s,
+        max_tokens: cli.max_tokens,
+        max_concurrent: cli.llm_concurrency,
+    };
+    let cfg = load_config_with_llm(cli.config.as_deref(), &over).map_err(anyhow::Error::msg)?;
+    let rt = tokio::runtime::Runtime::new()?;
+    if let Some(Cmd::Characterize { description }) = &cli.command {
+        if description.len() > fare_protocol::validate::MAX_DESCRIPTION_BYTES {
+            anyhow::bail!(
+                "the description has {} bytes, more than {}",
+                description.len(),
+                fare_protocol::validate::MAX_DESCRIPTION_BYTES
+            );
+        }
+        let client = cfg.llm.clone().map(LlmClient::new).transpose().map_err(anyhow::Error::msg)?;
+        let (g, errors) = rt.block_on(generate(client.as_ref(), description));
+        for e in &errors {
+            tracing::warn!(reason = e.reason(), "LLM answer refused, rules used instead: {e}");
+        }
+        let mut out = serde_json::to_value(&g)?;
+        out["weights"] = serde_json::to_value(weights_for(&g.strategy).to_json())?;
+        out["llm_errors"] = errors.iter().map(|e| e.to_string()).collect();
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
     let zcfg =
         zenoh_config(cli.zenoh_config.as_deref(), cli.mode.as_deref(), &cli.connect, &cli.listen)
             .map_err(anyhow::Error::msg)?;
-    let rt = tokio::runtime::Runtime::new()?;
     rt.block_on(async move {
         // Watch the signals before anything else, so an early SIGTERM is a clean shutdown too.
         let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())?;
@@ -74,6 +138,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             "reasoner-service: {} graphs, {} paths, {} rejected, {} robots",
             stats.graphs, stats.paths, stats.rejected, stats.robots
         );
+        println!("reasoner-service telemetry: {}", serde_json::to_string(&stats.llm)?);
         anyhow::Ok(())
     })
 }

@@ -1,39 +1,71 @@
-//! The reasoner service loop: graphs in on `fare/*/graph`, paths out on `fare/<robot>/path`.
+//! The reasoner service loop: graphs in on `fare/*/graph`, environment descriptions in on
+//! `fare/*/env`, paths out on `fare/<robot>/path`, telemetry out on
+//! `fare/<robot>/status/reasoner`.
 //!
-//! One service serves many robots: it keeps a [`Memory`] per robot id (taken from the key),
-//! declares the liveliness token `fare/<robot>/alive/reasoner` for every robot it serves, and
-//! answers each graph with the heuristic reasoner. A payload that does not decode, or whose
-//! robot id disagrees with its key, is logged, counted and dropped. A path is published only
-//! after it has been checked against the graph it answers.
+//! One service serves many robots: it keeps a [`Memory`], a strategy and [`Telemetry`] per
+//! robot id (taken from the key) and declares the liveliness token
+//! `fare/<robot>/alive/reasoner` for every robot it serves. A payload that does not decode,
+//! or whose robot id disagrees with its key, is logged, counted and dropped.
+//!
+//! Every graph is answered at once by the heuristic reasoner (weighted by the robot's
+//! strategy). With an LLM configured, a graph also starts an LLM request for that robot in a
+//! spawned task when none is pending, so the Zenoh loop never waits on the LLM: the robot
+//! keeps getting heuristic paths meanwhile. Each graph is asked about at most once, and
+//! server-side failures (timeouts, HTTP errors) back off from 1 s up to 30 s. A valid LLM answer is checked again against the
+//! robot's newest graph before it is published (source [`PathSource::Llm`]); a failed one
+//! (after its retry) is replaced by the heuristic's answer on the newest graph (source
+//! [`PathSource::RuleFallback`]). No path is published before
+//! [`check_path_against_graph`] accepts it.
+//!
+//! A description is characterised once and cached for every robot that sends it: at once by
+//! the rule table, then — with an LLM — by the LLM's answer when it comes.
 
-use crate::heuristic::{HeuristicWeights, Memory, plan};
-use fare_protocol::codec::{decode, encode};
+use crate::heuristic::{HeuristicWeights, Memory, plan, shortest_paths};
+use crate::llm::answer::check_path;
+use crate::llm::{LlmClient, LlmConfig, PathAnswer, ask_path, generate};
+use crate::strategy::weights::weights_for;
+use crate::strategy::{GeneratedStrategy, Origin, StrategyCache};
+use crate::telemetry::Telemetry;
+use fare_protocol::codec::{Message, decode, encode};
 use fare_protocol::validate::check_path_against_graph;
 use fare_protocol::{
-    GlobalGraphMsg, GlobalPathMsg, Header, PROTOCOL_VERSION, PathSource, Point, keys,
+    EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, Header, PROTOCOL_VERSION, PathSource, Point,
+    keys,
 };
-use std::collections::HashMap;
-use std::time::{SystemTime, UNIX_EPOCH};
-use tokio::sync::watch;
+use std::collections::{HashMap, HashSet};
+use std::sync::Arc;
+use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
+use tokio::sync::{mpsc, watch};
 use zenoh::liveliness::LivelinessToken;
 
 /// How the service answers.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ServiceConfig {
-    /// Name of the strategy, echoed in every path.
+    /// Name of the strategy, echoed in every path while no description has been received.
     pub strategy: String,
-    /// Weights of the heuristic reasoner.
+    /// Weights of the heuristic reasoner while no description has been received (a
+    /// description's strategy sets its own, see [`crate::strategy::weights`]).
     pub weights: HeuristicWeights,
+    /// The LLM endpoint; `None` = heuristic only.
+    pub llm: Option<LlmConfig>,
+    /// How often each robot's [`ReasonerStatusMsg`](fare_protocol::ReasonerStatusMsg) is
+    /// published (and logged) while it changes.
+    pub status_period: Duration,
 }
 
 impl Default for ServiceConfig {
     fn default() -> Self {
-        Self { strategy: "heuristic-default".into(), weights: HeuristicWeights::default() }
+        Self {
+            strategy: "heuristic-default".into(),
+            weights: HeuristicWeights::default(),
+            llm: None,
+            status_period: Duration::from_secs(2),
+        }
     }
 }
 
 /// Counters of a service run.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct ServiceStats {
     /// Graphs decoded and answered or found without an unexplored node.
     pub graphs: u64,
@@ -43,12 +75,10 @@ pub struct ServiceStats {
     pub rejected: u64,
     /// Robots served.
     pub robots: u64,
-}
-
-struct RobotState {
-    memory: Memory,
-    seq: u64,
-    _token: LivelinessToken,
+    /// Environment descriptions received and characterised (repeats not counted).
+    pub descriptions: u64,
+    /// LLM telemetry summed over robots.
+    pub llm: Telemetry,
 }
 
 /// Milliseconds since the UNIX epoch on this machine's clock.
@@ -56,15 +86,15 @@ pub fn now_ms() -> u64 {
     SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_millis() as u64)
 }
 
-/// Answers one graph: the heuristic path, checked against the graph. `None` when nothing
-/// unexplored is reachable.
-pub fn answer(
+/// A path message over `nodes` of `graph`, checked against it; `None` (logged) if the check
+/// fails.
+pub fn path_msg(
     graph: &GlobalGraphMsg,
-    memory: &Memory,
-    cfg: &ServiceConfig,
+    nodes: Vec<u32>,
+    strategy: &str,
+    source: PathSource,
     seq: u64,
 ) -> Option<GlobalPathMsg> {
-    let nodes = plan(graph, memory, &cfg.weights)?;
     let pos: HashMap<u32, Point> =
         graph.nodes.iter().map(|n| (n.id, Point { x: n.x, y: n.y })).collect();
     let path = GlobalPathMsg {
@@ -75,87 +105,447 @@ pub fn answer(
             stamp_ms: now_ms(),
         },
         graph_seq: graph.header.seq,
-        waypoints: nodes.iter().map(|id| pos[id]).collect(),
+        waypoints: nodes.iter().map(|id| pos.get(id).copied().unwrap_or_default()).collect(),
         nodes,
-        strategy: cfg.strategy.clone(),
-        source: PathSource::Heuristic,
+        strategy: strategy.to_string(),
+        source,
     };
     match check_path_against_graph(&path, graph) {
         Ok(()) => Some(path),
         Err(e) => {
-            tracing::error!(robot = %graph.header.robot_id, "heuristic produced an invalid path, not published: {e}");
+            tracing::error!(robot = %graph.header.robot_id, ?source, "invalid path, not published: {e}");
             None
         }
     }
 }
 
+/// Answers one graph with the heuristic reasoner and `cfg.weights`, checked against the
+/// graph: synchronous and deterministic. `None` when nothing unexplored is reachable.
+pub fn answer(
+    graph: &GlobalGraphMsg,
+    memory: &Memory,
+    cfg: &ServiceConfig,
+    seq: u64,
+) -> Option<GlobalPathMsg> {
+    let nodes = plan(graph, memory, &cfg.weights)?;
+    path_msg(graph, nodes, &cfg.strategy, PathSource::Heuristic, seq)
+}
+
+/// A valid LLM path from an older graph, carried over to `latest`: the same nodes if they
+/// are still a valid path from the robot's node, else the shortest path to the same target;
+/// `None` when the target is gone or explored.
+pub fn carry_over(nodes: &[u32], answered: &GlobalGraphMsg, latest: &GlobalGraphMsg) -> Option<Vec<u32>> {
+    if answered.header.seq == latest.header.seq {
+        return Some(nodes.to_vec());
+    }
+    let ids: Vec<i64> = nodes.iter().map(|&n| i64::from(n)).collect();
+    if let Ok(p) = check_path(&ids, latest, false) {
+        return Some(p.nodes);
+    }
+    let target = *nodes.last()?;
+    latest.nodes.iter().find(|n| n.id == target && !n.explored)?;
+    let tree = shortest_paths(latest, latest.robot_node);
+    tree.get(&target)?;
+    let mut path = vec![target];
+    let mut cur = target;
+    while cur != latest.robot_node {
+        cur = tree[&cur].1;
+        path.push(cur);
+    }
+    path.reverse();
+    Some(path)
+}
+
+struct RobotState {
+    memory: Memory,
+    seq: u64,
+    _token: LivelinessToken,
+    latest: Option<GlobalGraphMsg>,
+    pending: bool,
+    last_ask: Option<Instant>,
+    /// `header.seq` of the graph last sent to the LLM: each graph is asked about once.
+    asked_seq: Option<u64>,
+    /// No LLM request before this (after server-side failures: timeouts, HTTP, transport).
+    backoff_until: Option<Instant>,
+    /// Server-side failures in a row.
+    failures: u32,
+    description: Option<String>,
+    strategy: Option<Arc<GeneratedStrategy>>,
+    weights: HeuristicWeights,
+    strategy_name: String,
+    telemetry: Telemetry,
+    status_seq: u64,
+    status_dirty: bool,
+}
+
+impl RobotState {
+    fn apply(&mut self, g: Arc<GeneratedStrategy>) {
+        self.weights = weights_for(&g.strategy);
+        self.strategy_name = g.name();
+        tracing::info!(robot = %self.latest.as_ref().map_or("?", |l| l.header.robot_id.as_str()),
+            strategy = %self.strategy_name, weights = ?self.weights, "strategy in force");
+        self.strategy = Some(g);
+        self.status_dirty = true;
+    }
+}
+
+/// What spawned LLM tasks send back to the loop.
+enum Event {
+    Path { robot: String, graph: GlobalGraphMsg, answer: PathAnswer },
+    Strategy { generated: GeneratedStrategy, calls: u64, errors: Vec<crate::error::LlmError> },
+}
+
+struct Service {
+    session: zenoh::Session,
+    cfg: ServiceConfig,
+    client: Option<LlmClient>,
+    robots: HashMap<String, RobotState>,
+    cache: StrategyCache,
+    generating: HashSet<String>,
+    /// Descriptions of robots not served yet (no graph so far), robot → description.
+    early: HashMap<String, String>,
+    stats: ServiceStats,
+    events: mpsc::UnboundedSender<Event>,
+}
+
 /// Serves until `shutdown` turns true (or its sender is dropped).
+///
+/// # Errors
+/// Zenoh errors declaring subscribers or tokens; an LLM configuration that does not make a
+/// client is reported as [`zenoh::Error`] text too.
 pub async fn serve(
     session: zenoh::Session,
     cfg: ServiceConfig,
     mut shutdown: watch::Receiver<bool>,
 ) -> zenoh::Result<ServiceStats> {
-    let sub = session.declare_subscriber(keys::ALL_GRAPHS).await?;
+    let client = match &cfg.llm {
+        Some(l) => Some(LlmClient::new(l.clone()).map_err(zenoh::Error::from)?),
+        None => None,
+    };
+    let graphs = session.declare_subscriber(keys::ALL_GRAPHS).await?;
+    let envs = session.declare_subscriber(keys::ALL_ENVS).await?;
     if *shutdown.borrow() {
         return Ok(ServiceStats::default());
     }
-    let mut robots: HashMap<String, RobotState> = HashMap::new();
-    let mut stats = ServiceStats::default();
-    tracing::info!(key = keys::ALL_GRAPHS, "reasoner serving");
+    let (tx, mut rx) = mpsc::unbounded_channel();
+    let mut svc = Service {
+        session,
+        cfg,
+        client,
+        robots: HashMap::new(),
+        cache: StrategyCache::default(),
+        generating: HashSet::new(),
+        early: HashMap::new(),
+        stats: ServiceStats::default(),
+        events: tx,
+    };
+    let mut status_tick = tokio::time::interval(svc.cfg.status_period.max(Duration::from_millis(50)));
+    match &svc.client {
+        Some(c) => tracing::info!(key = keys::ALL_GRAPHS, llm = %c.endpoint(), model = %c.config().model, dialect = ?c.config().dialect, "reasoner serving"),
+        None => tracing::info!(key = keys::ALL_GRAPHS, "reasoner serving"),
+    }
     loop {
-        let sample = tokio::select! {
-            s = sub.recv_async() => match s { Ok(s) => s, Err(_) => break },
+        tokio::select! {
+            s = graphs.recv_async() => match s {
+                Ok(s) => svc.on_graph(&s).await?,
+                Err(_) => break,
+            },
+            s = envs.recv_async() => match s {
+                Ok(s) => svc.on_env(&s),
+                Err(_) => break,
+            },
+            Some(e) = rx.recv() => svc.on_event(e).await?,
+            _ = status_tick.tick() => svc.publish_statuses().await,
             _ = shutdown.changed() => break,
-        };
+        }
         if *shutdown.borrow() {
             break;
         }
-        let key = sample.key_expr().as_str().to_string();
-        let Some(robot) = keys::robot_of(&key).map(str::to_string) else {
-            stats.rejected += 1;
-            tracing::warn!(%key, "graph on a key without a robot id, dropped");
-            continue;
+    }
+    svc.publish_statuses().await;
+    for r in svc.robots.values() {
+        svc.stats.llm.merge(&r.telemetry);
+    }
+    tracing::info!(stats = ?svc.stats, "reasoner stopped");
+    Ok(svc.stats)
+}
+
+impl Service {
+    /// The robot of a sample's key and its decoded message; `None` (counted, logged) when the
+    /// key has no robot id, the payload does not decode, or its robot id is not the key's.
+    fn decode_sample<M: Message>(&mut self, sample: &zenoh::sample::Sample) -> Option<(String, M)> {
+        let key = sample.key_expr().as_str();
+        let Some(robot) = keys::robot_of(key).map(str::to_string) else {
+            self.stats.rejected += 1;
+            tracing::warn!(%key, "{} on a key without a robot id, dropped", M::KIND);
+            return None;
         };
         let bytes = sample.payload().to_bytes();
-        let graph: GlobalGraphMsg = match decode(&bytes) {
-            Ok(g) => g,
+        let msg: M = match decode(&bytes) {
+            Ok(m) => m,
             Err(e) => {
-                stats.rejected += 1;
-                tracing::warn!(%robot, bytes = bytes.len(), "rejected graph: {e}");
-                continue;
+                self.stats.rejected += 1;
+                tracing::warn!(%robot, bytes = bytes.len(), "rejected {}: {e}", M::KIND);
+                return None;
             }
         };
-        if graph.header.robot_id != robot {
-            stats.rejected += 1;
-            tracing::warn!(%robot, claimed = %graph.header.robot_id, "graph's robot id does not match its key, dropped");
-            continue;
+        if msg.header().robot_id != robot {
+            self.stats.rejected += 1;
+            tracing::warn!(%robot, claimed = %msg.header().robot_id, "{}'s robot id does not match its key, dropped", M::KIND);
+            return None;
         }
-        stats.graphs += 1;
-        if !robots.contains_key(&robot) {
-            let token = session.liveliness().declare_token(keys::reasoner_alive(&robot)).await?;
-            tracing::info!(%robot, "serving a new robot");
-            robots.insert(
-                robot.clone(),
-                RobotState { memory: Memory::default(), seq: 0, _token: token },
-            );
-            stats.robots += 1;
-        }
-        let Some(state) = robots.get_mut(&robot) else { continue };
-        state.seq += 1;
-        let Some(path) = answer(&graph, &state.memory, &cfg, state.seq) else {
-            tracing::debug!(%robot, "no unexplored global node reachable");
-            continue;
+        Some((robot, msg))
+    }
+
+    async fn on_graph(&mut self, sample: &zenoh::sample::Sample) -> zenoh::Result<()> {
+        let Some((robot, graph)) = self.decode_sample::<GlobalGraphMsg>(sample) else {
+            return Ok(());
         };
+        self.stats.graphs += 1;
+        if !self.robots.contains_key(&robot) {
+            let token = self.session.liveliness().declare_token(keys::reasoner_alive(&robot)).await?;
+            tracing::info!(%robot, "serving a new robot");
+            self.robots.insert(
+                robot.clone(),
+                RobotState {
+                    memory: Memory::default(),
+                    seq: 0,
+                    _token: token,
+                    latest: None,
+                    pending: false,
+                    last_ask: None,
+                    asked_seq: None,
+                    backoff_until: None,
+                    failures: 0,
+                    description: None,
+                    strategy: None,
+                    weights: self.cfg.weights,
+                    strategy_name: self.cfg.strategy.clone(),
+                    telemetry: Telemetry::default(),
+                    status_seq: 0,
+                    status_dirty: true,
+                },
+            );
+            self.stats.robots += 1;
+        }
+        let early = self.early.remove(&robot).and_then(|d| Some((self.cache.get(&d)?, d)));
+        let Some(state) = self.robots.get_mut(&robot) else { return Ok(()) };
+        state.latest = Some(graph.clone());
+        if let Some((g, d)) = early {
+            state.description = Some(d);
+            state.apply(g);
+        }
+        self.publish_heuristic(&robot, PathSource::Heuristic).await?;
+        self.maybe_ask(&robot);
+        Ok(())
+    }
+
+    /// Starts an LLM request for `robot` on its newest graph unless one is pending, that
+    /// graph was asked about already, the minimum interval has not passed, or the endpoint is
+    /// backing off after failures.
+    fn maybe_ask(&mut self, robot: &str) {
+        let Some(client) = self.client.clone() else { return };
+        let Some(state) = self.robots.get_mut(robot) else { return };
+        let Some(graph) = state.latest.clone() else { return };
+        let now = Instant::now();
+        let due = state.last_ask.is_none_or(|t| t.elapsed() >= client.config().min_interval)
+            && state.backoff_until.is_none_or(|t| now >= t)
+            && state.asked_seq != Some(graph.header.seq);
+        if state.pending || !due || !graph.nodes.iter().any(|n| !n.explored) {
+            return;
+        }
+        state.pending = true;
+        state.last_ask = Some(now);
+        state.asked_seq = Some(graph.header.seq);
+        let memory = state.memory.clone();
+        let strategy = state.strategy.as_ref().map(|g| g.strategy);
+        let tx = self.events.clone();
+        let robot = robot.to_string();
+        tokio::spawn(async move {
+            let answer = ask_path(&client, &graph, &memory, strategy.as_ref()).await;
+            let _ = tx.send(Event::Path { robot, graph, answer });
+        });
+    }
+
+    /// Publishes the heuristic's answer on `robot`'s newest graph, labelled `source`.
+    async fn publish_heuristic(&mut self, robot: &str, source: PathSource) -> zenoh::Result<()> {
+        let Some(state) = self.robots.get_mut(robot) else { return Ok(()) };
+        let Some(graph) = &state.latest else { return Ok(()) };
+        let Some(nodes) = plan(graph, &state.memory, &state.weights) else {
+            tracing::debug!(%robot, "no unexplored global node reachable");
+            return Ok(());
+        };
+        state.seq += 1;
+        let Some(path) = path_msg(graph, nodes, &state.strategy_name, source, state.seq) else {
+            return Ok(());
+        };
+        self.publish(robot, path).await
+    }
+
+    async fn publish(&mut self, robot: &str, path: GlobalPathMsg) -> zenoh::Result<()> {
+        let Some(state) = self.robots.get_mut(robot) else { return Ok(()) };
         match encode(&path) {
             Ok(payload) => {
-                session.put(keys::path(&robot), payload).await?;
-                state.memory.record(graph.robot_node, &path.nodes);
-                stats.paths += 1;
-                tracing::debug!(%robot, graph_seq = graph.header.seq, nodes = ?path.nodes, "path published");
+                self.session.put(keys::path(robot), payload).await?;
+                if let Some(g) = &state.latest {
+                    state.memory.record(g.robot_node, &path.nodes);
+                }
+                state.telemetry.published(path.source);
+                state.status_dirty = true;
+                self.stats.paths += 1;
+                tracing::debug!(%robot, graph_seq = path.graph_seq, nodes = ?path.nodes, source = ?path.source, "path published");
             }
             Err(e) => tracing::error!(%robot, "could not encode path: {e}"),
         }
+        Ok(())
     }
-    tracing::info!(?stats, "reasoner stopped");
-    Ok(stats)
+
+    async fn on_event(&mut self, e: Event) -> zenoh::Result<()> {
+        match e {
+            Event::Path { robot, graph, answer } => self.on_path_answer(&robot, &graph, answer).await,
+            Event::Strategy { generated, calls, errors } => {
+                self.on_strategy(generated, calls, errors);
+                Ok(())
+            }
+        }
+    }
+
+    async fn on_path_answer(
+        &mut self,
+        robot: &str,
+        answered: &GlobalGraphMsg,
+        answer: PathAnswer,
+    ) -> zenoh::Result<()> {
+        let Some(state) = self.robots.get_mut(robot) else { return Ok(()) };
+        state.pending = false;
+        state.telemetry.record_answer(&answer);
+        // Server-side failures back off (1 s, doubling, at most 30 s); an answer resets it.
+        match &answer.result {
+            Err(e) if !e.worth_a_retry() => {
+                state.failures += 1;
+                let wait = Duration::from_millis(500 << state.failures.min(6)).min(Duration::from_secs(30));
+                state.backoff_until = Some(Instant::now() + wait);
+            }
+            _ => {
+                state.failures = 0;
+                state.backoff_until = None;
+            }
+        }
+        state.status_dirty = true;
+        for (c, err) in &answer.calls {
+            if let Some(err) = err {
+                tracing::info!(%robot, latency_ms = c.latency.as_millis() as u64, reason = err.reason(), "LLM answer refused: {err}");
+            }
+        }
+        let latest = state.latest.clone().unwrap_or_else(|| answered.clone());
+        let source = match &answer.result {
+            Ok(p) => match carry_over(&p.nodes, answered, &latest) {
+                Some(nodes) => {
+                    state.seq += 1;
+                    let name = format!("llm ({})", state.strategy_name);
+                    if let Some(msg) = path_msg(&latest, nodes, &name, PathSource::Llm, state.seq) {
+                        tracing::info!(%robot, nodes = ?msg.nodes, "LLM path published");
+                        self.publish(robot, msg).await?;
+                        None
+                    } else {
+                        Some(PathSource::RuleFallback)
+                    }
+                }
+                None => {
+                    state.telemetry.llm_stale += 1;
+                    tracing::info!(%robot, "LLM path's target no longer unexplored, dropped");
+                    None
+                }
+            },
+            Err(_) => Some(PathSource::RuleFallback),
+        };
+        if let Some(source) = source {
+            self.publish_heuristic(robot, source).await?;
+        }
+        self.maybe_ask(robot);
+        Ok(())
+    }
+
+    fn on_env(&mut self, sample: &zenoh::sample::Sample) {
+        let Some((robot, msg)) = self.decode_sample::<EnvironmentMsg>(sample) else { return };
+        // A description may come before the robot's first graph: it is kept for then.
+        let d = msg.description;
+        let cached = match self.cache.get(&d) {
+            Some(g) => g,
+            None => {
+                self.stats.descriptions += 1;
+                tracing::info!(%robot, description = %d, "characterising a new description");
+                let g = self.cache.put(GeneratedStrategy::from_rules(&d));
+                if let Some(client) = self.client.clone()
+                    && self.generating.insert(d.clone())
+                {
+                    let tx = self.events.clone();
+                    let d = d.clone();
+                    tokio::spawn(async move {
+                        let (generated, errors) = generate(Some(&client), &d).await;
+                        let _ = tx.send(Event::Strategy { generated, calls: 2, errors });
+                    });
+                }
+                g
+            }
+        };
+        match self.robots.get_mut(&robot) {
+            Some(state) if state.description.as_deref() != Some(d.as_str()) => {
+                state.description = Some(d);
+                state.apply(cached);
+            }
+            Some(_) => {}
+            None => {
+                self.early.insert(robot, d);
+            }
+        }
+    }
+
+    fn on_strategy(&mut self, g: GeneratedStrategy, calls: u64, errors: Vec<crate::error::LlmError>) {
+        self.generating.remove(&g.description);
+        for e in &errors {
+            tracing::warn!(description = %g.description, reason = e.reason(), "LLM strategy answer refused, rule table kept: {e}");
+        }
+        tracing::info!(description = %g.description, characterisation = ?g.characterisation_source, strategy = ?g.strategy_source, "strategy generated");
+        let g = self.cache.put(g);
+        let mut counted = false;
+        for state in self.robots.values_mut() {
+            if state.description.as_deref() == Some(g.description.as_str()) {
+                // The calls are counted once, with the first robot that asked.
+                if !counted {
+                    for _ in 0..calls {
+                        state.telemetry.strategy_call();
+                    }
+                    for e in &errors {
+                        state.telemetry.reject(e);
+                    }
+                    counted = true;
+                }
+                if g.strategy_source == Origin::Llm {
+                    state.apply(g.clone());
+                }
+            }
+        }
+    }
+
+    async fn publish_statuses(&mut self) {
+        for (robot, state) in &mut self.robots {
+            if !state.status_dirty {
+                continue;
+            }
+            state.status_dirty = false;
+            state.status_seq += 1;
+            let header = Header::new(robot.clone(), state.status_seq, now_ms());
+            let msg = state.telemetry.to_msg(header, &state.strategy_name);
+            tracing::info!(%robot, telemetry = %serde_json::to_string(&state.telemetry).unwrap_or_default(), "reasoner status");
+            match encode(&msg) {
+                Ok(payload) => {
+                    if let Err(e) = self.session.put(keys::reasoner_status(robot), payload).await {
+                        tracing::warn!(%robot, "could not publish reasoner status: {e}");
+                    }
+                }
+                Err(e) => tracing::warn!(%robot, "could not encode reasoner status: {e}"),
+            }
+        }
+    }
 }

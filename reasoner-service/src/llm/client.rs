@@ -1,0 +1,146 @@
+//! [`LlmClient`]: one OpenAI-compatible endpoint over HTTP(S), shared by every robot.
+//!
+//! reqwest with rustls (no OpenSSL). Every request has a connect timeout and a total timeout,
+//! always sets `max_tokens`, and waits for a slot of the endpoint's semaphore first, so that
+//! many robots sharing one server (one Jetson, one GPU) queue instead of piling up. The API
+//! key, if any, comes from the environment variable the config names and is sent as a bearer
+//! token.
+
+use super::LlmConfig;
+use super::dialect::RawAnswer;
+use crate::error::LlmError;
+use serde_json::Value;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+use tokio::sync::Semaphore;
+
+/// The outcome of one HTTP call.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Completion {
+    /// From sending the request to having the whole body (queueing for a slot excluded).
+    pub latency: Duration,
+    /// Bytes of the prompt messages sent.
+    pub prompt_bytes: usize,
+    /// The answer, or why there is none.
+    pub answer: Result<RawAnswer, LlmError>,
+}
+
+/// A client of one LLM endpoint; cheap to clone (clones share the connection pool and the
+/// concurrency limit).
+#[derive(Debug, Clone)]
+pub struct LlmClient {
+    http: reqwest::Client,
+    cfg: Arc<LlmConfig>,
+    endpoint: String,
+    slots: Arc<Semaphore>,
+    api_key: Option<String>,
+}
+
+impl LlmClient {
+    /// A client for `cfg`.
+    ///
+    /// # Errors
+    /// A text naming the problem when the URL is not http(s) or the HTTP client cannot be
+    /// built.
+    pub fn new(cfg: LlmConfig) -> Result<Self, String> {
+        if !(cfg.url.starts_with("http://") || cfg.url.starts_with("https://")) {
+            return Err(format!("LLM url must start with http:// or https://, got {:?}", cfg.url));
+        }
+        if cfg.model.is_empty() {
+            return Err("an LLM url needs a model name (--model)".into());
+        }
+        let http = reqwest::Client::builder()
+            .connect_timeout(cfg.connect_timeout)
+            .timeout(cfg.timeout)
+            .build()
+            .map_err(|e| format!("HTTP client: {e}"))?;
+        let api_key = std::env::var(&cfg.api_key_env).ok().filter(|k| !k.is_empty());
+        Ok(Self {
+            http,
+            endpoint: cfg.dialect.endpoint(&cfg.url),
+            slots: Arc::new(Semaphore::new(cfg.max_concurrent.max(1))),
+            api_key,
+            cfg: Arc::new(cfg),
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &LlmConfig {
+        &self.cfg
+    }
+
+    /// The URL requests go to.
+    pub fn endpoint(&self) -> &str {
+        &self.endpoint
+    }
+
+    /// Sends one chat request (`messages` as (role, content)) constrained by `schema`.
+    pub async fn chat(
+        &self,
+        messages: &[(String, String)],
+        name: &str,
+        schema: &Value,
+        max_tokens: u32,
+    ) -> Completion {
+        let prompt_bytes = messages.iter().map(|(_, c)| c.len()).sum();
+        let body = self.cfg.dialect.body(
+            &self.cfg.model,
+            messages,
+            name,
+            schema,
+            max_tokens,
+            self.cfg.temperature,
+        );
+        // A closed semaphore cannot happen (it is never closed); treat it as a transport error.
+        let Ok(_slot) = self.slots.acquire().await else {
+            return Completion {
+                latency: Duration::ZERO,
+                prompt_bytes,
+                answer: Err(LlmError::Transport("endpoint closed".into())),
+            };
+        };
+        let t0 = Instant::now();
+        // reqwest's own timeout covers the request; this one guards the whole exchange.
+        let limit = self.cfg.timeout + Duration::from_millis(250);
+        let answer = match tokio::time::timeout(limit, self.send(&body, max_tokens)).await {
+            Ok(a) => a,
+            Err(_) => Err(self.timeout()),
+        };
+        Completion { latency: t0.elapsed(), prompt_bytes, answer }
+    }
+
+    fn timeout(&self) -> LlmError {
+        LlmError::Timeout { timeout_ms: self.cfg.timeout.as_millis() as u64 }
+    }
+
+    async fn send(&self, body: &Value, max_tokens: u32) -> Result<RawAnswer, LlmError> {
+        let mut req = self.http.post(&self.endpoint).json(body);
+        if let Some(key) = &self.api_key {
+            req = req.bearer_auth(key);
+        }
+        let classify = |e: reqwest::Error| {
+            if e.is_timeout() {
+                self.timeout()
+            } else {
+                LlmError::Transport(e.to_string())
+            }
+        };
+        let resp = req.send().await.map_err(classify)?;
+        let status = resp.status();
+        let text = resp.text().await.map_err(classify)?;
+        if !status.is_success() {
+            let mut end = text.len().min(300);
+            while !text.is_char_boundary(end) {
+                end -= 1;
+            }
+            return Err(LlmError::Http { status: status.as_u16(), body: text[..end].to_string() });
+        }
+        let json: Value = serde_json::from_str(&text)
+            .map_err(|e| LlmError::BadResponse(format!("body is not JSON: {e}")))?;
+        let raw = self.cfg.dialect.parse(&json)?;
+        if raw.truncated {
+            return Err(LlmError::Truncated { max_tokens });
+        }
+        Ok(raw)
+    }
+}
