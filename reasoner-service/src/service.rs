@@ -526,6 +526,15 @@ impl Service {
                 }
             }
         }
+        if !counted {
+            // No robot with this description is served yet: count the calls service-wide.
+            for _ in 0..calls {
+                self.stats.llm.strategy_call();
+            }
+            for e in &errors {
+                self.stats.llm.reject(e);
+            }
+        }
     }
 
     async fn publish_statuses(&mut self) {
