@@ -87,6 +87,11 @@ pub struct ExploreArgs {
     /// Pace the simulated robot to this many decisions per second (default: as fast as it goes).
     #[arg(long)]
     pub decision_hz: Option<f64>,
+    /// A short description of the environment (e.g. "indoor warehouse with narrow aisles"),
+    /// sent to the reasoner on `fare/<robot>/env`; it characterises it once and picks a
+    /// strategy for it. Needs --reasoner embedded or remote.
+    #[arg(long)]
+    pub env_description: Option<String>,
     /// Output folder (created if missing).
     #[arg(long, default_value = "runs/explore")]
     pub out: PathBuf,

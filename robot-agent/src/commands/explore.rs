@@ -61,9 +61,16 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
                 }
                 _ => None,
             };
-            (Some(Link::open(session, &args.robot_id)?), embedded)
+            let mut link = Link::open(session, &args.robot_id)?;
+            if let Some(d) = &args.env_description {
+                link.set_description(d)?;
+            }
+            (Some(link), embedded)
         }
     };
+    if reasoner == "none" && args.env_description.is_some() {
+        tracing::warn!("--env-description has no effect without a reasoner (--reasoner embedded|remote)");
+    }
     let done = loop {
         let t0 = Instant::now();
         let r = match link.as_mut() {

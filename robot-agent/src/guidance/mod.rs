@@ -50,6 +50,8 @@ pub struct GuidanceCounters {
     pub mode_switches: u64,
     /// Valid paths accepted from the reasoner.
     pub paths_received: u64,
+    /// Of those, paths the reasoner's LLM chose ([`PathSource::Llm`](fare_protocol::PathSource)).
+    pub paths_received_llm: u64,
     /// Paths rejected (invalid for the graph they answer, or answering an unknown graph).
     pub paths_rejected: u64,
 }
@@ -146,6 +148,9 @@ impl Guidance {
             return;
         }
         self.counters.paths_received += 1;
+        if msg.source == fare_protocol::PathSource::Llm {
+            self.counters.paths_received_llm += 1;
+        }
         self.path = Some(ActivePath { msg, decision: self.decision, at: Instant::now() });
     }
 

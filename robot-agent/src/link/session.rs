@@ -7,7 +7,8 @@ use crate::error::{Error, Result};
 use crate::guidance::{Guidance, Mode};
 use fare_protocol::codec::{decode, encode};
 use fare_protocol::{
-    GlobalGraphMsg, GlobalPathMsg, GuidanceMode, Header, PROTOCOL_VERSION, Point, StatusMsg, keys,
+    EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, GuidanceMode, Header, PROTOCOL_VERSION, Point,
+    StatusMsg, keys,
 };
 use zenoh::Wait;
 use zenoh::handlers::FifoChannelHandler;
@@ -34,6 +35,8 @@ pub struct Link {
     _token: LivelinessToken,
     last_sent: Option<(GlobalGraphMsg, u64)>,
     refreshes_seen: u32,
+    description: Option<String>,
+    env_seq: u64,
     /// Counters.
     pub stats: LinkStats,
 }
@@ -87,8 +90,48 @@ impl Link {
             _token: token,
             last_sent: None,
             refreshes_seen: 0,
+            description: None,
+            env_seq: 0,
             stats: LinkStats::default(),
         })
+    }
+
+    /// Sets the environment description sent to the reasoner on `fare/<robot>/env`: now, and
+    /// again every 10 decisions (a reasoner that starts or restarts later still gets it; it
+    /// characterises each description once).
+    ///
+    /// # Errors
+    /// [`Error::Link`] when the description is too long for the message.
+    pub fn set_description(&mut self, description: &str) -> Result<()> {
+        let max = fare_protocol::validate::MAX_DESCRIPTION_BYTES;
+        if description.len() > max {
+            return Err(Error::Link(format!(
+                "the environment description has {} bytes, more than {max}",
+                description.len()
+            )));
+        }
+        self.description = Some(description.to_string());
+        self.publish_description()
+    }
+
+    fn publish_description(&mut self) -> Result<()> {
+        let Some(d) = &self.description else { return Ok(()) };
+        self.env_seq += 1;
+        let msg = EnvironmentMsg {
+            header: Header {
+                version: PROTOCOL_VERSION,
+                robot_id: self.robot.clone(),
+                seq: self.env_seq,
+                stamp_ms: now_ms(),
+            },
+            description: d.clone(),
+        };
+        let payload =
+            encode(&msg).map_err(|e| Error::Link(format!("encoding the description: {e}")))?;
+        self.session
+            .put(keys::env(&self.robot), payload)
+            .wait()
+            .map_err(link_err("publishing the description"))
     }
 
     /// Hands what arrived since the last call to `guidance`: liveliness changes, then paths.
@@ -171,6 +214,11 @@ impl Link {
         }
         if decision.is_multiple_of(10)
             && let Err(e) = self.publish_status(&agent.guidance, coverage, pose)
+        {
+            tracing::warn!(decision, "{e}");
+        }
+        if decision.is_multiple_of(10)
+            && let Err(e) = self.publish_description()
         {
             tracing::warn!(decision, "{e}");
         }

@@ -81,6 +81,8 @@ pub struct RunSummary {
     pub mode_switches: u64,
     /// Valid reasoner paths accepted.
     pub paths_received: u64,
+    /// Of those, paths the reasoner's LLM chose.
+    pub paths_received_llm: u64,
     /// Reasoner paths rejected as invalid or unanswerable.
     pub paths_rejected: u64,
     /// Global graphs published on the link.
@@ -143,6 +145,7 @@ impl RunSummary {
             fallback_steps: ep.agent.guidance.counters.fallback_steps,
             mode_switches: ep.agent.guidance.counters.mode_switches,
             paths_received: ep.agent.guidance.counters.paths_received,
+            paths_received_llm: ep.agent.guidance.counters.paths_received_llm,
             paths_rejected: ep.agent.guidance.counters.paths_rejected,
             graphs_sent: 0,
             link_bad_messages: 0,
