@@ -4,3 +4,4 @@ mod bench;
 mod communities;
 mod explore;
 mod link;
+mod llm;
