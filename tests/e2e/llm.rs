@@ -272,12 +272,12 @@ fn real_smollm2_through_llama_cpp_python_guides_an_exploration() {
               "--max-tokens", "96"],
             ("indoor", "small"),
             // Slow enough that SmolLM2 on two (shared) CPU cores answers a few times per run.
-            "4",
+            "10",
             // Without a description: a strategy answer takes SmolLM2 a minute or more here
             // and would hold the endpoint's one slot (`reasoner-service characterize` covers
             // strategy generation against a real model).
             None,
-            600,
+            400,
         );
         assert_only_valid_paths_and_complete(&m);
         let calls = t["llm_calls"].as_u64().unwrap();
