@@ -48,7 +48,16 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
     );
     let mut ep = Episode::new(world, &cfg, planner.build_with(&cfg.planner, args.model.as_deref())?);
     // The link (and, for `embedded`, the reasoner on the same session) lives for the run.
-    let mut inline = (reasoner == "inline").then(|| InlineReasoner::new(ServiceConfig::default()));
+    // Inline, a description's rule-table strategy sets the heuristic's weights directly.
+    let mut inline = (reasoner == "inline").then(|| {
+        let mut c = ServiceConfig::default();
+        if let Some(d) = &args.env_description {
+            let g = fare_reasoner::strategy::GeneratedStrategy::from_rules(d);
+            c.weights = fare_reasoner::strategy::weights::weights_for(&g.strategy);
+            c.strategy = g.name();
+        }
+        InlineReasoner::new(c)
+    });
     let (mut link, embedded) = match reasoner {
         "none" | "inline" => (None, None),
         _ => {
@@ -62,9 +71,16 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
                 }
                 _ => None,
             };
-            (Some(Link::open(session, &args.robot_id)?), embedded)
+            let mut link = Link::open(session, &args.robot_id)?;
+            if let Some(d) = &args.env_description {
+                link.set_description(d)?;
+            }
+            (Some(link), embedded)
         }
     };
+    if reasoner == "none" && args.env_description.is_some() {
+        tracing::warn!("--env-description has no effect without a reasoner (--reasoner inline|embedded|remote)");
+    }
     let done = loop {
         let t0 = Instant::now();
         let r = match (link.as_mut(), inline.as_mut()) {

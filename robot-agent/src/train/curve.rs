@@ -11,7 +11,7 @@ const W: u32 = 900;
 const PANEL_H: u32 = 220;
 const LEFT: i32 = 90;
 const RIGHT: i32 = 30;
-const TOP: i32 = 40;
+const TOP: i32 = 64;
 
 /// Reads `csv` (written by the training loop) and draws the three panels to `png`.
 pub fn draw(csv: &Path, png: &Path) -> Result<()> {
@@ -61,8 +61,8 @@ pub fn draw(csv: &Path, png: &Path) -> Result<()> {
             root.draw(&PathElement::new(vec![(LEFT, top), (LEFT, top + ph), (LEFT + pw, top + ph)], BLACK))
                 .map_err(e)?;
             labels.push((LEFT, top - 22, title.to_string(), 2));
-            labels.push((8, top - 4, format!("{hi:.2}"), 1));
-            labels.push((8, top + ph - 4, format!("{lo:.2}"), 1));
+            labels.push((8, top - 4, format!("{hi:.3}"), 1));
+            labels.push((8, top + ph - 4, format!("{lo:.3}"), 1));
             let step = nice_step(n as f64).max(1.0);
             let mut x = 0.0;
             while x < n as f64 {
