@@ -26,4 +26,4 @@ echo "== build (binaries, examples, benchmarks)"
 cargo build --workspace --bins --examples --benches
 
 echo "== tests"
-cargo test --workspace
+cargo test --workspace --no-fail-fast

@@ -105,12 +105,12 @@ fn the_default_planners_are_every_planner() {
     let run = robot_agent(&[&args[..], &["--out", "b"]].concat(), d);
     assert!(run.ok(), "{}", run.stderr());
     let table = std::fs::read_to_string(d.join("b/table.md")).unwrap();
-    for p in ["nearest", "greedy", "guided", "tare", "dsvp"] {
+    for p in ["nearest", "greedy", "guided", "tare", "dsvp", "rl", "fare"] {
         assert!(table.contains(&format!("| warehouse | {p} |")), "{p} missing:\n{table}");
     }
     assert!(table.contains("| mapping | graph | communities | guidance | policy |"), "{table}");
     let csv = std::fs::read_to_string(d.join("b/results.csv")).unwrap();
-    assert_eq!(csv.lines().filter(|l| l.contains(",complete,")).count(), 5, "{csv}");
+    assert_eq!(csv.lines().filter(|l| l.contains(",complete,")).count(), 7, "{csv}");
 }
 
 /// Writes two small generated worlds as DungeonMaps PNGs (the sim's own writer).
