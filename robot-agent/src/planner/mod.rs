@@ -22,6 +22,7 @@
 pub mod dsvp;
 pub mod greedy;
 pub mod guided;
+pub mod loop_guard;
 pub mod nearest;
 pub mod rl;
 pub mod tare;
@@ -199,7 +200,7 @@ impl PlannerKind {
         Ok(match self {
             PlannerKind::Nearest => Box::new(nearest::NearestFrontier),
             PlannerKind::Greedy => Box::new(greedy::GreedyUtility),
-            PlannerKind::Guided => Box::new(guided::GuidedPlanner),
+            PlannerKind::Guided => Box::new(guided::GuidedPlanner::default()),
             PlannerKind::Tare => Box::new(tare::TareLike::new(params.tare)),
             PlannerKind::Dsvp => Box::new(dsvp::DsvpLike::new(params.dsvp)),
             PlannerKind::Rl => Box::new(rl::RlPlanner::new(policy()?, false)),

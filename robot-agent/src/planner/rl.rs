@@ -4,20 +4,17 @@
 //! - `fare`: guideposts from the reasoner's global path while guidance allows it, local
 //!   frontier guidance otherwise (fast + slow thinking).
 //!
-//! Acting is greedy (the most probable slot). A safety net keeps episodes finite (the idea of
-//! CogniPlan's safe mode): when the next move would close an A-B-A-B loop — the policy's, or
-//! the guidance's when a reasoner target and local frontiers pull in turn — the robot commits
-//! to the best local frontier viewpoint and follows the shortest path to it until it is
-//! reached or has nothing left to see. Training uses the same planner with sampling on and a
-//! [`Trace`] that records every decision.
+//! Acting is greedy (the most probable slot). The [`LoopGuard`] keeps episodes finite: an
+//! A-B-A-B loop — the policy's, or the guidance's — makes the robot commit to the best local
+//! frontier. Training uses the same planner with sampling on and a [`Trace`] that records
+//! every decision.
 
 use super::{Choice, PlanView, Planner};
-use crate::graph::NodeId;
+use super::loop_guard::LoopGuard;
 use crate::policy::guidepost::{Guideposts, deviation, guideposts};
 use crate::policy::{Observation, Policy, argmax, observe};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
-use std::collections::VecDeque;
 use std::sync::{Arc, Mutex};
 
 /// One decision as training needs it.
@@ -46,10 +43,7 @@ pub struct RlPlanner {
     sampling: Option<ChaCha8Rng>,
     trace: Option<Trace>,
     teacher_forcing: bool,
-    recent: VecDeque<NodeId>,
-    escape_goal: Option<NodeId>,
-    /// Decisions in which the safety net replaced the policy's choice.
-    pub overrides: u64,
+    guard: LoopGuard,
 }
 
 impl RlPlanner {
@@ -61,9 +55,7 @@ impl RlPlanner {
             sampling: None,
             trace: None,
             teacher_forcing: false,
-            recent: VecDeque::new(),
-            escape_goal: None,
-            overrides: 0,
+            guard: LoopGuard::default(),
         }
     }
 
@@ -80,11 +72,6 @@ impl RlPlanner {
         self
     }
 
-    /// Whether moving from the robot's node to `next` repeats the last two moves (A-B-A-B).
-    fn loops_back(&self, view: &PlanView<'_>, next: NodeId) -> bool {
-        let n = self.recent.len();
-        n >= 2 && self.recent[n - 2] == view.robot && self.recent[n - 1] == next
-    }
 }
 
 impl Planner for RlPlanner {
@@ -97,11 +84,8 @@ impl Planner for RlPlanner {
     }
 
     fn choose(&mut self, view: &PlanView<'_>) -> Option<Choice> {
-        // A committed escape lasts while its goal is reachable and still has utility.
-        self.escape_goal = self
-            .escape_goal
-            .filter(|&g| g != view.robot && view.utility.value(g) > 0 && view.paths.reachable(g));
-        let gp = match self.escape_goal {
+        let escape = self.guard.escape(view);
+        let gp = match escape {
             Some(g) => Guideposts::towards(view, g),
             None => guideposts(view, self.follow_reasoner),
         };
@@ -124,29 +108,22 @@ impl Planner for RlPlanner {
         let mut teacher = gp.next().and_then(|n| obs.slot_of(n));
         let mut overridden = false;
         if let Some(t) = teacher
-            && (self.teacher_forcing || self.escape_goal.is_some())
+            && (self.teacher_forcing || escape.is_some())
         {
-            overridden = self.escape_goal.is_some() && t != action;
+            overridden = escape.is_some() && t != action;
             action = t;
         }
-        if self.escape_goal.is_none() && self.loops_back(view, obs.slot_nodes[action]) {
-            let escape = guideposts(view, false);
-            if let Some(&g) = escape.path.last()
-                && let Some(t) = escape.next().and_then(|n| obs.slot_of(n))
-            {
-                self.escape_goal = Some(g);
-                overridden = t != action;
-                teacher = Some(t);
-                action = t;
-            }
+        let mut goal = escape.unwrap_or(goal);
+        if escape.is_none()
+            && let Some(g) = self.guard.check(view, obs.slot_nodes[action])
+            && let Some(t) = view.paths.first_hop(g).and_then(|n| obs.slot_of(n))
+        {
+            overridden = t != action;
+            teacher = Some(t);
+            action = t;
+            goal = g;
         }
-        if overridden {
-            self.overrides += 1;
-        }
-        self.recent.push_back(view.robot);
-        if self.recent.len() > 4 {
-            self.recent.pop_front();
-        }
+        self.guard.record(view);
         let waypoint = *obs.slot_nodes.get(action)?;
         let d = gp
             .next()
@@ -160,7 +137,7 @@ impl Planner for RlPlanner {
         {
             t.push(TraceStep { obs, action, teacher, deviation: d, overridden });
         }
-        Some(Choice { waypoint, goal: self.escape_goal.unwrap_or(goal) })
+        Some(Choice { waypoint, goal })
     }
 
     fn clone_box(&self) -> Box<dyn Planner> {

@@ -13,8 +13,8 @@
 //! [`greedy`]: crate::planner::greedy
 
 use crate::graph::NodeId;
-use crate::planner::guided::GuidedPlanner;
-use crate::planner::{PlanView, Planner};
+use crate::planner::PlanView;
+use crate::planner::guided::guided_goal;
 
 /// The guiding path of one decision.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -45,8 +45,8 @@ impl Guideposts {
 pub fn guideposts(view: &PlanView<'_>, follow_reasoner: bool) -> Guideposts {
     let from_reasoner = follow_reasoner && view.target.is_some();
     let v = PlanView { target: if from_reasoner { view.target } else { None }, ..*view };
-    let Some(choice) = GuidedPlanner.choose(&v) else { return Guideposts::default() };
-    Guideposts { from_reasoner, ..Guideposts::towards(view, choice.goal) }
+    let Some(goal) = guided_goal(&v) else { return Guideposts::default() };
+    Guideposts { from_reasoner, ..Guideposts::towards(view, goal) }
 }
 
 /// The paper's deviation distance d_t = ‖w_t − w_t*‖ / (4 Δnode √2), in [0, 1] for two
