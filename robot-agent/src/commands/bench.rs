@@ -11,7 +11,7 @@
 //! the figures sit beside ARiADNE's.
 
 use crate::cli::BenchArgs;
-use crate::commands::world_and_config;
+use crate::commands::{map_files, world_and_config};
 use crate::config::AgentConfig;
 use crate::episode::{DoneReason, Episode};
 use crate::error::{Error, Result};
@@ -264,26 +264,6 @@ fn distance_px(world: &str, distance_m: f64) -> Option<f64> {
 fn write(path: &Path, text: &str) -> Result<()> {
     std::fs::write(path, text)
         .map_err(|e| Error::Output { path: path.into(), message: e.to_string() })
-}
-
-/// Map files (`.png`, `.yaml`, `.yml`) in `dir`, sorted.
-fn map_files(dir: &Path) -> Result<Vec<String>> {
-    let err = |m: String| Error::Output { path: dir.into(), message: m };
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .map_err(|e| err(e.to_string()))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.extension()
-                .and_then(|e| e.to_str())
-                .is_some_and(|e| matches!(e, "png" | "yaml" | "yml"))
-        })
-        .filter_map(|p| p.to_str().map(str::to_string))
-        .collect();
-    v.sort();
-    if v.is_empty() {
-        return Err(err("no .png or .yaml maps in the folder".into()));
-    }
-    Ok(v)
 }
 
 /// One episode: its summary and exploration curve; the first seed (or the first map) also

@@ -43,3 +43,23 @@ pub fn world_and_config(args: &WorldArgs) -> Result<(World, AgentConfig)> {
     }
     Ok((world, cfg))
 }
+
+/// Map files (`.png`, `.yaml`, `.yml`) in `dir`, sorted.
+pub fn map_files(dir: &Path) -> Result<Vec<String>> {
+    let err = |m: String| Error::Output { path: dir.into(), message: m };
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .map_err(|e| err(e.to_string()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.extension()
+                .and_then(|e| e.to_str())
+                .is_some_and(|e| matches!(e, "png" | "yaml" | "yml"))
+        })
+        .filter_map(|p| p.to_str().map(str::to_string))
+        .collect();
+    v.sort();
+    if v.is_empty() {
+        return Err(err("no .png or .yaml maps in the folder".into()));
+    }
+    Ok(v)
+}

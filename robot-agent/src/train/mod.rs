@@ -21,7 +21,7 @@ pub mod sac;
 pub use config::TrainConfig;
 
 use crate::cli::WorldArgs;
-use crate::commands::world_and_config;
+use crate::commands::{map_files, world_and_config};
 use crate::error::{Error, Result};
 use crate::policy::{ModelMeta, Policy};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -118,26 +118,12 @@ fn train_device() -> burn::prelude::Device {
     d.autodiff()
 }
 
-fn map_list(dir: &Path) -> Result<Vec<String>> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .map_err(|e| Error::Train(format!("maps folder {}: {e}", dir.display())))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "png" || e == "yaml" || e == "yml"))
-        .filter_map(|p| p.to_str().map(str::to_string))
-        .collect();
-    v.sort();
-    if v.is_empty() {
-        return Err(Error::Train(format!("maps folder {} holds no .png or .yaml", dir.display())));
-    }
-    Ok(v)
-}
-
 /// Trains as `cfg` says; returns the episode logs of this invocation.
 pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> {
     let out = &opts.out;
     std::fs::create_dir_all(out)
         .map_err(|e| Error::Output { path: out.clone(), message: e.to_string() })?;
-    let maps = opts.maps.as_deref().map(map_list).transpose()?;
+    let maps = opts.maps.as_deref().map(map_files).transpose()?;
     let device = train_device();
     device.seed(cfg.seed);
     let ck = out.join("checkpoint");
