@@ -175,11 +175,6 @@ impl PlannerKind {
         }
     }
 
-    /// Whether this planner needs a policy model.
-    pub fn uses_policy(self) -> bool {
-        matches!(self, PlannerKind::Rl | PlannerKind::Fare)
-    }
-
     /// A fresh planner of this kind with the built-in parameters ([`PlannerParams::default`],
     /// the values of the embedded planner TOMLs); learned planners get the shipped model.
     pub fn build(self) -> Result<Box<dyn Planner>> {

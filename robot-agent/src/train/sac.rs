@@ -104,8 +104,9 @@ impl Learner {
 
     /// One SAC step on `batch`: critics, policy, temperature, and the target copy when due.
     pub fn sac_step(&mut self, batch: &[&Transition], cfg: &SacConfig) -> StepStats {
-        let q_loss = self.critic_step(batch, cfg);
-        let (policy_loss, entropy) = self.actor_step(batch, cfg);
+        let (b, nb) = self.batches(batch);
+        let q_loss = self.critic_step(&b, &nb, batch, cfg);
+        let (policy_loss, entropy) = self.actor_step(&b, batch, cfg);
         self.count_update(cfg);
         StepStats { q_loss, policy_loss, entropy, imitation_loss: 0.0 }
     }
@@ -119,16 +120,17 @@ impl Learner {
         }
         let n = with.len();
         let obs: Vec<_> = with.iter().map(|t| t.obs.as_ref()).collect();
-        let b = Batch::new(&obs, &self.device);
+        let taught = Batch::new(&obs, &self.device);
         let teacher: Vec<i64> = with.iter().map(|t| t.teacher.unwrap_or(0) as i64).collect();
         let teacher = Tensor::<2, Int>::from_data(TensorData::new(teacher, [n, 1]), &self.device);
-        let logp = self.policy.forward(&b);
+        let logp = self.policy.forward(&taught);
         let entropy = -scalar((logp.clone().exp() * logp.clone()).sum_dim(1).mean());
         let loss = logp.gather(1, teacher).mean().neg();
         let imitation_loss = scalar(loss.clone());
         let g = GradientsParams::from_grads(loss.backward(), &self.policy);
         self.policy = self.opt_policy.step(lr, self.policy.clone(), g);
-        let q_loss = self.critic_step(batch, cfg);
+        let (b, nb) = self.batches(batch);
+        let q_loss = self.critic_step(&b, &nb, batch, cfg);
         self.count_update(cfg);
         StepStats { q_loss, policy_loss: 0.0, entropy, imitation_loss }
     }
@@ -142,10 +144,10 @@ impl Learner {
     }
 
     /// Critic step: both critics regress r + γ(1−d) Σ_a' π(a')(min Q_targ(a') − α log π(a')).
-    /// Returns the mean of the two losses.
-    fn critic_step(&mut self, batch: &[&Transition], cfg: &SacConfig) -> f64 {
+    /// `b` and `nb` are `batch`'s observations and next observations. Returns the mean of the
+    /// two losses.
+    fn critic_step(&mut self, b: &Batch, nb: &Batch, batch: &[&Transition], cfg: &SacConfig) -> f64 {
         let n = batch.len();
-        let (b, nb) = self.batches(batch);
         let dev = &self.device;
         let alpha = self.state.log_alpha.exp();
         let actions: Vec<i64> = batch.iter().map(|t| t.action as i64).collect();
@@ -155,15 +157,14 @@ impl Learner {
         let notdone: Vec<f32> = batch.iter().map(|t| if t.done { 0.0 } else { 1.0 }).collect();
         let notdone = Tensor::<2>::from_data(TensorData::new(notdone, [n, 1]), dev);
 
-        let next_logp = self.policy.forward(&nb).detach();
-        let next_q =
-            self.q1_target.forward(&nb).min_pair(self.q2_target.forward(&nb)).detach();
+        let next_logp = self.policy.forward(nb).detach();
+        let next_q = self.q1_target.forward(nb).min_pair(self.q2_target.forward(nb)).detach();
         let v = (next_logp.clone().exp() * (next_q - next_logp.mul_scalar(alpha))).sum_dim(1);
         let y = (rewards + notdone * v.mul_scalar(cfg.gamma)).detach();
 
-        let q1 = self.q1.forward(&b).gather(1, actions.clone());
+        let q1 = self.q1.forward(b).gather(1, actions.clone());
         let l1 = (q1 - y.clone()).square().mean();
-        let q2 = self.q2.forward(&b).gather(1, actions);
+        let q2 = self.q2.forward(b).gather(1, actions);
         let l2 = (q2 - y).square().mean();
         let q_loss = (scalar(l1.clone()) + scalar(l2.clone())) / 2.0;
         let g1 = GradientsParams::from_grads(l1.backward(), &self.q1);
@@ -173,16 +174,14 @@ impl Learner {
         q_loss
     }
 
-    /// Policy step Σ_a π(a)(α log π(a) − min Q(a)) and the temperature update; returns the
-    /// policy loss and the mean entropy.
-    fn actor_step(&mut self, batch: &[&Transition], cfg: &SacConfig) -> (f64, f64) {
+    /// Policy step Σ_a π(a)(α log π(a) − min Q(a)) on `b`, `batch`'s observations, and the
+    /// temperature update; returns the policy loss and the mean entropy.
+    fn actor_step(&mut self, b: &Batch, batch: &[&Transition], cfg: &SacConfig) -> (f64, f64) {
         let n = batch.len();
-        let obs: Vec<_> = batch.iter().map(|t| t.obs.as_ref()).collect();
-        let b = Batch::new(&obs, &self.device);
         let alpha = self.state.log_alpha.exp();
-        let logp = self.policy.forward(&b);
+        let logp = self.policy.forward(b);
         let p = logp.clone().exp();
-        let q = self.q1.forward(&b).min_pair(self.q2.forward(&b)).detach();
+        let q = self.q1.forward(b).min_pair(self.q2.forward(b)).detach();
         let entropy = -scalar((p.clone() * logp.clone()).sum_dim(1).mean());
         let pl = (p * (logp.mul_scalar(alpha) - q)).sum_dim(1).mean();
         let policy_loss = scalar(pl.clone());
