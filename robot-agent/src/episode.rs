@@ -7,7 +7,8 @@
 use crate::config::AgentConfig;
 use crate::decision::{Agent, StageTimings};
 use crate::error::Result;
-use crate::link::GuidanceSource;
+use crate::link::{GuidanceSource, InlineReasoner};
+use fare_reasoner::service::ServiceConfig;
 use crate::planner::Planner;
 use fare_sim::{Point2, Scan, Simulator, World};
 use serde::Serialize;
@@ -121,6 +122,14 @@ impl Episode {
     /// Steps until done, calling `on_step` after every step.
     pub fn run(&mut self, on_step: impl FnMut(&Episode)) -> Result<DoneReason> {
         self.run_with(None, on_step)
+    }
+
+    /// Steps until done; a planner that follows the reasoner gets the deterministic
+    /// [`InlineReasoner`] with the default heuristic (as in bench and training).
+    pub fn run_planned(&mut self, on_step: impl FnMut(&Episode)) -> Result<DoneReason> {
+        let mut inline =
+            self.agent.follows_reasoner().then(|| InlineReasoner::new(ServiceConfig::default()));
+        self.run_with(inline.as_mut().map(|r| r as &mut dyn GuidanceSource), on_step)
     }
 
     /// Steps until done with an optional source of reasoner paths, calling `on_step` after

@@ -228,14 +228,7 @@ fn the_shipped_policy_finishes_episodes_in_both_modes() {
         (WorldKind::Forest, PlannerKind::Rl),
     ] {
         let mut ep = episode(kind, WorldSize::Small, 11, planner);
-        let mut inline = fare_agent::link::InlineReasoner::new(Default::default());
-        let done = ep
-            .run_with(
-                (planner == PlannerKind::Fare)
-                    .then_some(&mut inline as &mut dyn fare_agent::link::GuidanceSource),
-                |_| {},
-            )
-            .unwrap();
+        let done = ep.run_planned(|_| {}).unwrap();
         assert_eq!(done, DoneReason::Complete, "{kind:?} {planner}");
         if planner == PlannerKind::Fare {
             assert!(ep.agent.guidance.counters.guided_steps > 0);

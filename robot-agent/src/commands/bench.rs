@@ -15,9 +15,7 @@ use crate::commands::{map_files, world_and_config};
 use crate::config::AgentConfig;
 use crate::episode::{DoneReason, Episode};
 use crate::error::{Error, Result};
-use crate::link::{GuidanceSource, InlineReasoner};
 use crate::planner::PlannerKind;
-use fare_reasoner::service::ServiceConfig;
 use crate::report::chart::{Series, coverage_chart};
 use crate::report::{RunSummary, draw_trajectory};
 use fare_sim::World;
@@ -278,10 +276,7 @@ fn episode(
     protocol.apply(&mut cfg, &world);
     let mut ep =
         Episode::new(world, &cfg, job.planner.build_with(&cfg.planner, args.model.as_deref())?);
-    // Planners that follow the reasoner get the deterministic inline one.
-    let mut inline =
-        ep.agent.follows_reasoner().then(|| InlineReasoner::new(ServiceConfig::default()));
-    let done = ep.run_with(inline.as_mut().map(|r| r as &mut dyn GuidanceSource), |_| {})?;
+    let done = ep.run_planned(|_| {})?;
     let summary = RunSummary::from_episode(&ep, job.seed, done, cfg.node_resolution_m);
     let first = if args.maps.is_some() { job.world == first_world } else { job.seed == args.seed_base };
     if first {

@@ -6,11 +6,9 @@ use super::replay::Transition;
 use crate::config::AgentConfig;
 use crate::episode::{DoneReason, Episode};
 use crate::error::Result;
-use crate::link::{GuidanceSource, InlineReasoner};
 use crate::planner::rl::{RlPlanner, Trace};
 use crate::policy::Policy;
 use crate::policy::guidepost::deviation_reward;
-use fare_reasoner::service::ServiceConfig;
 use fare_sim::World;
 use rand_chacha::ChaCha8Rng;
 use std::collections::HashSet;
@@ -58,10 +56,9 @@ pub fn rollout(
         .for_training(rng, trace.clone())
         .teacher_forcing(acting == Acting::Teacher);
     let mut ep = Episode::new(world, cfg, Box::new(planner));
-    let mut inline = follow_reasoner.then(|| InlineReasoner::new(ServiceConfig::default()));
     // After every step: the frontier points the last decision saw and the distance so far.
     let mut after: Vec<(HashSet<(i64, i64)>, f64)> = Vec::new();
-    let done = ep.run_with(inline.as_mut().map(|r| r as &mut dyn GuidanceSource), |e| {
+    let done = ep.run_planned(|e| {
         let pts = e.agent.frontiers.points().map(|c| (c.x, c.y)).collect();
         after.push((pts, e.sim.metrics().distance_m));
     })?;
