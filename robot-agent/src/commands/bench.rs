@@ -207,7 +207,7 @@ pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
         match r {
             Some(Ok((s, curve))) => {
                 curves.push(Some(curve));
-                let decisions = (s.guided_steps + s.fallback_steps).max(1) as f64;
+                let decisions = (s.guidance.guided_steps + s.guidance.fallback_steps).max(1) as f64;
                 let px = distance_px(&job.world, s.distance_m)
                     .map_or(String::new(), |d| format!("{d:.1}"));
                 let _ = writeln!(
@@ -223,7 +223,7 @@ pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
                     s.coverage,
                     s.done_reason.name(),
                     s.decision_ms_mean,
-                    s.fallback_steps as f64 / decisions
+                    s.guidance.fallback_steps as f64 / decisions
                 );
                 summaries.push((job.clone(), s));
             }

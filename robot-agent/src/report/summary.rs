@@ -3,6 +3,7 @@
 use crate::decision::StageTimings;
 use crate::episode::{DoneReason, Episode};
 use crate::error::{Error, Result};
+use crate::guidance::GuidanceCounters;
 use serde::Serialize;
 use std::io::Write;
 use std::path::Path;
@@ -73,18 +74,10 @@ pub struct RunSummary {
     pub global_nodes: usize,
     /// `none`, `embedded` or `remote`.
     pub reasoner: String,
-    /// Decisions steered by a reasoner path.
-    pub guided_steps: u64,
-    /// Decisions on local frontier guidance.
-    pub fallback_steps: u64,
-    /// Changes between the two.
-    pub mode_switches: u64,
-    /// Valid reasoner paths accepted.
-    pub paths_received: u64,
-    /// Of those, paths the reasoner's LLM chose.
-    pub paths_received_llm: u64,
-    /// Reasoner paths rejected as invalid or unanswerable.
-    pub paths_rejected: u64,
+    /// Decisions per guidance mode, mode switches, reasoner paths accepted (and of those
+    /// from the LLM) and rejected; written as top-level keys of metrics.json.
+    #[serde(flatten)]
+    pub guidance: GuidanceCounters,
     /// Global graphs published on the link.
     pub graphs_sent: u64,
     /// Payloads on the robot's path key that did not decode (logged and dropped).
@@ -141,12 +134,7 @@ impl RunSummary {
             global_refreshes: ep.agent.global.refreshes(),
             global_nodes: ep.agent.global.current().map_or(0, |g| g.nodes.len()),
             reasoner: "none".into(),
-            guided_steps: ep.agent.guidance.counters.guided_steps,
-            fallback_steps: ep.agent.guidance.counters.fallback_steps,
-            mode_switches: ep.agent.guidance.counters.mode_switches,
-            paths_received: ep.agent.guidance.counters.paths_received,
-            paths_received_llm: ep.agent.guidance.counters.paths_received_llm,
-            paths_rejected: ep.agent.guidance.counters.paths_rejected,
+            guidance: ep.agent.guidance.counters,
             graphs_sent: 0,
             link_bad_messages: 0,
             guidance_events: ep.agent.guidance.events.clone(),
