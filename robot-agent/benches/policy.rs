@@ -5,7 +5,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use fare_agent::config::{AgentConfig, ConfigBase};
 use fare_agent::episode::Episode;
-use fare_agent::link::{GuidanceSource, InlineReasoner};
+use fare_agent::link::InlineReasoner;
 use fare_agent::planner::PlannerKind;
 use fare_agent::policy::guidepost::guideposts;
 use fare_agent::policy::{Policy, observe};
