@@ -10,6 +10,7 @@
 
 use crate::graph::NodeId;
 use crate::planner::PlanView;
+use std::collections::HashMap;
 
 /// Nodes in the local graph (padded to this size).
 pub const MAX_NODES: usize = 64;
@@ -68,7 +69,15 @@ pub fn observe(view: &PlanView<'_>, guideposts: &[NodeId], window_m: f64) -> Opt
         .filter(|&n| n != robot)
         .filter_map(|n| view.paths.distance(n).map(|d| (d, n)))
         .collect();
-    near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    // The loop below reads at most MAX_NODES − 1 entries of `near` (each either fills a place
+    // or is one of the neighbours already in): select those, then sort only them.
+    let by_path = |a: &(f64, NodeId), b: &(f64, NodeId)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
+    let keep = MAX_NODES - 1;
+    if keep < near.len() {
+        near.select_nth_unstable_by(keep, by_path);
+        near.truncate(keep);
+    }
+    near.sort_by(by_path);
     let mut local: Vec<NodeId> = vec![robot];
     local.extend(neighbours.iter().map(|&(n, _)| n));
     for &(_, n) in &near {
@@ -79,7 +88,8 @@ pub fn observe(view: &PlanView<'_>, guideposts: &[NodeId], window_m: f64) -> Opt
             local.push(n);
         }
     }
-    let index_of = |n: NodeId| local.iter().position(|&m| m == n);
+    let slot: HashMap<NodeId, usize> = local.iter().enumerate().map(|(i, &n)| (n, i)).collect();
+    let index_of = |n: NodeId| slot.get(&n).copied();
 
     let w = window_m.max(1e-6) as f32;
     let mut features = vec![0f32; MAX_NODES * FEATURES];
