@@ -16,14 +16,12 @@ pub struct InlineReasoner {
     memory: Memory,
     schedule: GraphSchedule,
     seq: u64,
-    /// Paths handed to the guidance.
-    pub paths: u64,
 }
 
 impl InlineReasoner {
     /// A reasoner answering with `cfg`.
     pub fn new(cfg: ServiceConfig) -> Self {
-        Self { cfg, memory: Memory::default(), schedule: GraphSchedule::new("robot"), seq: 0, paths: 0 }
+        Self { cfg, memory: Memory::default(), schedule: GraphSchedule::new("robot"), seq: 0 }
     }
 }
 
@@ -43,7 +41,6 @@ impl GuidanceSource for InlineReasoner {
         if let Some(path) = answer(&msg, &self.memory, &self.cfg, self.seq) {
             self.memory.record(msg.robot_node, &path.nodes);
             agent.guidance.offer_path(path);
-            self.paths += 1;
         }
     }
 }

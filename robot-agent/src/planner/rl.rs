@@ -28,8 +28,6 @@ pub struct TraceStep {
     pub teacher: Option<usize>,
     /// d_t of the step (0 when there is no guidepost).
     pub deviation: f64,
-    /// Whether the safety net overrode the policy.
-    pub overridden: bool,
 }
 
 /// Where a training run collects decisions.
@@ -89,7 +87,8 @@ impl Planner for RlPlanner {
             Some(g) => Guideposts::towards(view, g),
             None => guideposts(view, self.follow_reasoner),
         };
-        let goal = *gp.path.last()?;
+        // With an escape, the guideposts lead to it, so the path's end is the goal either way.
+        let mut goal = *gp.path.last()?;
         let obs = observe(view, &gp.path, self.policy.meta().window_m)?;
         let p = self.policy.probabilities(&obs);
         let mut action = match &mut self.sampling {
@@ -106,19 +105,15 @@ impl Planner for RlPlanner {
             None => argmax(&p)?,
         };
         let mut teacher = gp.next().and_then(|n| obs.slot_of(n));
-        let mut overridden = false;
         if let Some(t) = teacher
             && (self.teacher_forcing || escape.is_some())
         {
-            overridden = escape.is_some() && t != action;
             action = t;
         }
-        let mut goal = escape.unwrap_or(goal);
         if escape.is_none()
             && let Some(g) = self.guard.check(view, obs.slot_nodes[action])
             && let Some(t) = view.paths.first_hop(g).and_then(|n| obs.slot_of(n))
         {
-            overridden = t != action;
             teacher = Some(t);
             action = t;
             goal = g;
@@ -135,7 +130,7 @@ impl Planner for RlPlanner {
         if let Some(trace) = &self.trace
             && let Ok(mut t) = trace.lock()
         {
-            t.push(TraceStep { obs, action, teacher, deviation: d, overridden });
+            t.push(TraceStep { obs, action, teacher, deviation: d });
         }
         Some(Choice { waypoint, goal })
     }

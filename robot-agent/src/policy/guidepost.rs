@@ -21,8 +21,6 @@ use crate::planner::guided::guided_goal;
 pub struct Guideposts {
     /// Viewpoints after the robot's node up to the goal, in order.
     pub path: Vec<NodeId>,
-    /// Whether the path comes from the reasoner (else from local frontier guidance).
-    pub from_reasoner: bool,
 }
 
 impl Guideposts {
@@ -32,7 +30,7 @@ impl Guideposts {
         if path.first() == Some(&view.robot) {
             path.remove(0);
         }
-        Self { path, from_reasoner: false }
+        Self { path }
     }
 
     /// The guidepost waypoint w_t*: the next viewpoint on the path.
@@ -43,10 +41,9 @@ impl Guideposts {
 
 /// The guideposts for `view`; the reasoner's target is used only if `follow_reasoner`.
 pub fn guideposts(view: &PlanView<'_>, follow_reasoner: bool) -> Guideposts {
-    let from_reasoner = follow_reasoner && view.target.is_some();
-    let v = PlanView { target: if from_reasoner { view.target } else { None }, ..*view };
+    let v = PlanView { target: view.target.filter(|_| follow_reasoner), ..*view };
     let Some(goal) = guided_goal(&v) else { return Guideposts::default() };
-    Guideposts { from_reasoner, ..Guideposts::towards(view, goal) }
+    Guideposts::towards(view, goal)
 }
 
 /// The paper's deviation distance d_t = ‖w_t − w_t*‖ / (4 Δnode √2), in [0, 1] for two
