@@ -4,8 +4,8 @@
 //! Run with `cargo run -p fare-protocol --example roundtrip`.
 
 use fare_protocol::{
-    GlobalGraphMsg, GlobalPathMsg, GraphEdge, GraphNode, Header, PathSource, Point,
-    check_path_against_graph, decode, encode, keys,
+    GlobalGraphMsg, GlobalPathMsg, GraphEdge, GraphNode, GuidepostWeights, Header, PathSource,
+    Point, check_path_against_graph, decode, encode, keys,
 };
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -50,6 +50,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .collect(),
         strategy: "frontier-nearest".into(),
         source: PathSource::Llm,
+        guideposts: GuidepostWeights::default(),
     };
     check_path_against_graph(&path, &graph)?;
 

@@ -38,7 +38,7 @@
 //!
 //! ```
 //! use fare_protocol::{
-//!     GlobalGraphMsg, GlobalPathMsg, GraphEdge, GraphNode, Header, PathSource, Point,
+//!     GlobalGraphMsg, GlobalPathMsg, GraphEdge, GraphNode, GuidepostWeights, Header, PathSource, Point,
 //!     check_path_against_graph, decode, encode, keys,
 //! };
 //!
@@ -56,6 +56,7 @@
 //!     waypoints: vec![Point::new(0.0, 0.0), Point::new(2.0, 0.0)],
 //!     strategy: "nearest frontier".into(),
 //!     source: PathSource::Heuristic,
+//!     guideposts: GuidepostWeights::default(),
 //! };
 //! check_path_against_graph(&path, &graph)?;
 //!
@@ -79,11 +80,11 @@ pub mod validate;
 pub use codec::{MAX_PAYLOAD_BYTES, Message, decode, encode};
 pub use error::ProtocolError;
 pub use messages::{
-    EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, GraphEdge, GraphNode, GuidanceMode, Header,
-    MapUpdateMsg, PathSource, Point, PoseMsg, ReasonerStatusMsg, RejectCount, StatusMsg,
-    WaypointMsg,
+    EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, GraphEdge, GraphNode, GuidanceMode,
+    GuidepostWeights, Header, MapUpdateMsg, PathSource, Point, PoseMsg, ReasonerStatusMsg,
+    RejectCount, StatusMsg, WaypointMsg,
 };
 pub use validate::{ValidationError, check_path_against_graph};
 
 /// Version carried by every message; a receiver rejects other versions.
-pub const PROTOCOL_VERSION: u16 = 1;
+pub const PROTOCOL_VERSION: u16 = 2;

@@ -128,7 +128,8 @@ pub enum PathSource {
 ///
 /// Key: `fare/<robot>/path` (reasoner → robot, see [`keys::path`](crate::keys::path)).
 /// Layout: header, `graph_seq` varint, `nodes` (varint count, then varints), `waypoints` (varint
-/// count, then 16 bytes each), `strategy` string, `source` one byte.
+/// count, then 16 bytes each), `strategy` string, `source` one byte, `guideposts` (4-byte
+/// float, varint, 4-byte float).
 /// Limit: 16 KiB encoded, 1 to [`MAX_PATH_NODES`](crate::validate::MAX_PATH_NODES) nodes, a
 /// strategy of at most [`MAX_STRATEGY_BYTES`](crate::validate::MAX_STRATEGY_BYTES) bytes.
 /// [`check_path_against_graph`](crate::check_path_against_graph) ties it to the graph it answers.
@@ -148,6 +149,53 @@ pub struct GlobalPathMsg {
     pub strategy: String,
     /// Who chose the path.
     pub source: PathSource,
+    /// How the robot turns this path into guideposts: the strategy's local side.
+    pub guideposts: GuidepostWeights,
+}
+
+/// How the robot picks the viewpoint its guideposts lead to while it follows a path: the
+/// frontier viewpoint with the best `utility^utility_exponent / path metres`, those inside the
+/// path's target global node weighted by `1 + target_bonus`, among the viewpoints with at
+/// least `min_utility` (all of them when none has that much).
+///
+/// The reasoner sets these from its exploration strategy, so an environment-conditioned
+/// strategy reaches the robot's fast policy through its guideposts; valid ranges are checked
+/// on decode (see [`GuidepostWeights::check`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GuidepostWeights {
+    /// Exponent of a viewpoint's utility, 0–4 (1 = gain per metre; 2 = chase large unknown
+    /// areas and let small shadows be seen on the way).
+    pub utility_exponent: f32,
+    /// Viewpoints seeing fewer frontier points than this wait until nothing bigger is left,
+    /// 0–10 000 (0 = none wait).
+    pub min_utility: u32,
+    /// Extra weight of viewpoints inside the path's target global node, 0–10.
+    pub target_bonus: f32,
+}
+
+impl GuidepostWeights {
+    /// Utility per metre, no waiting, no pull to the target: the robot's own frontier choice
+    /// (the `greedy` planner's rule), used when no path is followed.
+    pub const FRONTIER: Self = Self { utility_exponent: 1.0, min_utility: 0, target_bonus: 0.0 };
+
+    /// Largest [`utility_exponent`](Self::utility_exponent).
+    pub const MAX_UTILITY_EXPONENT: f32 = 4.0;
+    /// Largest [`min_utility`](Self::min_utility).
+    pub const MAX_MIN_UTILITY: u32 = 10_000;
+    /// Largest [`target_bonus`](Self::target_bonus).
+    pub const MAX_TARGET_BONUS: f32 = 10.0;
+
+    /// Whether every field is in its range (what decoding a path checks).
+    pub fn check(&self) -> Result<(), crate::ValidationError> {
+        crate::validate::guideposts(self)
+    }
+}
+
+impl Default for GuidepostWeights {
+    /// The frontier rule with a small pull to the path's target.
+    fn default() -> Self {
+        Self { target_bonus: 0.25, ..Self::FRONTIER }
+    }
 }
 
 /// A natural-language description of the environment, for the reasoner's prompt.

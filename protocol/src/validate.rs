@@ -14,7 +14,7 @@ use std::collections::{HashMap, HashSet};
 use thiserror::Error;
 
 use crate::messages::{
-    EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, MapUpdateMsg, Point, PoseMsg,
+    EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, GuidepostWeights, MapUpdateMsg, Point, PoseMsg,
     ReasonerStatusMsg, StatusMsg, WaypointMsg,
 };
 
@@ -204,6 +204,18 @@ pub enum ValidationError {
         /// The target node.
         id: u32,
     },
+    /// A guidepost weight is outside its range (or not finite).
+    #[error("guideposts.{field} is {value}, outside {min}-{max}")]
+    WeightOutOfRange {
+        /// The weight.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// Smallest allowed.
+        min: f64,
+        /// Largest allowed.
+        max: f64,
+    },
     /// A waypoint is not at its node's position.
     #[error("waypoints[{index}] is {off_m} m from node {id}'s position")]
     WaypointMismatch {
@@ -283,7 +295,26 @@ pub(crate) fn path(p: &GlobalPathMsg) -> Result<(), ValidationError> {
     for (i, w) in p.waypoints.iter().enumerate() {
         point(&format!("waypoints[{i}]"), w)?;
     }
-    text("strategy", &p.strategy, MAX_STRATEGY_BYTES)
+    text("strategy", &p.strategy, MAX_STRATEGY_BYTES)?;
+    guideposts(&p.guideposts)
+}
+
+pub(crate) fn guideposts(w: &GuidepostWeights) -> Result<(), ValidationError> {
+    let within = |field, value: f64, max: f64| {
+        // NaN fails both comparisons, so it is rejected too.
+        if (0.0..=max).contains(&value) {
+            Ok(())
+        } else {
+            Err(ValidationError::WeightOutOfRange { field, value, min: 0.0, max })
+        }
+    };
+    within(
+        "utility_exponent",
+        w.utility_exponent.into(),
+        GuidepostWeights::MAX_UTILITY_EXPONENT.into(),
+    )?;
+    within("min_utility", w.min_utility.into(), GuidepostWeights::MAX_MIN_UTILITY.into())?;
+    within("target_bonus", w.target_bonus.into(), GuidepostWeights::MAX_TARGET_BONUS.into())
 }
 
 pub(crate) fn env(e: &EnvironmentMsg) -> Result<(), ValidationError> {

@@ -6,9 +6,10 @@ use std::time::{Duration, Instant};
 use bincode::config::standard;
 use fare_protocol::validate::{MAX_DESCRIPTION_BYTES, MAX_GRAPH_EDGES, MAX_GRAPH_NODES};
 use fare_protocol::{
-    EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, GraphEdge, GraphNode, GuidanceMode, Header,
-    MapUpdateMsg, Message, PROTOCOL_VERSION, PathSource, Point, PoseMsg, ProtocolError, StatusMsg,
-    ValidationError, WaypointMsg, check_path_against_graph, decode, encode,
+    EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, GraphEdge, GraphNode, GuidanceMode,
+    GuidepostWeights, Header, MapUpdateMsg, Message, PROTOCOL_VERSION, PathSource, Point, PoseMsg,
+    ProtocolError, StatusMsg, ValidationError, WaypointMsg, check_path_against_graph, decode,
+    encode,
 };
 use proptest::prelude::*;
 
@@ -57,6 +58,7 @@ fn path_on_grid(nodes: &[u32]) -> GlobalPathMsg {
         waypoints: nodes.iter().map(|&id| at(id)).collect(),
         strategy: "up the left side".into(),
         source: PathSource::Llm,
+        guideposts: GuidepostWeights::default(),
     }
 }
 
@@ -211,6 +213,29 @@ fn path_rejects_overlong_strategy() {
     let mut p = path_on_grid(&[10, 13]);
     p.strategy = "s".repeat(8193);
     assert!(matches!(rejected(&p), ValidationError::TextTooLong { field: "strategy", .. }));
+}
+
+#[test]
+fn path_rejects_guidepost_weights_out_of_range() {
+    let bad = [
+        ("utility_exponent", GuidepostWeights { utility_exponent: -0.5, ..Default::default() }),
+        ("utility_exponent", GuidepostWeights { utility_exponent: 4.5, ..Default::default() }),
+        ("utility_exponent", GuidepostWeights { utility_exponent: f32::NAN, ..Default::default() }),
+        ("min_utility", GuidepostWeights { min_utility: 10_001, ..Default::default() }),
+        ("target_bonus", GuidepostWeights { target_bonus: f32::INFINITY, ..Default::default() }),
+        ("target_bonus", GuidepostWeights { target_bonus: -1.0, ..Default::default() }),
+    ];
+    for (field, w) in bad {
+        let mut p = path_on_grid(&[10, 13]);
+        p.guideposts = w;
+        let err = rejected(&p);
+        assert!(
+            matches!(err, ValidationError::WeightOutOfRange { field: f, .. } if f == field),
+            "{w:?}: {err}"
+        );
+        assert!(w.check().is_err());
+    }
+    assert!(GuidepostWeights::FRONTIER.check().is_ok());
 }
 
 // --- the path against the graph it answers ---
@@ -395,7 +420,11 @@ fn map_rejects_more_than_8_million_cells() {
 fn decode_rejects_wrong_version() {
     let mut p = pose();
     p.header.version = PROTOCOL_VERSION + 1;
-    let err = ProtocolError::WrongVersion { kind: "pose", got: 2, want: 1 };
+    let err = ProtocolError::WrongVersion {
+        kind: "pose",
+        got: PROTOCOL_VERSION + 1,
+        want: PROTOCOL_VERSION,
+    };
     assert_eq!(decode::<PoseMsg>(&raw(&p)), Err(err.clone()));
     assert_eq!(encode(&p), Err(err));
 }
@@ -589,7 +618,10 @@ fn reasoner_status_rejects_negative_or_nan_latencies() {
     assert!(encode(&reasoner_status()).is_ok());
     let mut s = reasoner_status();
     s.latency_ms_p95 = -1.0;
-    assert!(matches!(rejected(&s), ValidationError::NegativeLatency { field: "latency_ms_p95", .. }));
+    assert!(matches!(
+        rejected(&s),
+        ValidationError::NegativeLatency { field: "latency_ms_p95", .. }
+    ));
     s.latency_ms_p95 = f64::NAN;
     assert!(matches!(rejected(&s), ValidationError::NonFinite { .. }));
 }
@@ -597,9 +629,8 @@ fn reasoner_status_rejects_negative_or_nan_latencies() {
 #[test]
 fn reasoner_status_rejects_more_than_32_reasons_and_long_reasons() {
     let mut s = reasoner_status();
-    s.rejected = (0..33)
-        .map(|i| fare_protocol::RejectCount { reason: format!("r{i}"), count: 1 })
-        .collect();
+    s.rejected =
+        (0..33).map(|i| fare_protocol::RejectCount { reason: format!("r{i}"), count: 1 }).collect();
     assert!(matches!(rejected(&s), ValidationError::TooMany { .. }));
     let mut s = reasoner_status();
     s.rejected[0].reason = "x".repeat(65);
@@ -608,12 +639,21 @@ fn reasoner_status_rejects_more_than_32_reasons_and_long_reasons() {
 
 #[test]
 fn path_source_indices_are_stable_on_the_wire() {
-    // Older receivers know 0 and 1; the new variant is appended as 2.
+    // Older receivers know 0 and 1; the new variant is appended as 2. The source byte comes
+    // just before the guidepost weights (4-byte float, varint, 4-byte float).
     for (source, byte) in
         [(PathSource::Heuristic, 0u8), (PathSource::Llm, 1), (PathSource::RuleFallback, 2)]
     {
         let mut p = path_on_grid(&[10, 13]);
         p.source = source;
-        assert_eq!(*raw(&p).last().unwrap(), byte);
+        p.guideposts =
+            GuidepostWeights { utility_exponent: 2.0, min_utility: 5, target_bonus: 0.5 };
+        let bytes = raw(&p);
+        let (head, weights) = bytes.split_at(bytes.len() - 9);
+        assert_eq!(*head.last().unwrap(), byte);
+        let mut want = 2.0f32.to_le_bytes().to_vec();
+        want.push(5);
+        want.extend(0.5f32.to_le_bytes());
+        assert_eq!(weights, want.as_slice());
     }
 }

@@ -1,10 +1,10 @@
 //! Arbitrary valid messages of every kind survive encode → decode unchanged, every byte consumed.
 
 use fare_protocol::{
-    EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, GraphEdge, GraphNode, GuidanceMode, Header,
-    MapUpdateMsg, Message, PROTOCOL_VERSION, PathSource, Point, PoseMsg, ReasonerStatusMsg,
-    RejectCount, StatusMsg, WaypointMsg,
-    check_path_against_graph, decode, encode,
+    EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, GraphEdge, GraphNode, GuidanceMode,
+    GuidepostWeights, Header, MapUpdateMsg, Message, PROTOCOL_VERSION, PathSource, Point, PoseMsg,
+    ReasonerStatusMsg, RejectCount, StatusMsg, WaypointMsg, check_path_against_graph, decode,
+    encode,
 };
 use proptest::prelude::*;
 use proptest::sample::Index;
@@ -88,15 +88,25 @@ pub fn path() -> impl Strategy<Value = GlobalPathMsg> {
                 proptest::collection::vec(point(), n),
                 "\\PC{0,64}",
                 source(),
+                guideposts(),
             )
         })
-        .prop_map(|(header, graph_seq, nodes, waypoints, strategy, source)| GlobalPathMsg {
-            header,
-            graph_seq,
-            nodes,
-            waypoints,
-            strategy,
-            source,
+        .prop_map(|(header, graph_seq, nodes, waypoints, strategy, source, guideposts)| {
+            GlobalPathMsg { header, graph_seq, nodes, waypoints, strategy, source, guideposts }
+        })
+}
+
+/// Guidepost weights anywhere in their ranges, the bounds included.
+pub fn guideposts() -> impl Strategy<Value = GuidepostWeights> {
+    (
+        prop_oneof![Just(0.0), Just(GuidepostWeights::MAX_UTILITY_EXPONENT), 0.0f32..=4.0],
+        prop_oneof![Just(GuidepostWeights::MAX_MIN_UTILITY), 0u32..=10_000],
+        prop_oneof![Just(0.0), Just(GuidepostWeights::MAX_TARGET_BONUS), 0.0f32..=10.0],
+    )
+        .prop_map(|(utility_exponent, min_utility, target_bonus)| GuidepostWeights {
+            utility_exponent,
+            min_utility,
+            target_bonus,
         })
 }
 
@@ -122,6 +132,7 @@ pub fn graph_and_path() -> impl Strategy<Value = (GlobalGraphMsg, GlobalPathMsg)
                 waypoints: steps.iter().map(|s| Point::new(s.x, s.y)).collect(),
                 strategy,
                 source,
+                guideposts: GuidepostWeights::default(),
             };
             (graph, path)
         },
@@ -312,6 +323,11 @@ fn messages_at_every_count_limit_fit_their_byte_limit() {
         waypoints: vec![Point::new(1.0, 2.0); MAX_PATH_NODES],
         strategy: "é".repeat(MAX_STRATEGY_BYTES / 2),
         source: PathSource::Llm,
+        guideposts: GuidepostWeights {
+            utility_exponent: GuidepostWeights::MAX_UTILITY_EXPONENT,
+            min_utility: GuidepostWeights::MAX_MIN_UTILITY,
+            target_bonus: GuidepostWeights::MAX_TARGET_BONUS,
+        },
     };
     let env = EnvironmentMsg { header: h.clone(), description: "x".repeat(MAX_DESCRIPTION_BYTES) };
     let map = MapUpdateMsg {

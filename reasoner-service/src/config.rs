@@ -4,6 +4,7 @@
 use crate::heuristic::HeuristicWeights;
 use crate::llm::{Dialect, LlmConfig};
 use crate::service::ServiceConfig;
+use fare_protocol::GuidepostWeights;
 use serde::Deserialize;
 use std::path::Path;
 use std::time::Duration;
@@ -17,7 +18,18 @@ struct File {
     #[serde(default)]
     weights: Weights,
     #[serde(default)]
+    guideposts: Guideposts,
+    #[serde(default)]
     llm: LlmFile,
+}
+
+/// The `[guideposts]` table: the robot's side of the default strategy.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Guideposts {
+    utility_exponent: Option<f32>,
+    min_utility: Option<u32>,
+    target_bonus: Option<f32>,
 }
 
 /// The `[llm]` table; the LLM is used when `url` is set (here or by `--llm-url`).
@@ -60,7 +72,10 @@ pub struct LlmOverrides {
 ///
 /// # Errors
 /// A message naming the file (or flag) and the key at fault.
-pub fn load_config_with_llm(path: Option<&Path>, over: &LlmOverrides) -> Result<ServiceConfig, String> {
+pub fn load_config_with_llm(
+    path: Option<&Path>,
+    over: &LlmOverrides,
+) -> Result<ServiceConfig, String> {
     let (mut cfg, file) = read(path)?;
     let name = path.map_or("command line".to_string(), |p| format!("config {}", p.display()));
     let f = file.llm;
@@ -78,7 +93,9 @@ pub fn load_config_with_llm(path: Option<&Path>, over: &LlmOverrides) -> Result<
     };
     let max_tokens_path = over.max_tokens.or(f.max_tokens_path).unwrap_or(d.max_tokens_path);
     let max_tokens_strategy = f.max_tokens_strategy.unwrap_or(d.max_tokens_strategy);
-    for (key, v) in [("max_tokens_path", max_tokens_path), ("max_tokens_strategy", max_tokens_strategy)] {
+    for (key, v) in
+        [("max_tokens_path", max_tokens_path), ("max_tokens_strategy", max_tokens_strategy)]
+    {
         if !(16..=32_768).contains(&v) {
             return Err(format!("{name}: llm.{key} must be in 16..=32768, got {v}"));
         }
@@ -107,7 +124,10 @@ pub fn load_config_with_llm(path: Option<&Path>, over: &LlmOverrides) -> Result<
     };
     if !llm.url.is_empty() {
         if !(llm.url.starts_with("http://") || llm.url.starts_with("https://")) {
-            return Err(format!("{name}: llm.url must start with http:// or https://, got {:?}", llm.url));
+            return Err(format!(
+                "{name}: llm.url must start with http:// or https://, got {:?}",
+                llm.url
+            ));
         }
         if llm.model.is_empty() {
             return Err(format!("{name}: an LLM url needs a model name (llm.model or --model)"));
@@ -157,11 +177,22 @@ fn read(path: Option<&Path>) -> Result<(ServiceConfig, File), String> {
         dead_end: match f.weights.dead_end {
             Some(v) if v.is_finite() && (-0.9..=10.0).contains(&v) => v,
             Some(v) => {
-                return Err(format!("config {name}: weights.dead_end must be in -0.9..=10, got {v}"));
+                return Err(format!(
+                    "config {name}: weights.dead_end must be in -0.9..=10, got {v}"
+                ));
             }
             None => w.dead_end,
         },
+        guideposts: GuidepostWeights {
+            utility_exponent: f
+                .guideposts
+                .utility_exponent
+                .unwrap_or(w.guideposts.utility_exponent),
+            min_utility: f.guideposts.min_utility.unwrap_or(w.guideposts.min_utility),
+            target_bonus: f.guideposts.target_bonus.unwrap_or(w.guideposts.target_bonus),
+        },
     };
+    cfg.weights.guideposts.check().map_err(|e| format!("config {name}: {e}"))?;
     if let Some(s) = f.strategy.clone() {
         cfg.strategy = s;
     }
@@ -226,6 +257,9 @@ mod tests {
             ("[weights]\nspeed = 1.0\n", "unknown field `speed`"),
             ("strategy = 3\n", "invalid type"),
             ("[weights]\ndead_end = -2.0\n", "weights.dead_end must be"),
+            ("[guideposts]\nutility_exponent = 9.0\n", "guideposts.utility_exponent is 9"),
+            ("[guideposts]\ntarget_bonus = -1.0\n", "guideposts.target_bonus is -1"),
+            ("[guideposts]\nmin_utility = -1\n", "invalid value"),
             ("[llm]\nurl = \"ftp://x\"\nmodel = \"m\"\n", "llm.url must start"),
             ("[llm]\nurl = \"http://x\"\n", "needs a model name"),
             ("[llm]\ndialect = \"vllm\"\n", "dialect must be"),

@@ -13,7 +13,7 @@
 //! [`plan`] is synchronous and deterministic (the same graph, memory and weights give the same
 //! path), so it can also run inline in the robot's own loop.
 
-use fare_protocol::GlobalGraphMsg;
+use fare_protocol::{GlobalGraphMsg, GuidepostWeights};
 use std::cmp::Ordering;
 use std::collections::{BTreeSet, BinaryHeap, HashMap, VecDeque};
 
@@ -32,11 +32,21 @@ pub struct HeuristicWeights {
     /// Boost (> 0: clear dead ends while near) or penalty (< 0, down to −0.9: leave them for
     /// last) for an unexplored node with a single edge; 0 = no difference.
     pub dead_end: f64,
+    /// How the robot turns the path into guideposts (not used by [`plan`]; sent with every
+    /// path so the strategy reaches the robot's local choice too).
+    pub guideposts: GuidepostWeights,
 }
 
 impl Default for HeuristicWeights {
     fn default() -> Self {
-        Self { utility: 1.0, distance: 4.0, periphery: 0.0, switch_margin: 1.5, dead_end: 0.0 }
+        Self {
+            utility: 1.0,
+            distance: 4.0,
+            periphery: 0.0,
+            switch_margin: 1.5,
+            dead_end: 0.0,
+            guideposts: GuidepostWeights::default(),
+        }
     }
 }
 
@@ -49,6 +59,11 @@ impl HeuristicWeights {
             "periphery": self.periphery,
             "switch_margin": self.switch_margin,
             "dead_end": self.dead_end,
+            "guideposts": {
+                "utility_exponent": self.guideposts.utility_exponent,
+                "min_utility": self.guideposts.min_utility,
+                "target_bonus": self.guideposts.target_bonus,
+            },
         })
     }
 }

@@ -29,8 +29,8 @@ use crate::telemetry::Telemetry;
 use fare_protocol::codec::{Message, decode, encode};
 use fare_protocol::validate::check_path_against_graph;
 use fare_protocol::{
-    EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, Header, PROTOCOL_VERSION, PathSource, Point,
-    keys,
+    EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, GuidepostWeights, Header, PROTOCOL_VERSION,
+    PathSource, Point, keys,
 };
 use std::collections::{HashMap, HashSet};
 use std::sync::Arc;
@@ -92,6 +92,7 @@ pub fn path_msg(
     graph: &GlobalGraphMsg,
     nodes: Vec<u32>,
     strategy: &str,
+    guideposts: GuidepostWeights,
     source: PathSource,
     seq: u64,
 ) -> Option<GlobalPathMsg> {
@@ -109,6 +110,7 @@ pub fn path_msg(
         nodes,
         strategy: strategy.to_string(),
         source,
+        guideposts,
     };
     match check_path_against_graph(&path, graph) {
         Ok(()) => Some(path),
@@ -128,13 +130,17 @@ pub fn answer(
     seq: u64,
 ) -> Option<GlobalPathMsg> {
     let nodes = plan(graph, memory, &cfg.weights)?;
-    path_msg(graph, nodes, &cfg.strategy, PathSource::Heuristic, seq)
+    path_msg(graph, nodes, &cfg.strategy, cfg.weights.guideposts, PathSource::Heuristic, seq)
 }
 
 /// A valid LLM path from an older graph, carried over to `latest`: the same nodes if they
 /// are still a valid path from the robot's node, else the shortest path to the same target;
 /// `None` when the target is gone or explored.
-pub fn carry_over(nodes: &[u32], answered: &GlobalGraphMsg, latest: &GlobalGraphMsg) -> Option<Vec<u32>> {
+pub fn carry_over(
+    nodes: &[u32],
+    answered: &GlobalGraphMsg,
+    latest: &GlobalGraphMsg,
+) -> Option<Vec<u32>> {
     if answered.header.seq == latest.header.seq {
         return Some(nodes.to_vec());
     }
@@ -239,9 +245,12 @@ pub async fn serve(
         stats: ServiceStats::default(),
         events: tx,
     };
-    let mut status_tick = tokio::time::interval(svc.cfg.status_period.max(Duration::from_millis(50)));
+    let mut status_tick =
+        tokio::time::interval(svc.cfg.status_period.max(Duration::from_millis(50)));
     match &svc.client {
-        Some(c) => tracing::info!(key = keys::ALL_GRAPHS, llm = %c.endpoint(), model = %c.config().model, dialect = ?c.config().dialect, "reasoner serving"),
+        Some(c) => {
+            tracing::info!(key = keys::ALL_GRAPHS, llm = %c.endpoint(), model = %c.config().model, dialect = ?c.config().dialect, "reasoner serving")
+        }
         None => tracing::info!(key = keys::ALL_GRAPHS, "reasoner serving"),
     }
     loop {
@@ -303,7 +312,8 @@ impl Service {
         };
         self.stats.graphs += 1;
         if !self.robots.contains_key(&robot) {
-            let token = self.session.liveliness().declare_token(keys::reasoner_alive(&robot)).await?;
+            let token =
+                self.session.liveliness().declare_token(keys::reasoner_alive(&robot)).await?;
             tracing::info!(%robot, "serving a new robot");
             self.robots.insert(
                 robot.clone(),
@@ -376,7 +386,10 @@ impl Service {
             return Ok(());
         };
         state.seq += 1;
-        let Some(path) = path_msg(graph, nodes, &state.strategy_name, source, state.seq) else {
+        let guideposts = state.weights.guideposts;
+        let Some(path) =
+            path_msg(graph, nodes, &state.strategy_name, guideposts, source, state.seq)
+        else {
             return Ok(());
         };
         self.publish(robot, path).await
@@ -402,7 +415,9 @@ impl Service {
 
     async fn on_event(&mut self, e: Event) -> zenoh::Result<()> {
         match e {
-            Event::Path { robot, graph, answer } => self.on_path_answer(&robot, &graph, answer).await,
+            Event::Path { robot, graph, answer } => {
+                self.on_path_answer(&robot, &graph, answer).await
+            }
             Event::Strategy { generated, calls, errors } => {
                 self.on_strategy(generated, calls, errors);
                 Ok(())
@@ -423,7 +438,8 @@ impl Service {
         match &answer.result {
             Err(e) if !e.worth_a_retry() => {
                 state.failures += 1;
-                let wait = Duration::from_millis(500 << state.failures.min(6)).min(Duration::from_secs(30));
+                let wait = Duration::from_millis(500 << state.failures.min(6))
+                    .min(Duration::from_secs(30));
                 state.backoff_until = Some(Instant::now() + wait);
             }
             _ => {
@@ -443,7 +459,10 @@ impl Service {
                 Some(nodes) => {
                     state.seq += 1;
                     let name = format!("llm ({})", state.strategy_name);
-                    if let Some(msg) = path_msg(&latest, nodes, &name, PathSource::Llm, state.seq) {
+                    let guideposts = state.weights.guideposts;
+                    if let Some(msg) =
+                        path_msg(&latest, nodes, &name, guideposts, PathSource::Llm, state.seq)
+                    {
                         tracing::info!(%robot, nodes = ?msg.nodes, "LLM path published");
                         self.publish(robot, msg).await?;
                         None
@@ -501,7 +520,12 @@ impl Service {
         }
     }
 
-    fn on_strategy(&mut self, g: GeneratedStrategy, calls: u64, errors: Vec<crate::error::LlmError>) {
+    fn on_strategy(
+        &mut self,
+        g: GeneratedStrategy,
+        calls: u64,
+        errors: Vec<crate::error::LlmError>,
+    ) {
         self.generating.remove(&g.description);
         for e in &errors {
             tracing::warn!(description = %g.description, reason = e.reason(), "LLM strategy answer refused, rule table kept: {e}");

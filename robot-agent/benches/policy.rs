@@ -6,10 +6,10 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use fare_agent::config::{AgentConfig, ConfigBase};
 use fare_agent::episode::Episode;
 use fare_agent::link::InlineReasoner;
+use fare_agent::planner::PlanView;
 use fare_agent::planner::PlannerKind;
 use fare_agent::policy::guidepost::guideposts;
 use fare_agent::policy::{Policy, observe};
-use fare_agent::planner::PlanView;
 use fare_sim::generate::{WorldKind, WorldSize, generate};
 
 fn half_explored(planner: PlannerKind) -> (Episode, InlineReasoner) {
@@ -36,6 +36,7 @@ fn bench(c: &mut Criterion) {
         robot: a.robot(),
         global: a.global.current(),
         target: None,
+        weights: fare_protocol::GuidepostWeights::FRONTIER,
         belief: &a.belief,
         frontiers: &a.frontiers,
     };

@@ -117,7 +117,8 @@ pub struct ExploreArgs {
     pub decision_hz: Option<f64>,
     /// A short description of the environment (e.g. "indoor warehouse with narrow aisles"),
     /// sent to the reasoner on `fare/<robot>/env`; it characterises it once and picks a
-    /// strategy for it. Needs --reasoner embedded or remote.
+    /// strategy for it (inline: the rule table's). Default: a generated world's own
+    /// description, none for a map file. Needs a reasoner (not --reasoner none).
     #[arg(long)]
     pub env_description: Option<String>,
     /// Output folder (created if missing).

@@ -7,6 +7,7 @@ use crate::config::AgentConfig;
 use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph};
 use crate::guidance::Guidance;
 use crate::planner::{Choice, PlanView, Planner};
+use fare_protocol::GuidepostWeights;
 use fare_sim::{GridSpec, Point2, Scan};
 use serde::Serialize;
 use std::time::Instant;
@@ -170,6 +171,10 @@ impl Agent {
 
         let t0 = Instant::now();
         let target = self.guidance.target(self.global.current());
+        let weights = match target {
+            Some(_) => self.guidance.path_weights(),
+            None => GuidepostWeights::FRONTIER,
+        };
         t.guidance_ms = ms_since(t0);
 
         let t0 = Instant::now();
@@ -180,6 +185,7 @@ impl Agent {
             robot: self.robot,
             global: self.global.current(),
             target,
+            weights,
             belief: &self.belief,
             frontiers: &self.frontiers,
         };

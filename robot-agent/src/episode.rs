@@ -8,7 +8,6 @@ use crate::config::AgentConfig;
 use crate::decision::{Agent, StageTimings};
 use crate::error::Result;
 use crate::link::{GuidanceSource, InlineReasoner};
-use fare_reasoner::service::ServiceConfig;
 use crate::planner::Planner;
 use fare_sim::{Point2, Scan, Simulator, World};
 use serde::Serialize;
@@ -125,10 +124,12 @@ impl Episode {
     }
 
     /// Steps until done; a planner that follows the reasoner gets the deterministic
-    /// [`InlineReasoner`] with the default heuristic (as in bench and training).
+    /// [`InlineReasoner`], its strategy from the world's description (as in bench and
+    /// training; the default heuristic for a map file).
     pub fn run_planned(&mut self, on_step: impl FnMut(&Episode)) -> Result<DoneReason> {
+        let description = self.sim.world().description();
         let mut inline =
-            self.agent.follows_reasoner().then(|| InlineReasoner::new(ServiceConfig::default()));
+            self.agent.follows_reasoner().then(|| InlineReasoner::for_environment(description));
         self.run_with(inline.as_mut().map(|r| r as &mut dyn GuidanceSource), on_step)
     }
 

@@ -105,6 +105,14 @@ pub struct World {
 }
 
 impl World {
+    /// The environment description of a generated world ([`WorldKind::description`]);
+    /// `None` for a map file, which says nothing about what it shows.
+    ///
+    /// [`WorldKind::description`]: crate::generate::WorldKind::description
+    pub fn description(&self) -> Option<&'static str> {
+        self.name.parse::<crate::generate::WorldKind>().ok().map(|k| k.description())
+    }
+
     /// Builds a world, checking that the start lies on a free cell.
     pub fn new(name: impl Into<String>, grid: OccupancyGrid, start: Point2) -> Result<Self> {
         let c = grid.spec.cell_at(start);

@@ -49,10 +49,22 @@ fn parse_prompt(user: &str) -> Option<PromptGraph> {
 impl PromptGraph {
     /// Breadth-first path from the robot to the nearest (in hops) unexplored node.
     fn valid_path(&self) -> Vec<u32> {
+        self.path_to_nearest(|u| u != self.robot && self.explored.get(&u) == Some(&false))
+    }
+
+    /// A path along edges that ends at an explored node (the robot's own when it is explored),
+    /// so only its target is wrong; just the robot's node when nothing is explored yet.
+    fn explored_path(&self) -> Vec<u32> {
+        self.path_to_nearest(|u| self.explored.get(&u) == Some(&true))
+    }
+
+    /// Breadth-first path from the robot to the nearest node (in hops, the robot's own
+    /// included) that `goal` accepts; just the robot's node when there is none.
+    fn path_to_nearest(&self, goal: impl Fn(u32) -> bool) -> Vec<u32> {
         let mut prev = HashMap::from([(self.robot, self.robot)]);
         let mut q = VecDeque::from([self.robot]);
         while let Some(u) = q.pop_front() {
-            if u != self.robot && !self.explored[&u] {
+            if goal(u) {
                 let mut p = vec![u];
                 while *p.last().unwrap() != self.robot {
                     p.push(prev[p.last().unwrap()]);
@@ -70,14 +82,13 @@ impl PromptGraph {
         vec![self.robot]
     }
 
-    fn explored_neighbour(&self) -> Option<u32> {
-        self.adj.get(&self.robot)?.iter().copied().find(|v| self.explored[v])
-    }
-
     /// An unexplored node not adjacent to the robot (the answer skips the hops between).
     fn far_unexplored(&self) -> Option<u32> {
         let near: HashSet<u32> = self.adj.get(&self.robot).into_iter().flatten().copied().collect();
-        self.explored.iter().find(|(id, e)| !**e && !near.contains(id) && **id != self.robot).map(|(id, _)| *id)
+        self.explored
+            .iter()
+            .find(|(id, e)| !**e && !near.contains(id) && **id != self.robot)
+            .map(|(id, _)| *id)
     }
 }
 
@@ -101,19 +112,25 @@ async fn scripted(State(n): State<Arc<AtomicUsize>>, body: String) -> Response {
     let p = |ids: Vec<u32>| json!({ "path": ids }).to_string();
     match n.fetch_add(1, Ordering::SeqCst) % 8 {
         0 => chat(p(g.valid_path()), "stop"),
-        1 => chat(format!("<think>far away</think>Here you go: {} — safe travels", p(g.valid_path())), "stop"),
+        1 => chat(
+            format!("<think>far away</think>Here you go: {} — safe travels", p(g.valid_path())),
+            "stop",
+        ),
         2 => chat(p(vec![g.robot, 999_999]), "stop"),
-        3 => chat(p(vec![g.robot, g.explored_neighbour().unwrap_or(g.robot)]), "stop"),
+        3 => chat(p(g.explored_path()), "stop"),
         4 => chat("{\"path\": [".to_string() + &g.robot.to_string() + ",", "length"),
         5 => (StatusCode::INTERNAL_SERVER_ERROR, "scripted failure").into_response(),
         6 => {
             tokio::time::sleep(Duration::from_secs(20)).await;
             chat(p(g.valid_path()), "stop")
         }
-        _ => chat(p(match g.far_unexplored() {
-            Some(t) => vec![g.robot, t],
-            None => g.valid_path(),
-        }), "stop"),
+        _ => chat(
+            p(match g.far_unexplored() {
+                Some(t) => vec![g.robot, t],
+                None => g.valid_path(),
+            }),
+            "stop",
+        ),
     }
 }
 
@@ -123,7 +140,11 @@ fn start_scripted_llm() -> (u16, Arc<AtomicUsize>) {
     let count = Arc::new(AtomicUsize::new(0));
     let state = count.clone();
     std::thread::spawn(move || {
-        let rt = tokio::runtime::Builder::new_multi_thread().worker_threads(1).enable_all().build().unwrap();
+        let rt = tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(1)
+            .enable_all()
+            .build()
+            .unwrap();
         rt.block_on(async move {
             let app = Router::new().route("/v1/chat/completions", post(scripted)).with_state(state);
             let l = tokio::net::TcpListener::bind(("127.0.0.1", port)).await.unwrap();
@@ -166,9 +187,22 @@ fn explore_with_llm(
     reasoner.wait_for_log(dir, "reasoner serving", Duration::from_secs(20));
     let out = dir.join("robot");
     let mut robot_args = vec![
-        "explore", "--quiet", "--world", world, "--size", size, "--reasoner", "remote",
-        "--zenoh-config", cfg.to_str().unwrap(), "--robot-id", "r1", "--decision-hz", hz,
-        "--out", out.to_str().unwrap(),
+        "explore",
+        "--quiet",
+        "--world",
+        world,
+        "--size",
+        size,
+        "--reasoner",
+        "remote",
+        "--zenoh-config",
+        cfg.to_str().unwrap(),
+        "--robot-id",
+        "r1",
+        "--decision-hz",
+        hz,
+        "--out",
+        out.to_str().unwrap(),
     ];
     if let Some(d) = description {
         robot_args.extend(["--env-description", d]);
@@ -183,7 +217,11 @@ fn explore_with_llm(
 
 fn assert_only_valid_paths_and_complete(m: &Value) {
     assert_eq!(m["done_reason"], "complete", "{m}");
-    assert_eq!(m["paths_rejected"], 0, "the robot received an invalid path: {}", m["guidance_events"]);
+    assert_eq!(
+        m["paths_rejected"], 0,
+        "the robot received an invalid path: {}",
+        m["guidance_events"]
+    );
     assert_eq!(m["link_bad_messages"], 0);
     assert!(m["paths_received"].as_u64().unwrap() > 0);
 }
@@ -201,16 +239,22 @@ fn scripted_llm_failures_never_reach_the_robot() {
         Some("indoor warehouse composed of densely arranged box stacks forming narrow aisles"),
         300,
     );
-    eprintln!("scripted LLM run: {} requests, metrics {m}\ntelemetry {t}", requests.load(Ordering::SeqCst));
+    eprintln!(
+        "scripted LLM run: {} requests, metrics {m}\ntelemetry {t}",
+        requests.load(Ordering::SeqCst)
+    );
     assert_only_valid_paths_and_complete(&m);
     assert!(m["paths_received_llm"].as_u64().unwrap() > 0, "no LLM path reached the robot: {m}");
     assert!(requests.load(Ordering::SeqCst) >= 8, "the script did not come round");
     let rejected = &t["rejected"];
-    for reason in ["unknown_id", "explored_target", "truncated", "http_error", "timeout", "schema"] {
+    for reason in ["unknown_id", "explored_target", "truncated", "http_error", "timeout", "schema"]
+    {
         assert!(rejected[reason].as_u64().unwrap_or(0) > 0, "no {reason} counted: {t}");
     }
     assert!(t["joined_hops"].as_u64().unwrap() > 0, "{t}");
-    assert!(t["paths_rule_fallback"].as_u64().unwrap() > 0 && t["llm_retries"].as_u64().unwrap() > 0);
+    assert!(
+        t["paths_rule_fallback"].as_u64().unwrap() > 0 && t["llm_retries"].as_u64().unwrap() > 0
+    );
 }
 
 /// `$FARE_LLM_PYTHON` and `$FARE_LLM_GGUF`, set by `scripts/test.sh`.
@@ -235,8 +279,22 @@ fn start_llama_cpp_python(dir: &Path) -> (Proc, u16) {
     let p = Proc::start(
         "llm",
         Path::new(&python),
-        &["-m", "llama_cpp.server", "--model", &gguf, "--host", "127.0.0.1", "--port", &port_s,
-          "--n_ctx", "4096", "--n_threads", "2", "--model_alias", "smollm2"],
+        &[
+            "-m",
+            "llama_cpp.server",
+            "--model",
+            &gguf,
+            "--host",
+            "127.0.0.1",
+            "--port",
+            &port_s,
+            "--n_ctx",
+            "4096",
+            "--n_threads",
+            "2",
+            "--model_alias",
+            "smollm2",
+        ],
         dir,
     );
     let t0 = std::time::Instant::now();
@@ -244,7 +302,10 @@ fn start_llama_cpp_python(dir: &Path) -> (Proc, u16) {
         use std::io::{Read, Write};
         if let Ok(mut s) = std::net::TcpStream::connect(("127.0.0.1", port)) {
             let _ = s.set_read_timeout(Some(Duration::from_secs(5)));
-            let _ = write!(s, "GET /v1/models HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+            let _ = write!(
+                s,
+                "GET /v1/models HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n"
+            );
             let mut text = String::new();
             let _ = s.read_to_string(&mut text);
             if text.starts_with("HTTP/1.1 200") {
@@ -252,7 +313,10 @@ fn start_llama_cpp_python(dir: &Path) -> (Proc, u16) {
             }
         }
         let log = std::fs::read_to_string(dir.join("llm.err")).unwrap_or_default();
-        assert!(t0.elapsed().as_secs() < 120, "llama-cpp-python did not serve within 120 s:\n{log}");
+        assert!(
+            t0.elapsed().as_secs() < 120,
+            "llama-cpp-python did not serve within 120 s:\n{log}"
+        );
         std::thread::sleep(Duration::from_millis(250));
     }
     (p, port)
@@ -268,8 +332,18 @@ fn real_smollm2_through_llama_cpp_python_guides_an_exploration() {
         std::fs::create_dir_all(&d).unwrap();
         let (m, t) = explore_with_llm(
             &d,
-            &["--llm-url", &url, "--model", "smollm2", "--dialect", dialect, "--llm-timeout-s", "60",
-              "--max-tokens", "96"],
+            &[
+                "--llm-url",
+                &url,
+                "--model",
+                "smollm2",
+                "--dialect",
+                dialect,
+                "--llm-timeout-s",
+                "60",
+                "--max-tokens",
+                "96",
+            ],
             ("indoor", "small"),
             // Slow enough that SmolLM2 on two (shared) CPU cores answers a few times per run.
             "10",
@@ -282,7 +356,8 @@ fn real_smollm2_through_llama_cpp_python_guides_an_exploration() {
         assert_only_valid_paths_and_complete(&m);
         let calls = t["llm_calls"].as_u64().unwrap();
         assert!(calls > 0, "{dialect}: no LLM call: {t}");
-        let lost: u64 = t["rejected"].as_object().unwrap().values().map(|v| v.as_u64().unwrap()).sum();
+        let lost: u64 =
+            t["rejected"].as_object().unwrap().values().map(|v| v.as_u64().unwrap()).sum();
         assert!(t["llm_valid"].as_u64().unwrap() + lost > 0);
         if dialect == "openai" {
             // llama-cpp-python refuses response_format json_schema with HTTP 500: every
@@ -290,7 +365,10 @@ fn real_smollm2_through_llama_cpp_python_guides_an_exploration() {
             assert!(t["rejected"]["http_error"].as_u64().unwrap_or(0) > 0, "{t}");
             assert_eq!(m["paths_received_llm"], 0);
         }
-        eprintln!("real LLM ({dialect}): llm paths {} of {}, telemetry {t}", m["paths_received_llm"], m["paths_received"]);
+        eprintln!(
+            "real LLM ({dialect}): llm paths {} of {}, telemetry {t}",
+            m["paths_received_llm"], m["paths_received"]
+        );
     }
     llm.kill();
 }
@@ -319,7 +397,11 @@ fn graph_msg(export: &Value) -> fare_protocol::GlobalGraphMsg {
             .as_array()
             .unwrap()
             .iter()
-            .map(|e| fare_protocol::GraphEdge { a: u(&e["a"]), b: u(&e["b"]), cost_m: e["cost"].as_f64().unwrap() })
+            .map(|e| fare_protocol::GraphEdge {
+                a: u(&e["a"]),
+                b: u(&e["b"]),
+                cost_m: e["cost"].as_f64().unwrap(),
+            })
             .collect(),
     }
 }
@@ -335,12 +417,23 @@ fn path_prompts_stay_small_on_every_world_and_size() {
         for size in ["medium", "large"] {
             let out = dir.path().join(format!("{world}-{size}"));
             let run = fare_e2e::robot_agent(
-                &["graph", "--world", world, "--size", size, "--steps", "400", "--out", out.to_str().unwrap()],
+                &[
+                    "graph",
+                    "--world",
+                    world,
+                    "--size",
+                    size,
+                    "--steps",
+                    "400",
+                    "--out",
+                    out.to_str().unwrap(),
+                ],
                 dir.path(),
             );
             assert!(run.ok(), "{}", run.stderr());
             let export: Value =
-                serde_json::from_str(&std::fs::read_to_string(out.join("graph.json")).unwrap()).unwrap();
+                serde_json::from_str(&std::fs::read_to_string(out.join("graph.json")).unwrap())
+                    .unwrap();
             let g = graph_msg(&export);
             let mut memory = Memory::default();
             for n in g.nodes.iter().filter(|n| n.explored).take(30) {
@@ -348,7 +441,11 @@ fn path_prompts_stay_small_on_every_world_and_size() {
             }
             let s = GeneratedStrategy::from_rules(world).strategy;
             let p = path_prompt(&g, &memory, Some(&s));
-            report.push(format!("{world} {size}: {} global nodes, {} prompt bytes", g.nodes.len(), p.bytes()));
+            report.push(format!(
+                "{world} {size}: {} global nodes, {} prompt bytes",
+                g.nodes.len(),
+                p.bytes()
+            ));
             assert!(p.bytes() < 6 * 1024, "{world} {size}: {} bytes", p.bytes());
         }
     }

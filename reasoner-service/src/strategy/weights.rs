@@ -9,9 +9,24 @@
 //! | `revisit_policy` avoid, `quality_vs_speed` quality | `switch_margin` 2.0 (commit harder) |
 //! | `backtrack_tolerance` high, `quality_vs_speed` speed | `switch_margin` −0.25, 1.2 |
 //! | `dead_end_handling` avoid / explore carefully / explore fully | `dead_end` −0.5 / +0.3 / +1.0 |
+//!
+//! and the robot's side of it, the [`GuidepostWeights`] sent with every path:
+//!
+//! | strategy field | guidepost weight |
+//! |---|---|
+//! | `information_priority` large areas | `utility_exponent` 2 (chase large unknown areas; the small shadows behind obstacles are seen on the way) |
+//! | `information_priority` structure, `quality_vs_speed` balanced or speed | `min_utility` 5 (map rooms and corridors first, their last specks when nothing bigger is left) |
+//! | every rule-table strategy | `target_bonus` 0 |
+//!
+//! The guidepost weights were chosen on seeds 201–220 of the generated worlds (20 episodes
+//! each, `robot-agent bench`), never on the seeds 1–10 the benchmark reports: against the
+//! frontier rule (1, 0, 0), exponent 2 shortened forest runs by a third, a minimum of 5 indoor
+//! runs by a tenth (but lengthened warehouse runs, whose quality-first strategy keeps 0), and any pull to the reasoner's target node (0.25, 0.5) lengthened runs in
+//! all three worlds, so the rule table sets none (the default, with no strategy, keeps 0.25).
 
 use super::types::*;
 use crate::heuristic::HeuristicWeights;
+use fare_protocol::GuidepostWeights;
 
 /// The heuristic weights that carry out `s`.
 pub fn weights_for(s: &Strategy) -> HeuristicWeights {
@@ -49,7 +64,27 @@ pub fn weights_for(s: &Strategy) -> HeuristicWeights {
         DeadEndHandling::ExploreCarefully => 0.3,
         DeadEndHandling::ExploreFully => 1.0,
     };
-    HeuristicWeights { utility, distance, periphery, switch_margin: switch_margin.max(1.0), dead_end }
+    let guideposts = GuidepostWeights {
+        utility_exponent: match s.task.information_priority {
+            InformationPriority::LargeAreas => 2.0,
+            _ => 1.0,
+        },
+        // A quality-first strategy looks at every speck as it passes; otherwise structure
+        // comes first and the specks wait.
+        min_utility: match (s.task.information_priority, s.task.quality_vs_speed) {
+            (InformationPriority::Structure, QualityVsSpeed::Speed | QualityVsSpeed::Balanced) => 5,
+            _ => 0,
+        },
+        target_bonus: 0.0,
+    };
+    HeuristicWeights {
+        utility,
+        distance,
+        periphery,
+        switch_margin: switch_margin.max(1.0),
+        dead_end,
+        guideposts,
+    }
 }
 
 #[cfg(test)]
@@ -97,7 +132,8 @@ mod tests {
     #[test]
     fn the_environments_get_different_weights() {
         let office = weights("modern indoor office building with long corridors, meeting rooms");
-        let forest = weights("outdoor forest environment with natural obstacles, trees, and uneven terrain");
+        let forest =
+            weights("outdoor forest environment with natural obstacles, trees, and uneven terrain");
         let field = weights("an open field with sparse obstacles");
         assert_eq!(office.distance, 8.0, "low connectivity: depth first");
         assert!(office.dead_end > 0.5, "clear dead ends before leaving them");
@@ -105,6 +141,24 @@ mod tests {
         assert!(field.distance < 4.0 && field.periphery == 0.0, "breadth first in the open");
         assert_ne!(office, forest);
         assert_ne!(forest, field);
+    }
+
+    #[test]
+    fn the_environments_get_their_guideposts() {
+        let office = weights("modern indoor office building with long corridors, meeting rooms");
+        let forest =
+            weights("outdoor forest environment with natural obstacles, trees, and uneven terrain");
+        let warehouse = weights(
+            "indoor warehouse composed of densely arranged box stacks forming narrow aisles",
+        );
+        assert_eq!(office.guideposts.min_utility, 5, "rooms and corridors before their specks");
+        assert_eq!(office.guideposts.utility_exponent, 1.0);
+        assert_eq!(forest.guideposts.utility_exponent, 2.0, "large unknown areas first");
+        assert_eq!(forest.guideposts.min_utility, 0);
+        assert_eq!(warehouse.guideposts, GuidepostWeights::FRONTIER);
+        for w in [office, forest, warehouse] {
+            assert!(w.guideposts.check().is_ok());
+        }
     }
 
     #[test]

@@ -46,18 +46,15 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
         .unwrap_or_else(|_| ProgressStyle::default_bar())
         .progress_chars("=> "),
     );
-    let mut ep = Episode::new(world, &cfg, planner.build_with(&cfg.planner, args.model.as_deref())?);
+    let mut ep =
+        Episode::new(world, &cfg, planner.build_with(&cfg.planner, args.model.as_deref())?);
     // The link (and, for `embedded`, the reasoner on the same session) lives for the run.
-    // Inline, a description's rule-table strategy sets the heuristic's weights directly.
-    let mut inline = (reasoner == "inline").then(|| {
-        let mut c = ServiceConfig::default();
-        if let Some(d) = &args.env_description {
-            let g = fare_reasoner::strategy::GeneratedStrategy::from_rules(d);
-            c.weights = fare_reasoner::strategy::weights::weights_for(&g.strategy);
-            c.strategy = g.name();
-        }
-        InlineReasoner::new(c)
-    });
+    // The operator's description, else the generated world's own; inline, its rule-table
+    // strategy sets the heuristic's weights directly.
+    let description =
+        args.env_description.as_deref().or(ep.sim.world().description()).map(String::from);
+    let mut inline =
+        (reasoner == "inline").then(|| InlineReasoner::for_environment(description.as_deref()));
     let (mut link, embedded) = match reasoner {
         "none" | "inline" => (None, None),
         _ => {
@@ -72,14 +69,16 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
                 _ => None,
             };
             let mut link = Link::open(session, &args.robot_id)?;
-            if let Some(d) = &args.env_description {
+            if let Some(d) = &description {
                 link.set_description(d)?;
             }
             (Some(link), embedded)
         }
     };
     if reasoner == "none" && args.env_description.is_some() {
-        tracing::warn!("--env-description has no effect without a reasoner (--reasoner inline|embedded|remote)");
+        tracing::warn!(
+            "--env-description has no effect without a reasoner (--reasoner inline|embedded|remote)"
+        );
     }
     let done = loop {
         let t0 = Instant::now();

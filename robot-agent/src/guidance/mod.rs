@@ -12,7 +12,7 @@ pub use freshness::{GuidanceConfig, Staleness};
 
 use crate::communities::{GlobalGraph, GlobalId};
 use fare_protocol::validate::check_path_against_graph;
-use fare_protocol::{GlobalGraphMsg, GlobalPathMsg};
+use fare_protocol::{GlobalGraphMsg, GlobalPathMsg, GuidepostWeights};
 use serde::Serialize;
 use std::collections::VecDeque;
 use std::time::Instant;
@@ -187,6 +187,12 @@ impl Guidance {
             return Err(format!("target global node {} is explored", target.0));
         }
         Ok(target)
+    }
+
+    /// The guidepost weights of the last accepted path (meaningful while
+    /// [`target`](Self::target) returns a node); the frontier rule before any path.
+    pub fn path_weights(&self) -> GuidepostWeights {
+        self.path.as_ref().map_or(GuidepostWeights::FRONTIER, |p| p.msg.guideposts)
     }
 
     /// Counts this decision in the mode [`target`](Self::target) chose (`guided` = a usable

@@ -3,11 +3,13 @@
 //! synchronous, so a seed gives the same run every time. Bench and training use it for the
 //! planners that follow the reasoner; `explore --reasoner inline` offers it too.
 
-use super::graph_msg::GraphSchedule;
 use super::GuidanceSource;
+use super::graph_msg::GraphSchedule;
 use crate::decision::Agent;
 use fare_reasoner::heuristic::Memory;
 use fare_reasoner::service::{ServiceConfig, answer};
+use fare_reasoner::strategy::GeneratedStrategy;
+use fare_reasoner::strategy::weights::weights_for;
 
 /// A deterministic in-process reasoner for one robot.
 #[derive(Debug, Clone)]
@@ -23,6 +25,19 @@ impl InlineReasoner {
     pub fn new(cfg: ServiceConfig) -> Self {
         Self { cfg, memory: Memory::default(), schedule: GraphSchedule::new("robot"), seq: 0 }
     }
+
+    /// A reasoner with the default configuration, its weights (global and guidepost) set by
+    /// the rule-table strategy for `description` when there is one: what the reasoner service
+    /// does on an environment message, without an LLM.
+    pub fn for_environment(description: Option<&str>) -> Self {
+        let mut cfg = ServiceConfig::default();
+        if let Some(d) = description {
+            let g = GeneratedStrategy::from_rules(d);
+            cfg.weights = weights_for(&g.strategy);
+            cfg.strategy = g.name();
+        }
+        Self::new(cfg)
+    }
 }
 
 impl GuidanceSource for InlineReasoner {
@@ -32,7 +47,12 @@ impl GuidanceSource for InlineReasoner {
         }
     }
 
-    fn after_decision(&mut self, agent: &mut Agent, _coverage: Option<f64>, _pose: fare_sim::Point2) {
+    fn after_decision(
+        &mut self,
+        agent: &mut Agent,
+        _coverage: Option<f64>,
+        _pose: fare_sim::Point2,
+    ) {
         let decision = agent.guidance.decision();
         let Some(g) = agent.global.current() else { return };
         let Some(msg) = self.schedule.due(g, agent.global.refreshes(), decision, 0) else { return };

@@ -36,6 +36,7 @@ use crate::communities::{GlobalGraph, GlobalId};
 use crate::error::{Error, Result};
 use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph};
 use crate::policy::Policy;
+use fare_protocol::GuidepostWeights;
 use std::fmt;
 use std::path::Path;
 use std::str::FromStr;
@@ -55,6 +56,9 @@ pub struct PlanView<'a> {
     pub global: Option<&'a GlobalGraph>,
     /// The global node the reasoner's path leads to, while guidance allows following it.
     pub target: Option<GlobalId>,
+    /// How guideposts are chosen: the followed path's weights (the reasoner's strategy), the
+    /// frontier rule [`GuidepostWeights::FRONTIER`] while no path is followed.
+    pub weights: GuidepostWeights,
     /// The belief grid (free / occupied / unknown), for planners that check lines of sight
     /// or grow trees in known free space.
     pub belief: &'a BeliefGrid,

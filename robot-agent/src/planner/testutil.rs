@@ -43,6 +43,7 @@ pub fn plan_view(x: &Explored) -> PlanView<'_> {
         robot: a.robot(),
         global: a.global.current(),
         target: None,
+        weights: fare_protocol::GuidepostWeights::FRONTIER,
         belief: &a.belief,
         frontiers: &a.frontiers,
     }

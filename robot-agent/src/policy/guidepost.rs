@@ -4,7 +4,7 @@
 //!
 //! While the reasoner's path is usable (`view.target` is set and the policy follows the
 //! reasoner), the path leads to the best frontier viewpoint as the [`guided`] planner scores
-//! it — inside the reasoner's target global node first. Otherwise it is local frontier
+//! it, with the path's guidepost weights (the reasoner's strategy). Otherwise it is local frontier
 //! guidance: the path to the best utility-per-metre viewpoint (the [`greedy`] choice). Both
 //! come from the planners themselves, so training, the `rl` and `fare` planners and the
 //! baselines share one definition.
@@ -15,6 +15,7 @@
 use crate::graph::NodeId;
 use crate::planner::PlanView;
 use crate::planner::guided::guided_goal;
+use fare_protocol::GuidepostWeights;
 
 /// The guiding path of one decision.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -41,7 +42,10 @@ impl Guideposts {
 
 /// The guideposts for `view`; the reasoner's target is used only if `follow_reasoner`.
 pub fn guideposts(view: &PlanView<'_>, follow_reasoner: bool) -> Guideposts {
-    let v = PlanView { target: view.target.filter(|_| follow_reasoner), ..*view };
+    let v = match follow_reasoner {
+        true => *view,
+        false => PlanView { target: None, weights: GuidepostWeights::FRONTIER, ..*view },
+    };
     let Some(goal) = guided_goal(&v) else { return Guideposts::default() };
     Guideposts::towards(view, goal)
 }

@@ -49,6 +49,22 @@ impl WorldKind {
             WorldKind::Warehouse => "warehouse",
         }
     }
+
+    /// What the robot's operator would say about such a place: the environment description a
+    /// reasoner characterises (as `robot-agent explore --env-description` would give it).
+    pub fn description(self) -> &'static str {
+        match self {
+            WorldKind::Indoor => {
+                "modern indoor office building with long corridors, meeting rooms, and cubicle areas"
+            }
+            WorldKind::Forest => {
+                "outdoor forest environment with natural obstacles, trees, and uneven terrain"
+            }
+            WorldKind::Warehouse => {
+                "indoor warehouse composed of densely arranged box stacks forming narrow aisles"
+            }
+        }
+    }
 }
 
 impl fmt::Display for WorldKind {
