@@ -19,7 +19,10 @@ fn client(url: &str, f: impl FnOnce(&mut LlmConfig)) -> LlmClient {
     LlmClient::new(cfg).unwrap()
 }
 
-async fn ask(script: Vec<Reply>, f: impl FnOnce(&mut LlmConfig)) -> (fare_reasoner::llm::PathAnswer, Server) {
+async fn ask(
+    script: Vec<Reply>,
+    f: impl FnOnce(&mut LlmConfig),
+) -> (fare_reasoner::llm::PathAnswer, Server) {
     let server = Server::start(script).await;
     let c = client(&server.url, f);
     let a = ask_path(&c, &graph(7), &Memory::default(), None).await;
@@ -39,7 +42,8 @@ async fn a_valid_answer_is_one_call() {
     assert_eq!(body["response_format"]["type"], "json_schema");
     assert_eq!(body["chat_template_kwargs"]["enable_thinking"], false);
     assert_eq!(body["max_tokens"], 160);
-    let ids = &body["response_format"]["json_schema"]["schema"]["properties"]["path"]["items"]["enum"];
+    let ids =
+        &body["response_format"]["json_schema"]["schema"]["properties"]["path"]["items"]["enum"];
     assert_eq!(ids, &serde_json::json!([0, 1, 2, 3, 4, 5]));
     assert!(body["messages"][1]["content"].as_str().unwrap().ends_with("/no_think"));
     assert_eq!(a.calls[0].0.answer.as_ref().unwrap().prompt_tokens, Some(321));
@@ -47,7 +51,8 @@ async fn a_valid_answer_is_one_call() {
 
 #[tokio::test]
 async fn prose_and_think_blocks_around_the_json_are_ignored() {
-    let prose = format!("Sure! The best path is:\n```json\n{}\n```\nGood luck.", path(&[0, 1, 2, 3]));
+    let prose =
+        format!("Sure! The best path is:\n```json\n{}\n```\nGood luck.", path(&[0, 1, 2, 3]));
     let (a, _) = ask(vec![Reply::Content(prose, "stop")], |_| {}).await;
     assert_eq!(a.result.unwrap().nodes, vec![0, 1, 2, 3]);
     let think = format!("<think>node 4 {{maybe}} is far</think>\n{}", path(&[0, 1, 2]));
@@ -102,11 +107,9 @@ async fn non_adjacent_hops_are_joined_or_refused() {
 #[tokio::test]
 async fn truncated_output_is_a_failure_and_retried() {
     let cut = r#"{"path": [0, 1, "#.to_string();
-    let (a, s) = ask(
-        vec![Reply::Content(cut, "length"), Reply::Content(path(&[0, 1, 2]), "stop")],
-        |_| {},
-    )
-    .await;
+    let (a, s) =
+        ask(vec![Reply::Content(cut, "length"), Reply::Content(path(&[0, 1, 2]), "stop")], |_| {})
+            .await;
     assert_eq!(reasons(&a), vec!["truncated"]);
     assert_eq!(a.result.unwrap().nodes, vec![0, 1, 2]);
     assert_eq!(s.requests(), 2);
@@ -122,10 +125,9 @@ async fn http_500_is_not_retried() {
 #[tokio::test]
 async fn a_server_that_never_answers_times_out() {
     let t0 = Instant::now();
-    let (a, s) = ask(vec![Reply::Hang(Duration::from_secs(30))], |c| {
-        c.timeout = Duration::from_millis(300)
-    })
-    .await;
+    let (a, s) =
+        ask(vec![Reply::Hang(Duration::from_secs(30))], |c| c.timeout = Duration::from_millis(300))
+            .await;
     assert!(matches!(a.result, Err(LlmError::Timeout { timeout_ms: 300 })), "{:?}", a.result);
     assert!(t0.elapsed() < Duration::from_secs(3), "{:?}", t0.elapsed());
     assert_eq!(s.requests(), 1);
@@ -153,7 +155,10 @@ async fn the_llama_cpp_python_and_ollama_dialects_send_their_shapes() {
     assert_eq!(a.result.unwrap().nodes, vec![0, 1, 2]);
     let seen = s.seen.lock().unwrap();
     assert_eq!(seen.paths[0], "/api/chat");
-    assert_eq!((seen.bodies[0]["think"].clone(), seen.bodies[0]["stream"].clone()), (false.into(), false.into()));
+    assert_eq!(
+        (seen.bodies[0]["think"].clone(), seen.bodies[0]["stream"].clone()),
+        (false.into(), false.into())
+    );
     assert_eq!(a.calls[0].0.answer.as_ref().unwrap().completion_tokens, Some(9));
 }
 
@@ -195,7 +200,10 @@ async fn strategy_generation_uses_the_llm_and_falls_back_per_call() {
     assert_eq!((g.characterisation_source, g.strategy_source), (Origin::Llm, Origin::Llm));
     assert_eq!(g.strategy, s);
     // A strategy with an unknown value is refused: the rule table is used, and says so.
-    let bad = serde_json::to_string(&s).unwrap().replace("boundary_first", "zigzag").replace("systematic", "zigzag");
+    let bad = serde_json::to_string(&s)
+        .unwrap()
+        .replace("boundary_first", "zigzag")
+        .replace("systematic", "zigzag");
     let server = Server::start(vec![
         Reply::Content(serde_json::to_string(&c).unwrap(), "stop"),
         Reply::Content(bad, "stop"),
@@ -205,5 +213,8 @@ async fn strategy_generation_uses_the_llm_and_falls_back_per_call() {
     assert_eq!((g.characterisation_source, g.strategy_source), (Origin::Llm, Origin::Rules));
     assert_eq!(errors.iter().map(LlmError::reason).collect::<Vec<_>>(), vec!["schema"]);
     let (g, errors) = generate(None, "dense forest").await;
-    assert_eq!((g.characterisation_source, g.strategy_source, errors.len()), (Origin::Keywords, Origin::Rules, 0));
+    assert_eq!(
+        (g.characterisation_source, g.strategy_source, errors.len()),
+        (Origin::Keywords, Origin::Rules, 0)
+    );
 }

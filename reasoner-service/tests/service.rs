@@ -15,7 +15,9 @@ use zenoh::Wait;
 
 fn session() -> zenoh::Session {
     let mut c = zenoh::Config::default();
-    for (k, v) in [("mode", r#""peer""#), ("scouting/multicast/enabled", "false"), ("listen/endpoints", "[]")] {
+    for (k, v) in
+        [("mode", r#""peer""#), ("scouting/multicast/enabled", "false"), ("listen/endpoints", "[]")]
+    {
         c.insert_json5(k, v).unwrap();
     }
     zenoh::open(c).wait().unwrap()
@@ -29,7 +31,13 @@ struct Run {
 
 /// Serves with an LLM answering `script`; publishes graphs 1..=n of [`graph`] every
 /// `every`, optionally a description first; collects what the service published.
-async fn run(script: Vec<Reply>, n: u64, every: Duration, description: Option<&str>, timeout_ms: u64) -> Run {
+async fn run(
+    script: Vec<Reply>,
+    n: u64,
+    every: Duration,
+    description: Option<&str>,
+    timeout_ms: u64,
+) -> Run {
     let server = Server::start(script).await;
     let s = session();
     let cfg = ServiceConfig {
@@ -73,7 +81,8 @@ fn assert_all_valid(r: &Run) {
     assert!(!r.paths.is_empty());
     for p in &r.paths {
         let g = graph(p.graph_seq);
-        check_path_against_graph(p, &g).unwrap_or_else(|e| panic!("invalid path published: {e}: {p:?}"));
+        check_path_against_graph(p, &g)
+            .unwrap_or_else(|e| panic!("invalid path published: {e}: {p:?}"));
     }
 }
 
@@ -83,7 +92,14 @@ fn count(r: &Run, s: PathSource) -> usize {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn llm_paths_replace_heuristic_ones_when_valid() {
-    let r = run(vec![Reply::Content(path(&[0, 1, 2, 3, 4]), "stop")], 3, Duration::from_millis(150), None, 800).await;
+    let r = run(
+        vec![Reply::Content(path(&[0, 1, 2, 3, 4]), "stop")],
+        3,
+        Duration::from_millis(150),
+        None,
+        800,
+    )
+    .await;
     assert_all_valid(&r);
     assert!(count(&r, PathSource::Heuristic) >= 3, "a heuristic path per graph");
     assert!(count(&r, PathSource::Llm) >= 1);
@@ -117,7 +133,9 @@ async fn every_kind_of_bad_answer_falls_back_to_the_heuristic() {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_hanging_llm_never_blocks_heuristic_paths() {
     // The LLM takes longer than the whole run of graphs: every graph still gets its path.
-    let r = run(vec![Reply::Hang(Duration::from_secs(30))], 5, Duration::from_millis(100), None, 1200).await;
+    let r =
+        run(vec![Reply::Hang(Duration::from_secs(30))], 5, Duration::from_millis(100), None, 1200)
+            .await;
     assert_all_valid(&r);
     assert!(count(&r, PathSource::Heuristic) >= 5, "{:?}", r.paths);
     assert!(r.stats.llm.llm_timeouts >= 1);

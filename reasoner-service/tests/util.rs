@@ -54,7 +54,12 @@ pub struct Server {
     pub seen: Arc<Mutex<Seen>>,
 }
 
-async fn reply(State(s): State<Shared>, headers: HeaderMap, uri: axum::http::Uri, body: String) -> Response {
+async fn reply(
+    State(s): State<Shared>,
+    headers: HeaderMap,
+    uri: axum::http::Uri,
+    body: String,
+) -> Response {
     let body: Value = serde_json::from_str(&body).unwrap_or(Value::Null);
     let r = {
         let mut q = s.script.lock().unwrap();
@@ -64,7 +69,8 @@ async fn reply(State(s): State<Shared>, headers: HeaderMap, uri: axum::http::Uri
         let mut seen = s.seen.lock().unwrap();
         seen.bodies.push(body);
         seen.paths.push(uri.path().to_string());
-        seen.auth.push(headers.get("authorization").and_then(|v| v.to_str().ok()).map(String::from));
+        seen.auth
+            .push(headers.get("authorization").and_then(|v| v.to_str().ok()).map(String::from));
         seen.in_flight += 1;
         seen.max_in_flight = seen.max_in_flight.max(seen.in_flight);
     }

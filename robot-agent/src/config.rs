@@ -308,7 +308,12 @@ impl AgentConfig {
             ("planner.tare.cell_m", t.cell_m),
             ("planner.dsvp.horizon_m", d.horizon_m),
         ] {
-            check(v.is_finite() && (1.0..=1000.0).contains(&v), key, "between 1 and 1000 metres", v)?;
+            check(
+                v.is_finite() && (1.0..=1000.0).contains(&v),
+                key,
+                "between 1 and 1000 metres",
+                v,
+            )?;
         }
         check(
             (1..=10_000).contains(&t.min_cover_points),

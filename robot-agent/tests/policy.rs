@@ -38,15 +38,16 @@ fn untrained(seed: u64) -> PolicyModel {
 }
 
 fn reward() -> RewardConfig {
-    RewardConfig { distance_scale: 10.0, frontier_scale: 50.0, dev_weight: 0.5, completion_bonus: 20.0 }
+    RewardConfig {
+        distance_scale: 10.0,
+        frontier_scale: 50.0,
+        dev_weight: 0.5,
+        completion_bonus: 20.0,
+    }
 }
 
 fn sac() -> SacConfig {
-    let cfg = TrainConfig::parse(
-        fare_agent::commands::train::EMBEDDED_CONFIG,
-        "embedded",
-    )
-    .unwrap();
+    let cfg = TrainConfig::parse(fare_agent::commands::train::EMBEDDED_CONFIG, "embedded").unwrap();
     SacConfig { batch: 32, min_buffer: 32, ..cfg.sac }
 }
 
@@ -55,8 +56,16 @@ fn observations() -> Vec<fare_agent::policy::Observation> {
     let world = generate(WorldKind::Indoor, WorldSize::Small, 3).unwrap();
     let cfg = AgentConfig::embedded(ConfigBase::Indoor).unwrap();
     let policy = Policy::from_model(untrained(1), cpu());
-    let r = rollout(world, &cfg, policy, false, Acting::Teacher, ChaCha8Rng::seed_from_u64(1), &reward())
-        .unwrap();
+    let r = rollout(
+        world,
+        &cfg,
+        policy,
+        false,
+        Acting::Teacher,
+        ChaCha8Rng::seed_from_u64(1),
+        &reward(),
+    )
+    .unwrap();
     r.transitions.iter().take(40).map(|t| (*t.obs).clone()).collect()
 }
 
@@ -133,7 +142,8 @@ fn missing_or_corrupt_model_files_are_named_in_the_error() {
     assert!(e.contains("wrong.fpm"), "{e}");
 
     // The CLI path: a learned planner with a bad model file fails to build, naming it.
-    let e = PlannerKind::Fare.build_with(&Default::default(), Some(&garbage)).unwrap_err().to_string();
+    let e =
+        PlannerKind::Fare.build_with(&Default::default(), Some(&garbage)).unwrap_err().to_string();
     assert!(e.contains("garbage.fpm"), "{e}");
 }
 
@@ -155,8 +165,16 @@ fn a_short_training_run_lowers_the_critic_loss() {
     let world = generate(WorldKind::Forest, WorldSize::Small, 5).unwrap();
     let cfg = AgentConfig::embedded(ConfigBase::Forest).unwrap();
     let policy = Policy::from_model(untrained(6), cpu());
-    let r = rollout(world, &cfg, policy, false, Acting::Teacher, ChaCha8Rng::seed_from_u64(2), &reward())
-        .unwrap();
+    let r = rollout(
+        world,
+        &cfg,
+        policy,
+        false,
+        Acting::Teacher,
+        ChaCha8Rng::seed_from_u64(2),
+        &reward(),
+    )
+    .unwrap();
     assert!(r.transitions.len() >= 32);
     let dev = cpu().autodiff();
     dev.seed(9);

@@ -161,8 +161,18 @@ fn dungeon_maps_run_under_ariadne_rules_with_pixel_distances() {
 
     // The native protocol drops the cap: the same maps may take more than 128 decisions.
     let native = robot_agent(
-        &["bench", "--quiet", "--maps", "maps", "--planners", "nearest", "--protocol", "native",
-          "--out", "n"],
+        &[
+            "bench",
+            "--quiet",
+            "--maps",
+            "maps",
+            "--planners",
+            "nearest",
+            "--protocol",
+            "native",
+            "--out",
+            "n",
+        ],
         d,
     );
     assert!(native.ok(), "{}", native.stderr());

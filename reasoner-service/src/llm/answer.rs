@@ -115,7 +115,11 @@ pub struct CheckedPath {
 ///
 /// # Errors
 /// The first rule broken.
-pub fn check_path(ids: &[i64], g: &GlobalGraphMsg, join_hops: bool) -> Result<CheckedPath, LlmError> {
+pub fn check_path(
+    ids: &[i64],
+    g: &GlobalGraphMsg,
+    join_hops: bool,
+) -> Result<CheckedPath, LlmError> {
     let nodes: HashMap<u32, bool> = g.nodes.iter().map(|n| (n.id, n.explored)).collect();
     let mut path = Vec::with_capacity(ids.len());
     for &id in ids {
@@ -186,14 +190,23 @@ mod tests {
         GlobalGraphMsg {
             header: Header::new("r", 3, 0),
             robot_node: 0,
-            nodes: vec![node(0, true), node(1, true), node(2, false), node(3, false), node(9, false)],
+            nodes: vec![
+                node(0, true),
+                node(1, true),
+                node(2, false),
+                node(3, false),
+                node(9, false),
+            ],
             edges: (0..3).map(|i| GraphEdge { a: i, b: i + 1, cost_m: 1.0 }).collect(),
         }
     }
 
     #[test]
     fn think_blocks_prose_and_fences_are_removed() {
-        let v = extract_json("<think>the path {is} long</think>Sure! ```json\n{\"path\": [0, 1]}\n``` done").unwrap();
+        let v = extract_json(
+            "<think>the path {is} long</think>Sure! ```json\n{\"path\": [0, 1]}\n``` done",
+        )
+        .unwrap();
         assert_eq!(v, json!({"path": [0, 1]}));
         assert_eq!(strip_think("x</think> {\"a\":1}"), "{\"a\":1}");
         assert_eq!(strip_think("{\"a\":1}<think>never closed"), "{\"a\":1}");
@@ -208,7 +221,10 @@ mod tests {
         assert_eq!(check_path(&[0, 1, 2], &g, false).unwrap().nodes, vec![0, 1, 2]);
         assert_eq!(check_path(&[0, 7], &g, true), Err(LlmError::UnknownId { id: 7 }));
         assert_eq!(check_path(&[0, -3], &g, true), Err(LlmError::UnknownId { id: -3 }));
-        assert_eq!(check_path(&[1, 2], &g, true), Err(LlmError::WrongStart { first: 1, robot_node: 0 }));
+        assert_eq!(
+            check_path(&[1, 2], &g, true),
+            Err(LlmError::WrongStart { first: 1, robot_node: 0 })
+        );
         assert_eq!(check_path(&[0, 1], &g, true), Err(LlmError::ExploredTarget { id: 1 }));
         assert_eq!(check_path(&[0], &g, true), Err(LlmError::ExploredTarget { id: 0 }));
     }

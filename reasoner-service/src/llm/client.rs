@@ -119,11 +119,7 @@ impl LlmClient {
             req = req.bearer_auth(key);
         }
         let classify = |e: reqwest::Error| {
-            if e.is_timeout() {
-                self.timeout()
-            } else {
-                LlmError::Transport(e.to_string())
-            }
+            if e.is_timeout() { self.timeout() } else { LlmError::Transport(e.to_string()) }
         };
         let resp = req.send().await.map_err(classify)?;
         let status = resp.status();

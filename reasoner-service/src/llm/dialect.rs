@@ -66,8 +66,10 @@ impl Dialect {
         max_tokens: u32,
         temperature: f64,
     ) -> Value {
-        let messages: Vec<Value> =
-            messages.iter().map(|(role, content)| json!({"role": role, "content": content})).collect();
+        let messages: Vec<Value> = messages
+            .iter()
+            .map(|(role, content)| json!({"role": role, "content": content}))
+            .collect();
         match self {
             Self::OpenAi => json!({
                 "model": model,
@@ -118,10 +120,8 @@ impl Dialect {
                 })
             }
             _ => {
-                let choice = body
-                    .get("choices")
-                    .and_then(|c| c.get(0))
-                    .ok_or_else(|| bad("choices[0]"))?;
+                let choice =
+                    body.get("choices").and_then(|c| c.get(0)).ok_or_else(|| bad("choices[0]"))?;
                 let msg = choice.get("message").ok_or_else(|| bad("choices[0].message"))?;
                 let usage = body.get("usage");
                 Ok(RawAnswer {
@@ -145,7 +145,10 @@ mod tests {
 
     #[test]
     fn each_dialect_has_its_endpoint_and_structured_output_field() {
-        assert_eq!(Dialect::OpenAi.endpoint("http://h:8000/v1/"), "http://h:8000/v1/chat/completions");
+        assert_eq!(
+            Dialect::OpenAi.endpoint("http://h:8000/v1/"),
+            "http://h:8000/v1/chat/completions"
+        );
         assert_eq!(Dialect::Ollama.endpoint("http://h:11434"), "http://h:11434/api/chat");
         let m = [("user".to_string(), "hi".to_string())];
         let s = json!({"type": "object"});

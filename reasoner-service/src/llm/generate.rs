@@ -10,7 +10,10 @@ use crate::strategy::{GeneratedStrategy, Origin, keywords, rules};
 use serde::de::DeserializeOwned;
 
 /// Asks `client` for one schema-constrained value.
-async fn ask<T: DeserializeOwned>(client: &LlmClient, p: &super::prompt::Prompt) -> Result<T, LlmError> {
+async fn ask<T: DeserializeOwned>(
+    client: &LlmClient,
+    p: &super::prompt::Prompt,
+) -> Result<T, LlmError> {
     let c = client.chat(&p.messages, p.name, &p.schema, client.config().max_tokens_strategy).await;
     let raw = c.answer?;
     let v = extract_json(&raw.content)?;

@@ -47,7 +47,9 @@ impl Prompt {
         p.messages.push(("assistant".into(), answer));
         p.messages.push((
             "user".into(),
-            format!("That answer was rejected: {error}. Answer again with valid JSON only. /no_think"),
+            format!(
+                "That answer was rejected: {error}. Answer again with valid JSON only. /no_think"
+            ),
         ));
         p
     }

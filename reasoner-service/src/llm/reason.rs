@@ -46,7 +46,8 @@ pub async fn ask_path(
     let cfg = client.config();
     let prompt: Prompt = path_prompt(g, memory, strategy);
     let mut calls = Vec::new();
-    let first = client.chat(&prompt.messages, prompt.name, &prompt.schema, cfg.max_tokens_path).await;
+    let first =
+        client.chat(&prompt.messages, prompt.name, &prompt.schema, cfg.max_tokens_path).await;
     let mut result = read(&first, g, cfg.join_hops);
     let content = first.answer.as_ref().map(|a| a.content.clone()).unwrap_or_default();
     calls.push((first, result.as_ref().err().cloned()));

@@ -97,7 +97,11 @@ pub fn characterise(description: &str) -> Characterisation {
     Characterisation {
         spatial: Spatial { openness, complexity, connectivity, corridor_width },
         obstacles: Obstacles { density, predictability, height_variation },
-        challenges: Challenges { navigation_difficulty, dead_end_probability, backtracking_necessity },
+        challenges: Challenges {
+            navigation_difficulty,
+            dead_end_probability,
+            backtracking_necessity,
+        },
     }
 }
 
@@ -106,9 +110,12 @@ mod tests {
     use super::*;
 
     /// The paper's benchmark descriptions.
-    const INDOOR: &str = "modern indoor office building with long corridors, meeting rooms, and cubicle areas";
-    const FOREST: &str = "outdoor forest environment with natural obstacles, trees, and uneven terrain";
-    const WAREHOUSE: &str = "indoor warehouse composed of densely arranged box stacks forming narrow aisles";
+    const INDOOR: &str =
+        "modern indoor office building with long corridors, meeting rooms, and cubicle areas";
+    const FOREST: &str =
+        "outdoor forest environment with natural obstacles, trees, and uneven terrain";
+    const WAREHOUSE: &str =
+        "indoor warehouse composed of densely arranged box stacks forming narrow aisles";
 
     #[test]
     fn the_papers_three_descriptions_get_distinct_characters() {

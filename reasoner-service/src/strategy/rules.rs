@@ -100,9 +100,10 @@ mod tests {
 
     #[test]
     fn dense_or_irregular_obstacles_make_motion_conservative() {
-        for (density, predictability) in
-            [(Density::Dense, Predictability::Regular), (Density::Sparse, Predictability::Irregular)]
-        {
+        for (density, predictability) in [
+            (Density::Dense, Predictability::Regular),
+            (Density::Sparse, Predictability::Irregular),
+        ] {
             let mut c = characterise("");
             c.obstacles.density = density;
             c.obstacles.predictability = predictability;

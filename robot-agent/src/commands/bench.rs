@@ -111,7 +111,10 @@ impl Protocol {
 
 /// Whether `world` names a DungeonMaps PNG file (distances then also go in pixels).
 fn is_dungeon_png(world: &str) -> bool {
-    Path::new(world).extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("png"))
+    Path::new(world)
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"))
 }
 
 /// One episode to run.
@@ -278,7 +281,8 @@ fn episode(
         Episode::new(world, &cfg, job.planner.build_with(&cfg.planner, args.model.as_deref())?);
     let done = ep.run_planned(|_| {})?;
     let summary = RunSummary::from_episode(&ep, job.seed, done, cfg.node_resolution_m);
-    let first = if args.maps.is_some() { job.world == first_world } else { job.seed == args.seed_base };
+    let first =
+        if args.maps.is_some() { job.world == first_world } else { job.seed == args.seed_base };
     if first {
         draw_trajectory(
             &ep,
@@ -397,7 +401,11 @@ fn table(
         t,
         "| world | planner | distance (m) |{px_head} time (s) | success | steps | decision ms | mapping | graph | communities | guidance | policy |"
     );
-    let _ = writeln!(t, "|---|---|---|{}---|---|---|---|---|---|---|---|---|", if pixels { "---|" } else { "" });
+    let _ = writeln!(
+        t,
+        "|---|---|---|{}---|---|---|---|---|---|---|---|---|",
+        if pixels { "---|" } else { "" }
+    );
     for g in groups {
         for &p in planners {
             let n = jobs.iter().filter(|j| j.group == g && j.planner == p).count();
@@ -414,7 +422,9 @@ fn table(
             let (d, ds) = stat(&|r| r.distance_m);
             let (tm, ts) = stat(&|r| r.time_s);
             let (st, _) = stat(&|r| r.steps as f64);
-            let all = |f: fn(&RunSummary) -> f64| mean_std(&rs.iter().map(|r| f(r)).collect::<Vec<_>>()).0;
+            let all = |f: fn(&RunSummary) -> f64| {
+                mean_std(&rs.iter().map(|r| f(r)).collect::<Vec<_>>()).0
+            };
             let px = if pixels {
                 let k = 1.0 / DungeonOptions::default().pixel_m;
                 format!(" {:.0} ± {:.0} |", d * k, ds * k)

@@ -76,7 +76,12 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
         resolution_m: map.resolution_m,
         origin: Point2::new(map.origin.x, map.origin.y),
     };
-    let mut agent = Agent::new(spec, Point2::new(pose.x, pose.y), &cfg, planner.build_with(&cfg.planner, None)?);
+    let mut agent = Agent::new(
+        spec,
+        Point2::new(pose.x, pose.y),
+        &cfg,
+        planner.build_with(&cfg.planner, None)?,
+    );
     tracing::info!(robot = %args.robot_id, width = map.width, height = map.height, "robot connected");
     let done_reason = loop {
         if let Some(l) = link.as_mut() {

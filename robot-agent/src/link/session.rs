@@ -1,15 +1,14 @@
 //! The robot's Zenoh endpoints, polled from the (synchronous) decision loop.
 
+use super::GuidanceSource;
 use super::graph_msg::GraphSchedule;
 use crate::communities::GlobalGraph;
-use super::GuidanceSource;
 use crate::decision::Agent;
 use crate::error::{Error, Result};
 use crate::guidance::{Guidance, Mode};
 use fare_protocol::codec::{decode, encode};
 use fare_protocol::{
-    EnvironmentMsg, GlobalPathMsg, GuidanceMode, Header, PROTOCOL_VERSION, Point, StatusMsg,
-    keys,
+    EnvironmentMsg, GlobalPathMsg, GuidanceMode, Header, PROTOCOL_VERSION, Point, StatusMsg, keys,
 };
 use zenoh::Wait;
 use zenoh::handlers::FifoChannelHandler;
@@ -42,10 +41,7 @@ pub struct Link {
 
 impl std::fmt::Debug for Link {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Link")
-            .field("robot", &self.robot)
-            .field("stats", &self.stats)
-            .finish()
+        f.debug_struct("Link").field("robot", &self.robot).field("stats", &self.stats).finish()
     }
 }
 
@@ -172,7 +168,6 @@ impl Link {
         guidance.record_published(msg);
         Ok(())
     }
-
 }
 
 impl GuidanceSource for Link {

@@ -9,8 +9,8 @@
 //! frontier. Training uses the same planner with sampling on and a [`Trace`] that records
 //! every decision.
 
-use super::{Choice, PlanView, Planner};
 use super::loop_guard::LoopGuard;
+use super::{Choice, PlanView, Planner};
 use crate::policy::guidepost::{Guideposts, deviation, guideposts};
 use crate::policy::{Observation, Policy, argmax, observe};
 use rand::Rng;
@@ -69,7 +69,6 @@ impl RlPlanner {
         self.teacher_forcing = on;
         self
     }
-
 }
 
 impl Planner for RlPlanner {

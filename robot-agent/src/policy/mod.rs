@@ -69,9 +69,11 @@ impl Policy {
 
 /// The index of the largest value (the first on ties), `None` when empty.
 pub fn argmax(p: &[f32]) -> Option<usize> {
-    p.iter().enumerate().fold(None, |best: Option<(usize, f32)>, (i, &x)| match best {
-        Some((_, b)) if b >= x => best,
-        _ => Some((i, x)),
-    })
-    .map(|(i, _)| i)
+    p.iter()
+        .enumerate()
+        .fold(None, |best: Option<(usize, f32)>, (i, &x)| match best {
+            Some((_, b)) if b >= x => best,
+            _ => Some((i, x)),
+        })
+        .map(|(i, _)| i)
 }

@@ -86,8 +86,10 @@ impl PolicyModel {
         if !(meta.window_m.is_finite() && meta.window_m > 0.0) {
             return Err(err(path, format!("window_m {} must be positive", meta.window_m)));
         }
-        let record = ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes[12 + len..].to_vec()))
-            .map_err(|e| err(path, format!("weights: {e}")))?;
+        let record = ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(
+            bytes[12 + len..].to_vec(),
+        ))
+        .map_err(|e| err(path, format!("weights: {e}")))?;
         // A record that does not match the network's shapes is refused by the loader; burn
         // panics on some malformed buffers instead of returning an error, so catch that too.
         let skeleton = PolicyNet::new(&meta.net, device);

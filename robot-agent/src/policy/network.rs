@@ -161,8 +161,7 @@ impl Encoder {
         let decoded = self
             .decoder
             .forward(
-                MhaInput::new(current.clone(), h.clone(), h.clone())
-                    .mask_pad(b.node_mask.clone()),
+                MhaInput::new(current.clone(), h.clone(), h.clone()).mask_pad(b.node_mask.clone()),
             )
             .context;
         let state = self.merge.forward(Tensor::cat(vec![decoded, current], 2));

@@ -5,8 +5,8 @@
 //! font libraries. Bands are translucent and drawn before every mean curve, so each
 //! planner's curve stays visible where bands overlap.
 
-use crate::error::{Error, Result};
 use super::text::draw_text;
+use crate::error::{Error, Result};
 use plotters::prelude::*;
 use std::path::Path;
 

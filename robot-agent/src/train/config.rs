@@ -143,8 +143,13 @@ impl TrainConfig {
         if !(0.0..=1.0).contains(&cfg.worlds.reasoner_share) {
             return Err(err("worlds.reasoner_share must be in [0, 1]".into()));
         }
-        if cfg.sac.batch == 0 || cfg.sac.buffer < cfg.sac.batch || cfg.sac.min_buffer > cfg.sac.buffer {
-            return Err(err("need 0 < sac.batch <= sac.buffer and sac.min_buffer <= sac.buffer".into()));
+        if cfg.sac.batch == 0
+            || cfg.sac.buffer < cfg.sac.batch
+            || cfg.sac.min_buffer > cfg.sac.buffer
+        {
+            return Err(err(
+                "need 0 < sac.batch <= sac.buffer and sac.min_buffer <= sac.buffer".into()
+            ));
         }
         if cfg.sac.target_every == 0 || cfg.sac.checkpoint_every == 0 {
             return Err(err("sac.target_every and sac.checkpoint_every must be positive".into()));

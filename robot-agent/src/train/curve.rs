@@ -20,7 +20,11 @@ pub fn draw(csv: &Path, png: &Path) -> Result<()> {
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name);
-    let cols = [("return", "episode return"), ("distance_m", "episode distance (m)"), ("mean_deviation", "mean d_t")];
+    let cols = [
+        ("return", "episode return"),
+        ("distance_m", "episode distance (m)"),
+        ("mean_deviation", "mean d_t"),
+    ];
     let idx: Vec<usize> = cols
         .iter()
         .map(|(c, _)| col(c).ok_or_else(|| err(format!("train.csv has no column {c}"))))
@@ -44,22 +48,42 @@ pub fn draw(csv: &Path, png: &Path) -> Result<()> {
             let top = TOP + p as i32 * PANEL_H as i32;
             let vals: Vec<f64> = rows.iter().map(|r| r[p]).collect();
             let finite = vals.iter().copied().filter(|v| v.is_finite());
-            let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
-            let (lo, hi) = if lo.is_finite() && hi > lo { (lo, hi) } else { (lo.min(0.0).max(-1.0), lo.max(0.0) + 1.0) };
-            let px = |i: usize, v: f64| {
-                (LEFT + (i as f64 / (n - 1) as f64 * pw as f64) as i32, top + ph - ((v - lo) / (hi - lo) * ph as f64) as i32)
+            let (lo, hi) =
+                finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+            let (lo, hi) = if lo.is_finite() && hi > lo {
+                (lo, hi)
+            } else {
+                (lo.min(0.0).max(-1.0), lo.max(0.0) + 1.0)
             };
-            let raw: Vec<(i32, i32)> = vals.iter().enumerate().filter(|(_, v)| v.is_finite()).map(|(i, &v)| px(i, v)).collect();
+            let px = |i: usize, v: f64| {
+                (
+                    LEFT + (i as f64 / (n - 1) as f64 * pw as f64) as i32,
+                    top + ph - ((v - lo) / (hi - lo) * ph as f64) as i32,
+                )
+            };
+            let raw: Vec<(i32, i32)> = vals
+                .iter()
+                .enumerate()
+                .filter(|(_, v)| v.is_finite())
+                .map(|(i, &v)| px(i, v))
+                .collect();
             root.draw(&PathElement::new(raw, RGBColor(170, 190, 230))).map_err(e)?;
             let avg: Vec<(i32, i32)> = (0..vals.len())
                 .filter_map(|i| {
-                    let w: Vec<f64> = vals[i.saturating_sub(9)..=i].iter().copied().filter(|v| v.is_finite()).collect();
+                    let w: Vec<f64> = vals[i.saturating_sub(9)..=i]
+                        .iter()
+                        .copied()
+                        .filter(|v| v.is_finite())
+                        .collect();
                     (!w.is_empty()).then(|| px(i, w.iter().sum::<f64>() / w.len() as f64))
                 })
                 .collect();
             root.draw(&PathElement::new(avg, RGBColor(20, 60, 170).stroke_width(2))).map_err(e)?;
-            root.draw(&PathElement::new(vec![(LEFT, top), (LEFT, top + ph), (LEFT + pw, top + ph)], BLACK))
-                .map_err(e)?;
+            root.draw(&PathElement::new(
+                vec![(LEFT, top), (LEFT, top + ph), (LEFT + pw, top + ph)],
+                BLACK,
+            ))
+            .map_err(e)?;
             labels.push((LEFT, top - 22, title.to_string(), 2));
             labels.push((8, top - 4, format!("{hi:.3}"), 1));
             labels.push((8, top + ph - 4, format!("{lo:.3}"), 1));
@@ -77,7 +101,14 @@ pub fn draw(csv: &Path, png: &Path) -> Result<()> {
     for (x, y, s, scale) in labels {
         draw_text(&mut buf, (W, h), (x, y), &s, scale, [20, 20, 20]);
     }
-    draw_text(&mut buf, (W, h), (LEFT, 8), "training episodes (raw, and mean of the last 10)", 2, [20, 20, 20]);
+    draw_text(
+        &mut buf,
+        (W, h),
+        (LEFT, 8),
+        "training episodes (raw, and mean of the last 10)",
+        2,
+        [20, 20, 20],
+    );
     image::RgbImage::from_raw(W, h, buf)
         .ok_or_else(|| err("buffer size mismatch".into()))?
         .save(png)

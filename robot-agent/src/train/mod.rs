@@ -162,7 +162,8 @@ pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> 
         let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed ^ e.wrapping_mul(0x9E37_79B9_7F4A_7C15));
         let w = &cfg.worlds;
         let kinds = w.kinds.len() as u64;
-        let on_map = maps.as_ref().filter(|_| w.map_every > 0 && (e + 1).is_multiple_of(w.map_every));
+        let on_map =
+            maps.as_ref().filter(|_| w.map_every > 0 && (e + 1).is_multiple_of(w.map_every));
         let (world_name, size) = match on_map {
             Some(m) => (m[(e / w.map_every) as usize % m.len()].clone(), "map".to_string()),
             None => (
@@ -171,7 +172,13 @@ pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> 
             ),
         };
         let seed = w.seed_base + e;
-        let wa = WorldArgs { world: world_name.clone(), size: size.clone(), seed, config: None, max_steps: None };
+        let wa = WorldArgs {
+            world: world_name.clone(),
+            size: size.clone(),
+            seed,
+            config: None,
+            max_steps: None,
+        };
         let (world, agent_cfg) = world_and_config(&wa)?;
         let follow = rng.random::<f64>() < w.reasoner_share;
         let imitation = e < cfg.imitation.episodes;

@@ -62,9 +62,11 @@ pub fn rollout(
         let pts = e.agent.frontiers.points().map(|c| (c.x, c.y)).collect();
         after.push((pts, e.sim.metrics().distance_m));
     })?;
-    let steps = std::mem::take(&mut *trace.lock().map_err(|_| {
-        crate::error::Error::Train("the decision trace was poisoned".into())
-    })?);
+    let steps = std::mem::take(
+        &mut *trace
+            .lock()
+            .map_err(|_| crate::error::Error::Train("the decision trace was poisoned".into()))?,
+    );
     let distance_m = ep.sim.metrics().distance_m;
     // `after[t]` follows decision t (the last entry may follow no decision when the episode
     // ended by coverage). A transition t is rewarded with the distance of its move and the
@@ -98,7 +100,6 @@ pub fn rollout(
             done: last,
         });
     }
-    let mean_deviation =
-        steps.iter().map(|s| s.deviation).sum::<f64>() / steps.len().max(1) as f64;
+    let mean_deviation = steps.iter().map(|s| s.deviation).sum::<f64>() / steps.len().max(1) as f64;
     Ok(Rollout { transitions, ret, distance_m, mean_deviation, done, decisions: steps.len() })
 }

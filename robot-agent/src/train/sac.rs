@@ -114,7 +114,8 @@ impl Learner {
     /// One imitation step: cross-entropy of the guidepost slot (transitions without one are
     /// skipped); the critics learn from the same batch with the SAC target.
     pub fn imitation_step(&mut self, batch: &[&Transition], lr: f64, cfg: &SacConfig) -> StepStats {
-        let with: Vec<&Transition> = batch.iter().copied().filter(|t| t.teacher.is_some()).collect();
+        let with: Vec<&Transition> =
+            batch.iter().copied().filter(|t| t.teacher.is_some()).collect();
         if with.is_empty() {
             return StepStats::default();
         }
@@ -146,7 +147,13 @@ impl Learner {
     /// Critic step: both critics regress r + γ(1−d) Σ_a' π(a')(min Q_targ(a') − α log π(a')).
     /// `b` and `nb` are `batch`'s observations and next observations. Returns the mean of the
     /// two losses.
-    fn critic_step(&mut self, b: &Batch, nb: &Batch, batch: &[&Transition], cfg: &SacConfig) -> f64 {
+    fn critic_step(
+        &mut self,
+        b: &Batch,
+        nb: &Batch,
+        batch: &[&Transition],
+        cfg: &SacConfig,
+    ) -> f64 {
         let n = batch.len();
         let dev = &self.device;
         let alpha = self.state.log_alpha.exp();
@@ -205,8 +212,8 @@ impl Learner {
         self.opt_policy.save(f("opt_policy.bpk")).map_err(|e| ck_err(&f("opt_policy.bpk"), e))?;
         self.opt_q1.save(f("opt_q1.bpk")).map_err(|e| ck_err(&f("opt_q1.bpk"), e))?;
         self.opt_q2.save(f("opt_q2.bpk")).map_err(|e| ck_err(&f("opt_q2.bpk"), e))?;
-        let state = serde_json::to_string_pretty(&(self.state, self.net))
-            .map_err(|e| ck_err(dir, e))?;
+        let state =
+            serde_json::to_string_pretty(&(self.state, self.net)).map_err(|e| ck_err(dir, e))?;
         std::fs::write(f("state.json"), state).map_err(|e| ck_err(&f("state.json"), e))
     }
 
@@ -214,21 +221,30 @@ impl Learner {
     /// sizes in `net`.
     pub fn load(dir: &Path, net: NetConfig, sac: &SacConfig, device: Device) -> Result<Self> {
         let f = |n: &str| dir.join(n);
-        let text = std::fs::read_to_string(f("state.json")).map_err(|e| ck_err(&f("state.json"), e))?;
+        let text =
+            std::fs::read_to_string(f("state.json")).map_err(|e| ck_err(&f("state.json"), e))?;
         let (state, saved_net): (LearnerState, NetConfig) =
             serde_json::from_str(&text).map_err(|e| ck_err(&f("state.json"), e))?;
         if saved_net != net {
-            return Err(ck_err(dir, format!("networks {saved_net:?} differ from the config's {net:?}")));
+            return Err(ck_err(
+                dir,
+                format!("networks {saved_net:?} differ from the config's {net:?}"),
+            ));
         }
         let mut l = Self::new(net, sac, device);
-        l.policy = l.policy.try_load_file(f("policy.bpk")).map_err(|e| ck_err(&f("policy.bpk"), e))?;
+        l.policy =
+            l.policy.try_load_file(f("policy.bpk")).map_err(|e| ck_err(&f("policy.bpk"), e))?;
         l.q1 = l.q1.try_load_file(f("q1.bpk")).map_err(|e| ck_err(&f("q1.bpk"), e))?;
         l.q2 = l.q2.try_load_file(f("q2.bpk")).map_err(|e| ck_err(&f("q2.bpk"), e))?;
         l.q1_target = l.q1.clone();
         l.q2_target = l.q2.clone();
-        l.opt_policy = adam(sac.clip_policy).load(f("opt_policy.bpk")).map_err(|e| ck_err(&f("opt_policy.bpk"), e))?;
-        l.opt_q1 = adam(sac.clip_q).load(f("opt_q1.bpk")).map_err(|e| ck_err(&f("opt_q1.bpk"), e))?;
-        l.opt_q2 = adam(sac.clip_q).load(f("opt_q2.bpk")).map_err(|e| ck_err(&f("opt_q2.bpk"), e))?;
+        l.opt_policy = adam(sac.clip_policy)
+            .load(f("opt_policy.bpk"))
+            .map_err(|e| ck_err(&f("opt_policy.bpk"), e))?;
+        l.opt_q1 =
+            adam(sac.clip_q).load(f("opt_q1.bpk")).map_err(|e| ck_err(&f("opt_q1.bpk"), e))?;
+        l.opt_q2 =
+            adam(sac.clip_q).load(f("opt_q2.bpk")).map_err(|e| ck_err(&f("opt_q2.bpk"), e))?;
         l.state = state;
         Ok(l)
     }

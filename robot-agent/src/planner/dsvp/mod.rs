@@ -132,7 +132,9 @@ impl DsvpLike {
             .into_iter()
             .filter(|&n| n != view.robot && view.utility.value(n) > 0 && view.paths.reachable(n))
             .map(|n| (n, view.graph.node(n).pos.distance(pos)))
-            .filter(|&(n, d)| d <= reach_m && segment_is_free(view.belief, pos, view.graph.node(n).pos))
+            .filter(|&(n, d)| {
+                d <= reach_m && segment_is_free(view.belief, pos, view.graph.node(n).pos)
+            })
             .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
             .map(|(n, _)| n)
     }

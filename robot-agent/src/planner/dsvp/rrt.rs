@@ -115,7 +115,11 @@ mod tests {
                 assert!(a.distance(b) <= 2.0 + 1e-9);
                 let spec = belief.spec();
                 for s in fare_sim::grid::trace_segment(spec, a, b) {
-                    assert!(belief.is_free(s.cell), "{kind}: edge {a:?}→{b:?} crosses {:?}", s.cell);
+                    assert!(
+                        belief.is_free(s.cell),
+                        "{kind}: edge {a:?}→{b:?} crosses {:?}",
+                        s.cell
+                    );
                 }
             }
             // Costs add up along branches.

@@ -166,8 +166,11 @@ impl TareLike {
         }
         let reps: Vec<(NodeId, f64)> = cells.into_values().collect();
         let pos = |i: usize| view.graph.node(reps[i].0).pos;
-        let costs =
-            TourCosts::new(reps.iter().map(|r| r.1).collect(), |i, j| pos(i).distance(pos(j)), None);
+        let costs = TourCosts::new(
+            reps.iter().map(|r| r.1).collect(),
+            |i, j| pos(i).distance(pos(j)),
+            None,
+        );
         open_tour(&costs).first().map(|&i| reps[i].0)
     }
 
@@ -253,7 +256,8 @@ mod tests {
                 visible_frontier(view.belief, view.frontiers, view.graph.node(n).pos, range)
                     .collect()
             };
-            let chosen: Vec<CellIndex> = cover.viewpoints.iter().flat_map(|&v| seen_by(v)).collect();
+            let chosen: Vec<CellIndex> =
+                cover.viewpoints.iter().flat_map(|&v| seen_by(v)).collect();
             for (n, _, _) in view.frontier_nodes() {
                 if in_square(robot, tare.params.horizon_m, view.graph.node(n).pos) {
                     assert!(seen_by(n).iter().all(|c| chosen.contains(c)), "{kind}: node {n:?}");
@@ -271,7 +275,9 @@ mod tests {
         for (t, dt) in targets.iter().zip(&d) {
             let want = view.paths.distance(*t).unwrap();
             assert!((dt - want).abs() < 1e-9, "{dt} vs Dijkstra's {want}");
-            assert!(*dt + 1e-9 >= view.graph.node(*t).pos.distance(view.graph.node(view.robot).pos));
+            assert!(
+                *dt + 1e-9 >= view.graph.node(*t).pos.distance(view.graph.node(view.robot).pos)
+            );
         }
         let none = graph_distances(&view, view.robot, &targets, |_| false);
         assert!(none.iter().all(|d| d.is_infinite()));
