@@ -9,7 +9,7 @@ use fare_agent::policy::guidepost::{deviation, deviation_reward};
 use fare_agent::policy::observation::MAX_SLOTS;
 use fare_agent::policy::{ModelMeta, NetConfig, Policy, PolicyModel, PolicyNet, argmax, cpu};
 use fare_agent::train::config::{RewardConfig, SacConfig};
-use fare_agent::train::rollout::{Acting, rollout};
+use fare_agent::train::rollout::{Acting, Rollout, rollout};
 use fare_agent::train::sac::Learner;
 use fare_agent::train::{TrainConfig, TrainOptions, train};
 use fare_sim::Point2;
@@ -51,21 +51,24 @@ fn sac() -> SacConfig {
     SacConfig { batch: 32, min_buffer: 32, ..cfg.sac }
 }
 
+/// A teacher-driven episode on the small `world_seed` world of `kind` (untrained policy from
+/// `model_seed`, rollout rng from `rng_seed`).
+fn teacher_rollout(
+    (kind, base): (WorldKind, ConfigBase),
+    world_seed: u64,
+    model_seed: u64,
+    rng_seed: u64,
+) -> Rollout {
+    let world = generate(kind, WorldSize::Small, world_seed).unwrap();
+    let cfg = AgentConfig::embedded(base).unwrap();
+    let policy = Policy::from_model(untrained(model_seed), cpu());
+    let rng = ChaCha8Rng::seed_from_u64(rng_seed);
+    rollout(world, &cfg, policy, false, Acting::Teacher, rng, &reward()).unwrap()
+}
+
 /// Observations from a few decisions of a real episode.
 fn observations() -> Vec<fare_agent::policy::Observation> {
-    let world = generate(WorldKind::Indoor, WorldSize::Small, 3).unwrap();
-    let cfg = AgentConfig::embedded(ConfigBase::Indoor).unwrap();
-    let policy = Policy::from_model(untrained(1), cpu());
-    let r = rollout(
-        world,
-        &cfg,
-        policy,
-        false,
-        Acting::Teacher,
-        ChaCha8Rng::seed_from_u64(1),
-        &reward(),
-    )
-    .unwrap();
+    let r = teacher_rollout((WorldKind::Indoor, ConfigBase::Indoor), 3, 1, 1);
     r.transitions.iter().take(40).map(|t| (*t.obs).clone()).collect()
 }
 
@@ -162,19 +165,7 @@ fn deviation_reward_is_zero_on_the_guidepost_and_minus_one_at_d_one() {
 
 #[test]
 fn a_short_training_run_lowers_the_critic_loss() {
-    let world = generate(WorldKind::Forest, WorldSize::Small, 5).unwrap();
-    let cfg = AgentConfig::embedded(ConfigBase::Forest).unwrap();
-    let policy = Policy::from_model(untrained(6), cpu());
-    let r = rollout(
-        world,
-        &cfg,
-        policy,
-        false,
-        Acting::Teacher,
-        ChaCha8Rng::seed_from_u64(2),
-        &reward(),
-    )
-    .unwrap();
+    let r = teacher_rollout((WorldKind::Forest, ConfigBase::Forest), 5, 6, 2);
     assert!(r.transitions.len() >= 32);
     let dev = cpu().autodiff();
     dev.seed(9);
