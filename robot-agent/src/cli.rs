@@ -94,8 +94,8 @@ pub struct ExploreArgs {
     pub world: WorldArgs,
     /// Planner: `fare` (the attention policy steered by the reasoner's path), `rl` (the
     /// policy on local frontier guidance only), `nearest` (nearest frontier), `greedy`
-    /// (utility per metre), `guided` (greedy weighted toward the reasoner's target) or `tare`
-    /// (TARE-like). Default: `fare` with a reasoner, `rl` without.
+    /// (utility per metre), `guided` (the frontier choice weighted by the reasoner's strategy),
+    /// `tare` (TARE-like) or `dsvp` (DSVP-like). Default: `fare` with a reasoner, `rl` without.
     #[arg(long)]
     pub planner: Option<String>,
     /// Global guidance: `inline` (the heuristic reasoner in the decision loop, deterministic),
