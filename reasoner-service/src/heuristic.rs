@@ -59,11 +59,7 @@ impl HeuristicWeights {
             "periphery": self.periphery,
             "switch_margin": self.switch_margin,
             "dead_end": self.dead_end,
-            "guideposts": {
-                "utility_exponent": self.guideposts.utility_exponent,
-                "min_utility": self.guideposts.min_utility,
-                "target_bonus": self.guideposts.target_bonus,
-            },
+            "guideposts": self.guideposts,
         })
     }
 }

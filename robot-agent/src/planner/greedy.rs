@@ -38,15 +38,14 @@ pub fn best_frontier(
     let score = |n: NodeId, u: u32, d: f64| {
         f64::from(u).powf(exponent) / d.max(1e-6) * if in_target(n) { bonus } else { 1.0 }
     };
-    let best = |min: u32| {
-        view.frontier_nodes()
-            .filter(|&(_, u, _)| u >= min)
-            .max_by(|a, b| {
-                score(a.0, a.1, a.2).total_cmp(&score(b.0, b.1, b.2)).then(b.0.cmp(&a.0))
-            })
-            .map(|(n, _, _)| n)
-    };
-    best(w.min_utility).or_else(|| best(0))
+    // One pass: a viewpoint at the minimum beats any below it, then the better score wins.
+    let key = |&(n, u, d): &(NodeId, u32, f64)| (u >= w.min_utility, score(n, u, d));
+    view.frontier_nodes()
+        .max_by(|a, b| {
+            let ((qa, sa), (qb, sb)) = (key(a), key(b));
+            qa.cmp(&qb).then(sa.total_cmp(&sb)).then(b.0.cmp(&a.0))
+        })
+        .map(|(n, _, _)| n)
 }
 
 #[cfg(test)]

@@ -42,9 +42,10 @@ impl Guideposts {
 
 /// The guideposts for `view`; the reasoner's target is used only if `follow_reasoner`.
 pub fn guideposts(view: &PlanView<'_>, follow_reasoner: bool) -> Guideposts {
-    let v = match follow_reasoner {
-        true => *view,
-        false => PlanView { target: None, weights: GuidepostWeights::FRONTIER, ..*view },
+    let v = if follow_reasoner {
+        *view
+    } else {
+        PlanView { target: None, weights: GuidepostWeights::FRONTIER, ..*view }
     };
     let Some(goal) = guided_goal(&v) else { return Guideposts::default() };
     Guideposts::towards(view, goal)
