@@ -25,5 +25,8 @@ export FARE_LLM_PYTHON FARE_LLM_GGUF
 echo "== build (binaries, examples, benchmarks)"
 cargo build --workspace --bins --examples --benches
 
+echo "== a robot's build: robot-agent without the lab and the reasoner service (README: A robot's build)"
+cargo check -p fare-robot-agent --no-default-features --bins --lib
+
 echo "== tests"
 cargo test --workspace --no-fail-fast

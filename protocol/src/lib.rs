@@ -82,7 +82,7 @@ pub use error::ProtocolError;
 pub use messages::{
     EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, GraphEdge, GraphNode, GuidanceMode,
     GuidepostWeights, Header, MapUpdateMsg, PathSource, Point, PoseMsg, ReasonerStatusMsg,
-    RejectCount, StatusMsg, WaypointMsg,
+    RejectCount, StatusMsg, WaypointMsg, now_ms,
 };
 pub use validate::{ValidationError, check_path_against_graph};
 

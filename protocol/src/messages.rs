@@ -37,6 +37,19 @@ impl Header {
     pub fn new(robot_id: impl Into<String>, seq: u64, stamp_ms: u64) -> Self {
         Self { version: PROTOCOL_VERSION, robot_id: robot_id.into(), seq, stamp_ms }
     }
+
+    /// A header stamped now on this machine's clock ([`now_ms`]).
+    pub fn now(robot_id: impl Into<String>, seq: u64) -> Self {
+        Self::new(robot_id, seq, now_ms())
+    }
+}
+
+/// Milliseconds since the UNIX epoch on this machine's clock (0 for a clock set before it):
+/// the `stamp_ms` of a message sent now.
+pub fn now_ms() -> u64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_millis() as u64)
 }
 
 /// A position in the world frame.

@@ -1,6 +1,7 @@
 //! Configuration of the reasoner service: a TOML file (heuristic weights, strategy name, the
 //! LLM endpoint) and a Zenoh JSON5 file, with command-line overrides applied on top.
 
+use crate::error::{Error, Result};
 use crate::heuristic::HeuristicWeights;
 use crate::llm::{Dialect, LlmConfig};
 use crate::service::ServiceConfig;
@@ -58,7 +59,7 @@ pub struct LlmOverrides {
     /// `--model`.
     pub model: Option<String>,
     /// `--dialect`.
-    pub dialect: Option<String>,
+    pub dialect: Option<Dialect>,
     /// `--llm-timeout-s`.
     pub timeout_s: Option<f64>,
     /// `--max-tokens` (graph reasoning).
@@ -71,25 +72,29 @@ pub struct LlmOverrides {
 /// is given by either.
 ///
 /// # Errors
-/// A message naming the file (or flag) and the key at fault.
-pub fn load_config_with_llm(
-    path: Option<&Path>,
-    over: &LlmOverrides,
-) -> Result<ServiceConfig, String> {
+/// [`Error::ConfigRead`], [`Error::ConfigParse`], or a value error naming the file (or
+/// `command line`) and the key at fault.
+pub fn load_config_with_llm(path: Option<&Path>, over: &LlmOverrides) -> Result<ServiceConfig> {
     let (mut cfg, file) = read(path)?;
     let name = path.map_or("command line".to_string(), |p| format!("config {}", p.display()));
+    let bad = |key: &str, problem: String| Error::ConfigValue {
+        origin: name.clone(),
+        key: format!("llm.{key}"),
+        problem,
+    };
     let f = file.llm;
     let d = LlmConfig::default();
     let secs = |v: Option<f64>, dflt: Duration, key: &str, zero_ok: bool| match v {
         Some(v) if v.is_finite() && (v > 0.0 || (zero_ok && v == 0.0)) && v < 86_400.0 => {
             Ok(Duration::from_secs_f64(v))
         }
-        Some(v) => Err(format!("{name}: llm.{key} must be a positive number of seconds, got {v}")),
+        Some(v) => Err(bad(key, format!("must be a positive number of seconds, got {v}"))),
         None => Ok(dflt),
     };
-    let dialect = match over.dialect.as_deref().or(f.dialect.as_deref()) {
-        Some(s) => s.parse::<Dialect>().map_err(|e| format!("{name}: llm.{e}"))?,
-        None => d.dialect,
+    let dialect = match (over.dialect, f.dialect.as_deref()) {
+        (Some(d), _) => d,
+        (None, Some(s)) => s.parse::<Dialect>().map_err(|e| bad("dialect", e))?,
+        (None, None) => d.dialect,
     };
     let max_tokens_path = over.max_tokens.or(f.max_tokens_path).unwrap_or(d.max_tokens_path);
     let max_tokens_strategy = f.max_tokens_strategy.unwrap_or(d.max_tokens_strategy);
@@ -97,16 +102,16 @@ pub fn load_config_with_llm(
         [("max_tokens_path", max_tokens_path), ("max_tokens_strategy", max_tokens_strategy)]
     {
         if !(16..=32_768).contains(&v) {
-            return Err(format!("{name}: llm.{key} must be in 16..=32768, got {v}"));
+            return Err(bad(key, format!("must be in 16..=32768, got {v}")));
         }
     }
     let max_concurrent = over.max_concurrent.or(f.max_concurrent).unwrap_or(d.max_concurrent);
     if !(1..=256).contains(&max_concurrent) {
-        return Err(format!("{name}: llm.max_concurrent must be in 1..=256, got {max_concurrent}"));
+        return Err(bad("max_concurrent", format!("must be in 1..=256, got {max_concurrent}")));
     }
     let temperature = f.temperature.unwrap_or(d.temperature);
     if !(temperature.is_finite() && (0.0..=2.0).contains(&temperature)) {
-        return Err(format!("{name}: llm.temperature must be in 0..=2, got {temperature}"));
+        return Err(bad("temperature", format!("must be in 0..=2, got {temperature}")));
     }
     let llm = LlmConfig {
         url: over.url.clone().or(f.url).unwrap_or_default(),
@@ -123,15 +128,7 @@ pub fn load_config_with_llm(
         min_interval: secs(f.min_interval_s, d.min_interval, "min_interval_s", true)?,
     };
     if !llm.url.is_empty() {
-        if !(llm.url.starts_with("http://") || llm.url.starts_with("https://")) {
-            return Err(format!(
-                "{name}: llm.url must start with http:// or https://, got {:?}",
-                llm.url
-            ));
-        }
-        if llm.model.is_empty() {
-            return Err(format!("{name}: an LLM url needs a model name (llm.model or --model)"));
-        }
+        llm.check(&name)?;
         cfg.llm = Some(llm);
     }
     Ok(cfg)
@@ -140,8 +137,8 @@ pub fn load_config_with_llm(
 /// Reads the service configuration; `None` gives the defaults.
 ///
 /// # Errors
-/// A message naming the file and the key at fault.
-pub fn load_service_config(path: Option<&Path>) -> Result<ServiceConfig, String> {
+/// As [`load_config_with_llm`].
+pub fn load_service_config(path: Option<&Path>) -> Result<ServiceConfig> {
     load_config_with_llm(path, &LlmOverrides::default())
 }
 
@@ -155,17 +152,24 @@ struct Weights {
     dead_end: Option<f64>,
 }
 
-fn read(path: Option<&Path>) -> Result<(ServiceConfig, File), String> {
+fn read(path: Option<&Path>) -> Result<(ServiceConfig, File)> {
     let mut cfg = ServiceConfig::default();
     let Some(path) = path else { return Ok((cfg, File::default())) };
-    let name = path.display();
-    let text = std::fs::read_to_string(path).map_err(|e| format!("config {name}: {e}"))?;
-    let f: File = toml::from_str(&text).map_err(|e| format!("config {name}: {}", e.message()))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|source| Error::ConfigRead { path: path.into(), source })?;
+    let f: File =
+        toml::from_str(&text).map_err(|source| Error::ConfigParse { path: path.into(), source })?;
+    let origin = format!("config {}", path.display());
+    let bad = |key: &str, problem: String| Error::ConfigValue {
+        origin: origin.clone(),
+        key: key.to_string(),
+        problem,
+    };
     let w = HeuristicWeights::default();
     let pick = |v: Option<f64>, d: f64, key: &str| match v {
         Some(v) if v.is_finite() && v >= 0.0 => Ok(v),
         Some(v) => {
-            Err(format!("config {name}: weights.{key} must be a finite number >= 0, got {v}"))
+            Err(bad(&format!("weights.{key}"), format!("must be a finite number >= 0, got {v}")))
         }
         None => Ok(d),
     };
@@ -177,9 +181,7 @@ fn read(path: Option<&Path>) -> Result<(ServiceConfig, File), String> {
         dead_end: match f.weights.dead_end {
             Some(v) if v.is_finite() && (-0.9..=10.0).contains(&v) => v,
             Some(v) => {
-                return Err(format!(
-                    "config {name}: weights.dead_end must be in -0.9..=10, got {v}"
-                ));
+                return Err(bad("weights.dead_end", format!("must be in -0.9..=10, got {v}")));
             }
             None => w.dead_end,
         },
@@ -192,13 +194,16 @@ fn read(path: Option<&Path>) -> Result<(ServiceConfig, File), String> {
             target_bonus: f.guideposts.target_bonus.unwrap_or(w.guideposts.target_bonus),
         },
     };
-    cfg.weights.guideposts.check().map_err(|e| format!("config {name}: {e}"))?;
+    cfg.weights
+        .guideposts
+        .check()
+        .map_err(|source| Error::Guideposts { origin: origin.clone(), source })?;
     if let Some(s) = f.strategy.clone() {
         cfg.strategy = s;
     }
     if let Some(p) = f.status_period_s {
         if !(p.is_finite() && (0.05..=3600.0).contains(&p)) {
-            return Err(format!("config {name}: status_period_s must be in 0.05..=3600, got {p}"));
+            return Err(bad("status_period_s", format!("must be in 0.05..=3600, got {p}")));
         }
         cfg.status_period = Duration::from_secs_f64(p);
     }
@@ -207,33 +212,35 @@ fn read(path: Option<&Path>) -> Result<(ServiceConfig, File), String> {
 
 /// A Zenoh config: the JSON5 file if given (else zenoh's defaults with multicast scouting
 /// off), then `--mode`, `--connect` and `--listen` on top.
+///
+/// # Errors
+/// [`Error::ZenohConfig`] naming the file or the flag.
 pub fn zenoh_config(
     file: Option<&Path>,
     mode: Option<&str>,
     connect: &[String],
     listen: &[String],
-) -> Result<zenoh::Config, String> {
+) -> Result<zenoh::Config> {
+    let fail = |what: String| move |source| Error::ZenohConfig { what, source };
     let mut c = match file {
-        Some(p) => {
-            zenoh::Config::from_file(p).map_err(|e| format!("zenoh config {}: {e}", p.display()))?
-        }
+        Some(p) => zenoh::Config::from_file(p).map_err(fail(p.display().to_string()))?,
         None => {
             let mut c = zenoh::Config::default();
-            c.insert_json5("scouting/multicast/enabled", "false").map_err(|e| e.to_string())?;
+            c.insert_json5("scouting/multicast/enabled", "false")
+                .map_err(fail("defaults".into()))?;
             c
         }
     };
     let json_list = |v: &[String]| serde_json::to_string(v).unwrap_or_else(|_| "[]".into());
     if let Some(m) = mode {
-        c.insert_json5("mode", &format!("{m:?}")).map_err(|e| format!("--mode {m}: {e}"))?;
+        c.insert_json5("mode", &format!("{m:?}")).map_err(fail(format!("--mode {m}")))?;
     }
     if !connect.is_empty() {
         c.insert_json5("connect/endpoints", &json_list(connect))
-            .map_err(|e| format!("--connect: {e}"))?;
+            .map_err(fail("--connect".into()))?;
     }
     if !listen.is_empty() {
-        c.insert_json5("listen/endpoints", &json_list(listen))
-            .map_err(|e| format!("--listen: {e}"))?;
+        c.insert_json5("listen/endpoints", &json_list(listen)).map_err(fail("--listen".into()))?;
     }
     Ok(c)
 }
@@ -269,20 +276,17 @@ mod tests {
             ("[llm]\ntemprature = 1\n", "unknown field `temprature`"),
         ] {
             std::fs::write(&p, text).unwrap();
-            let e = load_service_config(Some(&p)).unwrap_err();
+            let e = load_service_config(Some(&p)).unwrap_err().to_string();
             assert!(e.contains(want) && e.contains("r.toml"), "{e}");
         }
-        assert!(
-            load_service_config(Some(&dir.join("missing.toml")))
-                .unwrap_err()
-                .contains("missing.toml")
-        );
+        let e = load_service_config(Some(&dir.join("missing.toml"))).unwrap_err();
+        assert!(matches!(e, Error::ConfigRead { .. }) && e.to_string().contains("missing.toml"));
         std::fs::write(&p, "[llm]\ntimeout_s = 90\nmax_concurrent = 2\n").unwrap();
         assert_eq!(load_service_config(Some(&p)).unwrap().llm, None, "no url: no LLM");
         let over = LlmOverrides {
             url: Some("http://127.0.0.1:9/v1".into()),
             model: Some("qwen3".into()),
-            dialect: Some("ollama".into()),
+            dialect: Some(Dialect::Ollama),
             ..LlmOverrides::default()
         };
         let llm = load_config_with_llm(Some(&p), &over).unwrap().llm.unwrap();

@@ -1,7 +1,83 @@
-//! Why an LLM answer was lost or refused. Every variant has a short snake_case
-//! [`reason`](LlmError::reason) used in telemetry (`rejected` counts by reason).
+//! Errors of the reasoner: [`Error`] for what stops the service from starting or serving
+//! (a bad config file or flag, a Zenoh failure), each naming the file, key or action and
+//! keeping its cause; [`LlmError`] for why one LLM answer was lost or refused — every variant
+//! has a short snake_case [`reason`](LlmError::reason) used in telemetry (`rejected` counts by
+//! reason), and none stops the service.
 
+use std::path::PathBuf;
 use thiserror::Error;
+
+/// Result alias of this crate.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// What keeps the reasoner from starting or serving.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// The service config file could not be read.
+    #[error("config {}: {source}", path.display())]
+    ConfigRead {
+        /// The file.
+        path: PathBuf,
+        /// Why it could not be read.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The service config file is not TOML of the expected shape (a syntax error, an unknown
+    /// key, a value of the wrong type).
+    #[cfg(feature = "service")]
+    #[error("config {}: {}", path.display(), source.message())]
+    ConfigParse {
+        /// The file.
+        path: PathBuf,
+        /// What the TOML reader refused.
+        #[source]
+        source: toml::de::Error,
+    },
+    /// A setting is out of range or does not fit with another one.
+    #[error("{origin}: {key} {problem}")]
+    ConfigValue {
+        /// Where the setting came from: `config <file>` or `command line`.
+        origin: String,
+        /// The key, e.g. `llm.timeout_s`.
+        key: String,
+        /// What is wrong with it, e.g. `must be in 16..=32768, got 1`.
+        problem: String,
+    },
+    /// The `[guideposts]` weights are out of range.
+    #[error("{origin}: {source}")]
+    Guideposts {
+        /// Where the weights came from: `config <file>` or `command line`.
+        origin: String,
+        /// Which weight and why.
+        #[source]
+        source: fare_protocol::ValidationError,
+    },
+    /// A Zenoh config file could not be read, or a command-line override does not apply.
+    #[cfg(feature = "service")]
+    #[error("zenoh config {what}: {source}")]
+    ZenohConfig {
+        /// The file, or the flag (`--mode`, `--connect`, `--listen`).
+        what: String,
+        /// Zenoh's reason.
+        #[source]
+        source: zenoh::Error,
+    },
+    /// A Zenoh operation of the service failed (declaring a subscriber or token, publishing).
+    #[cfg(feature = "service")]
+    #[error("zenoh: {action}: {source}")]
+    Zenoh {
+        /// What the service was doing.
+        action: &'static str,
+        /// Zenoh's reason.
+        #[source]
+        source: zenoh::Error,
+    },
+    /// The HTTP client of the LLM endpoint could not be built.
+    #[cfg(feature = "service")]
+    #[error("LLM client: {0}")]
+    HttpClient(#[source] reqwest::Error),
+}
 
 /// A failed LLM call or a refused answer.
 #[derive(Debug, Clone, PartialEq, Error)]

@@ -14,8 +14,13 @@
 //! path), so it can also run inline in the robot's own loop.
 
 use fare_protocol::{GlobalGraphMsg, GuidepostWeights};
-use std::cmp::Ordering;
+use ordered_float::OrderedFloat;
+use std::cmp::Reverse;
 use std::collections::{BTreeSet, BinaryHeap, HashMap, VecDeque};
+
+/// The strategy name paths carry while no description has set a strategy (the default
+/// weights).
+pub const DEFAULT_STRATEGY: &str = "heuristic-default";
 
 /// Parameters of the score
 /// `utility^u / (cost + distance) × (1 + periphery × r/r_max) × (1 + dead_end if a leaf)`.
@@ -92,20 +97,6 @@ impl Memory {
     }
 }
 
-#[derive(PartialEq)]
-struct Item(f64, u32);
-impl Eq for Item {}
-impl Ord for Item {
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.0.total_cmp(&self.0).then_with(|| o.1.cmp(&self.1))
-    }
-}
-impl PartialOrd for Item {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-
 /// Dijkstra over the global graph from `source`: (distance, predecessor) per node id.
 pub fn shortest_paths(g: &GlobalGraphMsg, source: u32) -> HashMap<u32, (f64, u32)> {
     let mut adj: HashMap<u32, Vec<(u32, f64)>> = HashMap::new();
@@ -114,8 +105,9 @@ pub fn shortest_paths(g: &GlobalGraphMsg, source: u32) -> HashMap<u32, (f64, u32
         adj.entry(e.b).or_default().push((e.a, e.cost_m));
     }
     let mut best: HashMap<u32, (f64, u32)> = HashMap::from([(source, (0.0, source))]);
-    let mut heap = BinaryHeap::from([Item(0.0, source)]);
-    while let Some(Item(d, u)) = heap.pop() {
+    // A min-heap on (distance, node id): ties go to the lower id, so the order is fixed.
+    let mut heap = BinaryHeap::from([Reverse((OrderedFloat(0.0), source))]);
+    while let Some(Reverse((OrderedFloat(d), u))) = heap.pop() {
         if best.get(&u).is_some_and(|b| d > b.0) {
             continue;
         }
@@ -123,7 +115,7 @@ pub fn shortest_paths(g: &GlobalGraphMsg, source: u32) -> HashMap<u32, (f64, u32
             let nd = d + w;
             if best.get(&v).is_none_or(|b| nd < b.0) {
                 best.insert(v, (nd, u));
-                heap.push(Item(nd, v));
+                heap.push(Reverse((OrderedFloat(nd), v)));
             }
         }
     }

@@ -4,7 +4,7 @@
 
 use clap::{Parser, Subcommand};
 use fare_reasoner::config::{LlmOverrides, load_config_with_llm, zenoh_config};
-use fare_reasoner::llm::{LlmClient, generate};
+use fare_reasoner::llm::{Dialect, LlmClient, generate};
 use fare_reasoner::strategy::weights::weights_for;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -41,8 +41,8 @@ struct Cli {
     model: Option<String>,
     /// Server dialect: openai (vLLM, SGLang, llama-server, Ollama /v1), llama-cpp-python, or
     /// ollama (native /api/chat).
-    #[arg(long, global = true)]
-    dialect: Option<String>,
+    #[arg(long, global = true, value_enum)]
+    dialect: Option<Dialect>,
     /// Total timeout of one LLM request, seconds.
     #[arg(long, global = true)]
     llm_timeout_s: Option<f64>,
@@ -88,12 +88,12 @@ fn run(cli: Cli) -> anyhow::Result<()> {
     let over = LlmOverrides {
         url: cli.llm_url.clone(),
         model: cli.model.clone(),
-        dialect: cli.dialect.clone(),
+        dialect: cli.dialect,
         timeout_s: cli.llm_timeout_s,
         max_tokens: cli.max_tokens,
         max_concurrent: cli.llm_concurrency,
     };
-    let cfg = load_config_with_llm(cli.config.as_deref(), &over).map_err(anyhow::Error::msg)?;
+    let cfg = load_config_with_llm(cli.config.as_deref(), &over)?;
     let rt = tokio::runtime::Runtime::new()?;
     if let Some(Cmd::Characterize { description }) = &cli.command {
         if description.len() > fare_protocol::validate::MAX_DESCRIPTION_BYTES {
@@ -103,7 +103,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 fare_protocol::validate::MAX_DESCRIPTION_BYTES
             );
         }
-        let client = cfg.llm.clone().map(LlmClient::new).transpose().map_err(anyhow::Error::msg)?;
+        let client = cfg.llm.clone().map(LlmClient::new).transpose()?;
         let (g, errors) = rt.block_on(generate(client.as_ref(), description));
         for e in &errors {
             tracing::warn!(reason = e.reason(), "LLM answer refused, rules used instead: {e}");
@@ -115,8 +115,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         return Ok(());
     }
     let zcfg =
-        zenoh_config(cli.zenoh_config.as_deref(), cli.mode.as_deref(), &cli.connect, &cli.listen)
-            .map_err(anyhow::Error::msg)?;
+        zenoh_config(cli.zenoh_config.as_deref(), cli.mode.as_deref(), &cli.connect, &cli.listen)?;
     rt.block_on(async move {
         // Watch the signals before anything else, so an early SIGTERM is a clean shutdown too.
         let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())?;
@@ -130,9 +129,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         });
         let session =
             zenoh::open(zcfg).await.map_err(|e| anyhow::anyhow!("opening zenoh session: {e}"))?;
-        let stats = fare_reasoner::service::serve(session.clone(), cfg, rx)
-            .await
-            .map_err(|e| anyhow::anyhow!("{e}"))?;
+        let stats = fare_reasoner::service::serve(session.clone(), cfg, rx).await?;
         session.close().await.map_err(|e| anyhow::anyhow!("closing zenoh session: {e}"))?;
         println!(
             "reasoner-service: {} graphs, {} paths, {} rejected, {} robots",

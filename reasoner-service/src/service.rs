@@ -15,26 +15,26 @@
 //! robot's newest graph before it is published (source [`PathSource::Llm`]); a failed one
 //! (after its retry) is replaced by the heuristic's answer on the newest graph (source
 //! [`PathSource::RuleFallback`]). No path is published before
-//! [`check_path_against_graph`] accepts it.
+//! [`check_path_against_graph`](fare_protocol::check_path_against_graph) accepts it.
 //!
 //! A description is characterised once and cached for every robot that sends it: at once by
 //! the rule table, then — with an LLM — by the LLM's answer when it comes.
 
-use crate::heuristic::{HeuristicWeights, Memory, plan, shortest_paths};
+use crate::error::{Error, Result};
+use crate::heuristic::{DEFAULT_STRATEGY, HeuristicWeights, Memory, plan, shortest_paths};
 use crate::llm::answer::check_path;
 use crate::llm::{LlmClient, LlmConfig, PathAnswer, ask_path, generate};
+use crate::reply::{Signature, path_msg};
 use crate::strategy::weights::weights_for;
 use crate::strategy::{GeneratedStrategy, Origin, StrategyCache};
 use crate::telemetry::Telemetry;
 use fare_protocol::codec::{Message, decode, encode};
-use fare_protocol::validate::check_path_against_graph;
 use fare_protocol::{
-    EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, GuidepostWeights, Header, PROTOCOL_VERSION,
-    PathSource, Point, keys,
+    EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, Header, PathSource, keys, now_ms,
 };
 use std::collections::{HashMap, HashSet};
 use std::sync::Arc;
-use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
+use std::time::{Duration, Instant};
 use tokio::sync::{mpsc, watch};
 use zenoh::liveliness::LivelinessToken;
 
@@ -56,7 +56,7 @@ pub struct ServiceConfig {
 impl Default for ServiceConfig {
     fn default() -> Self {
         Self {
-            strategy: "heuristic-default".into(),
+            strategy: DEFAULT_STRATEGY.into(),
             weights: HeuristicWeights::default(),
             llm: None,
             status_period: Duration::from_secs(2),
@@ -79,58 +79,6 @@ pub struct ServiceStats {
     pub descriptions: u64,
     /// LLM telemetry summed over robots.
     pub llm: Telemetry,
-}
-
-/// Milliseconds since the UNIX epoch on this machine's clock.
-pub fn now_ms() -> u64 {
-    SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_millis() as u64)
-}
-
-/// A path message over `nodes` of `graph`, checked against it; `None` (logged) if the check
-/// fails.
-pub fn path_msg(
-    graph: &GlobalGraphMsg,
-    nodes: Vec<u32>,
-    strategy: &str,
-    guideposts: GuidepostWeights,
-    source: PathSource,
-    seq: u64,
-) -> Option<GlobalPathMsg> {
-    let pos: HashMap<u32, Point> =
-        graph.nodes.iter().map(|n| (n.id, Point { x: n.x, y: n.y })).collect();
-    let path = GlobalPathMsg {
-        header: Header {
-            version: PROTOCOL_VERSION,
-            robot_id: graph.header.robot_id.clone(),
-            seq,
-            stamp_ms: now_ms(),
-        },
-        graph_seq: graph.header.seq,
-        waypoints: nodes.iter().map(|id| pos.get(id).copied().unwrap_or_default()).collect(),
-        nodes,
-        strategy: strategy.to_string(),
-        source,
-        guideposts,
-    };
-    match check_path_against_graph(&path, graph) {
-        Ok(()) => Some(path),
-        Err(e) => {
-            tracing::error!(robot = %graph.header.robot_id, ?source, "invalid path, not published: {e}");
-            None
-        }
-    }
-}
-
-/// Answers one graph with the heuristic reasoner and `cfg.weights`, checked against the
-/// graph: synchronous and deterministic. `None` when nothing unexplored is reachable.
-pub fn answer(
-    graph: &GlobalGraphMsg,
-    memory: &Memory,
-    cfg: &ServiceConfig,
-    seq: u64,
-) -> Option<GlobalPathMsg> {
-    let nodes = plan(graph, memory, &cfg.weights)?;
-    path_msg(graph, nodes, &cfg.strategy, cfg.weights.guideposts, PathSource::Heuristic, seq)
 }
 
 /// A valid LLM path from an older graph, carried over to `latest`: the same nodes if they
@@ -217,19 +165,23 @@ struct Service {
 /// Serves until `shutdown` turns true (or its sender is dropped).
 ///
 /// # Errors
-/// Zenoh errors declaring subscribers or tokens; an LLM configuration that does not make a
-/// client is reported as [`zenoh::Error`] text too.
+/// [`Error::Zenoh`] declaring subscribers or tokens or publishing; an LLM configuration that
+/// does not make a client ([`LlmClient::new`]).
 pub async fn serve(
     session: zenoh::Session,
     cfg: ServiceConfig,
     mut shutdown: watch::Receiver<bool>,
-) -> zenoh::Result<ServiceStats> {
-    let client = match &cfg.llm {
-        Some(l) => Some(LlmClient::new(l.clone()).map_err(zenoh::Error::from)?),
-        None => None,
-    };
-    let graphs = session.declare_subscriber(keys::ALL_GRAPHS).await?;
-    let envs = session.declare_subscriber(keys::ALL_ENVS).await?;
+) -> Result<ServiceStats> {
+    let client = cfg.llm.clone().map(LlmClient::new).transpose()?;
+    let zenoh = |action| move |source| Error::Zenoh { action, source };
+    let graphs = session
+        .declare_subscriber(keys::ALL_GRAPHS)
+        .await
+        .map_err(zenoh("subscribing to graphs"))?;
+    let envs = session
+        .declare_subscriber(keys::ALL_ENVS)
+        .await
+        .map_err(zenoh("subscribing to descriptions"))?;
     if *shutdown.borrow() {
         return Ok(ServiceStats::default());
     }
@@ -306,14 +258,18 @@ impl Service {
         Some((robot, msg))
     }
 
-    async fn on_graph(&mut self, sample: &zenoh::sample::Sample) -> zenoh::Result<()> {
+    async fn on_graph(&mut self, sample: &zenoh::sample::Sample) -> Result<()> {
         let Some((robot, graph)) = self.decode_sample::<GlobalGraphMsg>(sample) else {
             return Ok(());
         };
         self.stats.graphs += 1;
         if !self.robots.contains_key(&robot) {
-            let token =
-                self.session.liveliness().declare_token(keys::reasoner_alive(&robot)).await?;
+            let token = self
+                .session
+                .liveliness()
+                .declare_token(keys::reasoner_alive(&robot))
+                .await
+                .map_err(|source| Error::Zenoh { action: "declaring liveliness", source })?;
             tracing::info!(%robot, "serving a new robot");
             self.robots.insert(
                 robot.clone(),
@@ -378,7 +334,7 @@ impl Service {
     }
 
     /// Publishes the heuristic's answer on `robot`'s newest graph, labelled `source`.
-    async fn publish_heuristic(&mut self, robot: &str, source: PathSource) -> zenoh::Result<()> {
+    async fn publish_heuristic(&mut self, robot: &str, source: PathSource) -> Result<()> {
         let Some(state) = self.robots.get_mut(robot) else { return Ok(()) };
         let Some(graph) = &state.latest else { return Ok(()) };
         let Some(nodes) = plan(graph, &state.memory, &state.weights) else {
@@ -386,20 +342,25 @@ impl Service {
             return Ok(());
         };
         state.seq += 1;
-        let guideposts = state.weights.guideposts;
-        let Some(path) =
-            path_msg(graph, nodes, &state.strategy_name, guideposts, source, state.seq)
-        else {
+        let sig = Signature {
+            strategy: &state.strategy_name,
+            guideposts: state.weights.guideposts,
+            source,
+        };
+        let Some(path) = path_msg(graph, nodes, sig, state.seq, now_ms()) else {
             return Ok(());
         };
         self.publish(robot, path).await
     }
 
-    async fn publish(&mut self, robot: &str, path: GlobalPathMsg) -> zenoh::Result<()> {
+    async fn publish(&mut self, robot: &str, path: GlobalPathMsg) -> Result<()> {
         let Some(state) = self.robots.get_mut(robot) else { return Ok(()) };
         match encode(&path) {
             Ok(payload) => {
-                self.session.put(keys::path(robot), payload).await?;
+                self.session
+                    .put(keys::path(robot), payload)
+                    .await
+                    .map_err(|source| Error::Zenoh { action: "publishing a path", source })?;
                 if let Some(g) = &state.latest {
                     state.memory.record(g.robot_node, &path.nodes);
                 }
@@ -413,7 +374,7 @@ impl Service {
         Ok(())
     }
 
-    async fn on_event(&mut self, e: Event) -> zenoh::Result<()> {
+    async fn on_event(&mut self, e: Event) -> Result<()> {
         match e {
             Event::Path { robot, graph, answer } => {
                 self.on_path_answer(&robot, &graph, answer).await
@@ -430,7 +391,7 @@ impl Service {
         robot: &str,
         answered: &GlobalGraphMsg,
         answer: PathAnswer,
-    ) -> zenoh::Result<()> {
+    ) -> Result<()> {
         let Some(state) = self.robots.get_mut(robot) else { return Ok(()) };
         state.pending = false;
         state.telemetry.record_answer(&answer);
@@ -459,10 +420,12 @@ impl Service {
                 Some(nodes) => {
                     state.seq += 1;
                     let name = format!("llm ({})", state.strategy_name);
-                    let guideposts = state.weights.guideposts;
-                    if let Some(msg) =
-                        path_msg(&latest, nodes, &name, guideposts, PathSource::Llm, state.seq)
-                    {
+                    let sig = Signature {
+                        strategy: &name,
+                        guideposts: state.weights.guideposts,
+                        source: PathSource::Llm,
+                    };
+                    if let Some(msg) = path_msg(&latest, nodes, sig, state.seq, now_ms()) {
                         tracing::info!(%robot, nodes = ?msg.nodes, "LLM path published");
                         self.publish(robot, msg).await?;
                         None
@@ -568,7 +531,7 @@ impl Service {
             }
             state.status_dirty = false;
             state.status_seq += 1;
-            let header = Header::new(robot.clone(), state.status_seq, now_ms());
+            let header = Header::now(robot.clone(), state.status_seq);
             let msg = state.telemetry.to_msg(header, &state.strategy_name);
             tracing::info!(%robot, telemetry = %serde_json::to_string(&state.telemetry).unwrap_or_default(), "reasoner status");
             match encode(&msg) {

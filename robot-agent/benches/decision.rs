@@ -37,9 +37,9 @@ fn decision_cycle(c: &mut Criterion) {
         let ep = midway(size);
         eprintln!(
             "{name}: {} active nodes, {} edges, {} frontier cells, {} pending scans at {:.0}% explored",
-            ep.agent.graph.active_count(),
-            ep.agent.graph.edge_count(),
-            ep.agent.frontiers.cell_count(),
+            ep.agent.model.graph.active_count(),
+            ep.agent.model.graph.edge_count(),
+            ep.agent.model.frontiers.cell_count(),
             ep.pending_scans().len(),
             ep.sim.coverage() * 100.0
         );
@@ -49,7 +49,7 @@ fn decision_cycle(c: &mut Criterion) {
             b.iter_batched(
                 || ep.agent.clone(),
                 |mut agent| {
-                    let d = agent.decide(&scans);
+                    let d = agent.decide(&scans, std::time::Duration::ZERO);
                     (agent, black_box(d))
                 },
                 BatchSize::LargeInput,
@@ -65,8 +65,8 @@ fn decision_cycle(c: &mut Criterion) {
 fn global_refresh(c: &mut Criterion) {
     let mut ep = midway(WorldSize::Large);
     let scans = ep.pending_scans().to_vec();
-    ep.agent.decide(&scans);
-    eprintln!("global_refresh: G_t of {} viewpoints", ep.agent.paths.reachable_count());
+    ep.agent.decide(&scans, std::time::Duration::ZERO);
+    eprintln!("global_refresh: G_t of {} viewpoints", ep.agent.model.paths.reachable_count());
     c.bench_function("global_refresh/indoor_130x100", |b| {
         b.iter_batched(
             || ep.agent.clone(),

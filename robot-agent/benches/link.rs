@@ -4,7 +4,7 @@
 //! `cargo bench -p fare-robot-agent --bench link`
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use fare_agent::config::{AgentConfig, ConfigBase};
+use fare_agent::config::AgentConfig;
 use fare_agent::episode::Episode;
 use fare_agent::link::graph_msg::to_msg;
 use fare_agent::planner::PlannerKind;
@@ -15,8 +15,8 @@ use std::time::Duration;
 use zenoh::Wait;
 
 /// The global graph after 300 greedy decisions on a medium world.
-fn graph_of(kind: WorldKind, base: ConfigBase) -> GlobalGraphMsg {
-    let cfg = AgentConfig::embedded(base).expect("config");
+fn graph_of(kind: WorldKind) -> GlobalGraphMsg {
+    let cfg = AgentConfig::embedded(kind.into()).expect("config");
     let mut ep = Episode::new(
         generate(kind, WorldSize::Medium, 1).expect("world"),
         &cfg,
@@ -27,7 +27,7 @@ fn graph_of(kind: WorldKind, base: ConfigBase) -> GlobalGraphMsg {
             break;
         }
     }
-    to_msg(ep.agent.global.current().expect("global graph"), "bench", 1, 0)
+    to_msg(ep.agent.model.global.current().expect("global graph"), "bench", 1, 0)
 }
 
 fn session(json5: &str) -> zenoh::Session {
@@ -36,15 +36,11 @@ fn session(json5: &str) -> zenoh::Session {
 
 fn link(c: &mut Criterion) {
     let mut graphs = Vec::new();
-    for (kind, base) in [
-        (WorldKind::Indoor, ConfigBase::Indoor),
-        (WorldKind::Forest, ConfigBase::Forest),
-        (WorldKind::Warehouse, ConfigBase::Warehouse),
-    ] {
-        let g = graph_of(kind, base);
-        let path =
-            fare_reasoner::service::answer(&g, &Default::default(), &ServiceConfig::default(), 1)
-                .expect("a path");
+    for kind in WorldKind::ALL {
+        let g = graph_of(kind);
+        let w = fare_reasoner::heuristic::HeuristicWeights::default();
+        let path = fare_reasoner::reply::answer(&g, &Default::default(), &w, "bench", 1, 0)
+            .expect("a path");
         eprintln!(
             "{kind}: graph {} nodes / {} edges = {} bytes encoded; path of {} nodes = {} bytes",
             g.nodes.len(),

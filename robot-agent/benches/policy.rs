@@ -5,11 +5,11 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use fare_agent::config::{AgentConfig, ConfigBase};
 use fare_agent::episode::Episode;
+use fare_agent::guidance::guideposts::guideposts;
 use fare_agent::link::InlineReasoner;
-use fare_agent::planner::PlanView;
 use fare_agent::planner::PlannerKind;
-use fare_agent::policy::guidepost::guideposts;
 use fare_agent::policy::{Policy, observe};
+use fare_agent::world_model::Steer;
 use fare_sim::generate::{WorldKind, WorldSize, generate};
 
 fn half_explored(planner: PlannerKind) -> (Episode, InlineReasoner) {
@@ -28,18 +28,7 @@ fn half_explored(planner: PlannerKind) -> (Episode, InlineReasoner) {
 fn bench(c: &mut Criterion) {
     let policy = Policy::shipped().unwrap();
     let (ep, _) = half_explored(PlannerKind::Fare);
-    let a = &ep.agent;
-    let view = PlanView {
-        graph: &a.graph,
-        utility: &a.utility,
-        paths: &a.paths,
-        robot: a.robot(),
-        global: a.global.current(),
-        target: None,
-        weights: fare_protocol::GuidepostWeights::FRONTIER,
-        belief: &a.belief,
-        frontiers: &a.frontiers,
-    };
+    let view = ep.agent.model.view(Steer::LOCAL);
     let gp = guideposts(&view, false);
     let obs = observe(&view, &gp.path, policy.meta().window_m).unwrap();
     c.bench_function("policy_forward_130x100", |b| b.iter(|| policy.probabilities(&obs)));

@@ -1,6 +1,15 @@
-//! Command-line interface of `robot-agent`.
+//! Command-line interface of `robot-agent`: the subcommands' arguments, parsed by clap. Every
+//! choice from a fixed list (`--planner`, `--reasoner`, `--protocol`) is a value enum, so
+//! `--help` lists the values and a typo is refused with them before anything runs.
+//!
+//! `explore`, `graph`, `bench` and `train` are the lab side (cargo feature `lab`); `run` and
+//! `communities` are always there.
 
-use clap::{Args, Parser, Subcommand};
+use crate::error::Result;
+use crate::planner::PlannerKind;
+use crate::scenario::{ScenarioSpec, WorldSource};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use fare_sim::generate::WorldSize;
 use std::path::PathBuf;
 
 /// FARE robot agent: explores a world and reports how it went.
@@ -30,23 +39,88 @@ pub fn init_logging(filter: &str) {
 pub enum Command {
     /// Run one exploration in the simulator and write metrics.json, coverage.csv and
     /// trajectory.png.
+    #[cfg(feature = "lab")]
     Explore(ExploreArgs),
     /// Explore S decisions with the greedy planner, then write graph.json (G_t, Louvain
     /// communities, modularity, the global graph) and communities.png.
+    #[cfg(feature = "lab")]
     Graph(GraphArgs),
     /// Louvain communities and modularity of a graph given as JSON (for checks and timing).
     Communities(CommunitiesArgs),
     /// Every planner on the same worlds and seeds, in parallel: results.csv and table.md.
+    #[cfg(feature = "lab")]
     Bench(BenchArgs),
     /// Run on a robot: map updates and poses in over Zenoh, waypoints out (`sim` plays the
     /// robot for tests and demos).
     Run(RunArgs),
     /// Train the attention policy (imitation warm-up, then discrete SAC) in the simulator:
     /// train.csv, learning_curve.png, checkpoint/ and policy.fpm.
+    #[cfg(feature = "lab")]
     Train(TrainArgs),
 }
 
+/// Where global guidance comes from in `explore` (`--reasoner`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ReasonerMode {
+    /// The heuristic reasoner in the decision loop: deterministic, no Zenoh.
+    Inline,
+    /// The reasoner service in-process, over a Zenoh session.
+    #[cfg(feature = "embedded-reasoner")]
+    Embedded,
+    /// A `reasoner-service` reached through `--zenoh-config`.
+    Remote,
+    /// No reasoner: local frontier guidance only.
+    None,
+}
+
+impl ReasonerMode {
+    /// The name written to metrics.json.
+    pub fn name(self) -> &'static str {
+        match self {
+            ReasonerMode::Inline => "inline",
+            #[cfg(feature = "embedded-reasoner")]
+            ReasonerMode::Embedded => "embedded",
+            ReasonerMode::Remote => "remote",
+            ReasonerMode::None => "none",
+        }
+    }
+}
+
+/// Where global guidance comes from in `run` (`--reasoner`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RunReasoner {
+    /// A `reasoner-service` on the Zenoh network.
+    Remote,
+    /// The reasoner service in this process, on the robot's Zenoh session.
+    #[cfg(feature = "embedded-reasoner")]
+    Embedded,
+    /// No reasoner: local frontier guidance only.
+    None,
+}
+
+/// Episode rules of `bench` (`--protocol`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ProtocolChoice {
+    /// `ariadne` when `--maps` holds DungeonMaps PNGs, else `native`.
+    Auto,
+    /// The planner TOML's sensor, decision cap and 99 % coverage.
+    Native,
+    /// ARiADNE's test rules in DungeonMaps pixels (DungeonMaps PNGs only).
+    Ariadne,
+}
+
+/// A positive, finite number (`--decision-hz`).
+#[cfg(feature = "lab")]
+fn positive(s: &str) -> std::result::Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) => Err(format!("must be a positive number, got {v}")),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
 /// `robot-agent train`.
+#[cfg(feature = "lab")]
 #[derive(Debug, Clone, Args)]
 pub struct TrainArgs {
     /// Training config (TOML, every key required); default: the embedded configs/train.toml.
@@ -74,7 +148,7 @@ pub struct WorldArgs {
     pub world: String,
     /// Size of a generated world: small (40×30 m), medium (80×60 m), large (130×100 m) or WxH.
     #[arg(long, default_value = "medium")]
-    pub size: String,
+    pub size: WorldSize,
     /// Seed of a generated world (the same seed gives the same world everywhere).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -86,7 +160,23 @@ pub struct WorldArgs {
     pub max_steps: Option<u32>,
 }
 
+impl WorldArgs {
+    /// The scenario these arguments ask for.
+    ///
+    /// # Errors
+    /// [`Error::UnknownWorld`](crate::Error::UnknownWorld) when `--world` is neither a kind
+    /// nor an existing map file.
+    pub fn spec(&self) -> Result<ScenarioSpec> {
+        Ok(ScenarioSpec {
+            world: WorldSource::parse(&self.world, self.size, self.seed)?,
+            config: self.config.clone(),
+            max_steps: self.max_steps,
+        })
+    }
+}
+
 /// `robot-agent explore`.
+#[cfg(feature = "lab")]
 #[derive(Debug, Clone, Args)]
 pub struct ExploreArgs {
     /// The world.
@@ -96,13 +186,13 @@ pub struct ExploreArgs {
     /// policy on local frontier guidance only), `nearest` (nearest frontier), `greedy`
     /// (utility per metre), `guided` (the frontier choice weighted by the reasoner's strategy),
     /// `tare` (TARE-like) or `dsvp` (DSVP-like). Default: `fare` with a reasoner, `rl` without.
-    #[arg(long)]
-    pub planner: Option<String>,
+    #[arg(long, value_enum)]
+    pub planner: Option<PlannerKind>,
     /// Global guidance: `inline` (the heuristic reasoner in the decision loop, deterministic),
     /// `embedded` (the reasoner service in-process, over a Zenoh session), `remote` (a
     /// reasoner-service reached through --zenoh-config) or `none`.
-    #[arg(long, default_value = "inline")]
-    pub reasoner: String,
+    #[arg(long, value_enum, default_value_t = ReasonerMode::Inline)]
+    pub reasoner: ReasonerMode,
     /// Policy model file for `rl` and `fare` (default: the shipped models/policy.fpm).
     #[arg(long)]
     pub model: Option<PathBuf>,
@@ -113,7 +203,7 @@ pub struct ExploreArgs {
     #[arg(long, default_value = "robot")]
     pub robot_id: String,
     /// Pace the simulated robot to this many decisions per second (default: as fast as it goes).
-    #[arg(long)]
+    #[arg(long, value_parser = positive)]
     pub decision_hz: Option<f64>,
     /// A short description of the environment (e.g. "indoor warehouse with narrow aisles"),
     /// sent to the reasoner on `fare/<robot>/env`; it characterises it once and picks a
@@ -130,6 +220,7 @@ pub struct ExploreArgs {
 }
 
 /// `robot-agent graph`.
+#[cfg(feature = "lab")]
 #[derive(Debug, Clone, Args)]
 pub struct GraphArgs {
     /// The world.
@@ -170,11 +261,11 @@ pub struct RunArgs {
     #[arg(long, default_value = "robot")]
     pub robot_id: String,
     /// Global guidance: `none`, `embedded` or `remote`.
-    #[arg(long, default_value = "remote")]
-    pub reasoner: String,
+    #[arg(long, value_enum, default_value_t = RunReasoner::Remote)]
+    pub reasoner: RunReasoner,
     /// Planner (default: `guided` with a reasoner, `greedy` without).
-    #[arg(long)]
-    pub planner: Option<String>,
+    #[arg(long, value_enum)]
+    pub planner: Option<PlannerKind>,
     /// Planner TOML overriding the embedded map defaults.
     #[arg(long)]
     pub config: Option<PathBuf>,
@@ -187,14 +278,15 @@ pub struct RunArgs {
 }
 
 /// `robot-agent bench`.
+#[cfg(feature = "lab")]
 #[derive(Debug, Clone, Args)]
 pub struct BenchArgs {
-    /// Comma-separated generated worlds.
-    #[arg(long, default_value = "indoor,forest,warehouse")]
-    pub worlds: String,
+    /// Comma-separated generated worlds (or map files).
+    #[arg(long, value_delimiter = ',', default_value = "indoor,forest,warehouse")]
+    pub worlds: Vec<String>,
     /// Comma-separated planners (default: every planner this build offers).
-    #[arg(long)]
-    pub planners: Option<String>,
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub planners: Option<Vec<PlannerKind>>,
     /// Runs (seeds) per world and planner.
     #[arg(long, default_value_t = 10)]
     pub runs: u32,
@@ -203,7 +295,7 @@ pub struct BenchArgs {
     pub seed_base: u64,
     /// Size of the generated worlds.
     #[arg(long, default_value = "medium")]
-    pub size: String,
+    pub size: WorldSize,
     /// A folder of map files to run instead of generated worlds (one run per map).
     #[arg(long)]
     pub maps: Option<PathBuf>,
@@ -214,8 +306,8 @@ pub struct BenchArgs {
     /// (ARiADNE's test rules in DungeonMaps pixels: 80 px sensor with 720 beams, 128
     /// decisions, done at ≤ 250 unknown free pixels), or `auto`: `ariadne` when `--maps`
     /// holds DungeonMaps PNGs, else `native`.
-    #[arg(long, default_value = "auto")]
-    pub protocol: String,
+    #[arg(long, value_enum, default_value_t = ProtocolChoice::Auto)]
+    pub protocol: ProtocolChoice,
     /// Parallel episodes (default: one per core).
     #[arg(long)]
     pub jobs: Option<usize>,
@@ -228,17 +320,4 @@ pub struct BenchArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
-}
-
-impl BenchArgs {
-    /// The world arguments of one episode.
-    pub fn world_args(&self, world: &str, seed: u64) -> WorldArgs {
-        WorldArgs {
-            world: world.to_string(),
-            size: self.size.clone(),
-            seed,
-            config: self.config.clone(),
-            max_steps: None,
-        }
-    }
 }

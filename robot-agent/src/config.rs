@@ -8,8 +8,7 @@ use crate::communities::GlobalGraphConfig;
 use crate::error::{Error, Result};
 use crate::guidance::GuidanceConfig;
 use crate::planner::PlannerParams;
-use crate::planner::dsvp::DsvpParams;
-use crate::planner::tare::TareParams;
+use fare_sim::generate::WorldKind;
 use fare_sim::{LidarConfig, SimConfig};
 use serde::Deserialize;
 use std::path::Path;
@@ -27,7 +26,24 @@ pub enum ConfigBase {
     Map,
 }
 
+impl From<WorldKind> for ConfigBase {
+    /// The embedded default for a generated world of `kind`.
+    fn from(kind: WorldKind) -> Self {
+        match kind {
+            WorldKind::Indoor => ConfigBase::Indoor,
+            WorldKind::Forest => ConfigBase::Forest,
+            WorldKind::Warehouse => ConfigBase::Warehouse,
+        }
+    }
+}
+
 impl ConfigBase {
+    /// The embedded default for a world made by the generator of `kind`, or for a map file
+    /// (`None`).
+    pub fn for_world(kind: Option<WorldKind>) -> Self {
+        kind.map_or(ConfigBase::Map, ConfigBase::from)
+    }
+
     fn text(self) -> (&'static str, &'static str) {
         match self {
             ConfigBase::Indoor => {
@@ -46,58 +62,23 @@ impl ConfigBase {
     }
 }
 
-/// The file as written.
+/// The file as written. Sections that are one component's parameters deserialise straight
+/// into that component's type; the others are split over [`AgentConfig`] below.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ConfigFile {
     /// `[graph]`.
     pub graph: GraphSection,
     /// `[communities]`.
-    pub communities: CommunitiesSection,
+    pub communities: GlobalGraphConfig,
     /// `[guidance]`.
-    pub guidance: GuidanceSection,
+    pub guidance: GuidanceConfig,
     /// `[sensor]`.
     pub sensor: SensorSection,
     /// `[episode]`.
     pub episode: EpisodeSection,
     /// `[planner.*]`.
-    pub planner: PlannerSection,
-}
-
-/// `[planner]` of the config file: one table per planner that has parameters.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PlannerSection {
-    /// `[planner.tare]`.
-    pub tare: TareSection,
-    /// `[planner.dsvp]`.
-    pub dsvp: DsvpSection,
-}
-
-/// `[planner.tare]` of the config file.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TareSection {
-    /// Local horizon side, metres.
-    pub horizon_m: f64,
-    /// Global cell side, metres.
-    pub cell_m: f64,
-    /// New frontier points a viewpoint must add to join the local cover.
-    pub min_cover_points: usize,
-}
-
-/// `[planner.dsvp]` of the config file.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DsvpSection {
-    /// Local horizon side, metres.
-    pub horizon_m: f64,
-    /// Tree samples per replanning.
-    pub rrt_samples: usize,
-    /// Longest tree edge, metres.
-    pub rrt_step_m: f64,
-    /// Sampler seed.
-    pub seed: u64,
+    pub planner: PlannerParams,
 }
 
 /// `[graph]` of the config file.
@@ -112,30 +93,6 @@ pub struct GraphSection {
     pub min_utility: u32,
     /// Frontier down-sampling block, cells.
     pub frontier_block_cells: u32,
-}
-
-/// `[communities]` of the config file.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CommunitiesSection {
-    /// Kept communities.
-    pub top_k: usize,
-    /// Louvain seed.
-    pub seed: u64,
-    /// Growth fraction that triggers a refresh.
-    pub refresh_growth: f64,
-    /// Decisions between refreshes at most.
-    pub refresh_interval: u32,
-}
-
-/// `[guidance]` of the config file.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct GuidanceSection {
-    /// Oldest usable reasoner path, milliseconds.
-    pub stale_ms: u64,
-    /// Oldest usable reasoner path, decisions.
-    pub stale_decisions: u64,
 }
 
 /// `[sensor]` of the config file.
@@ -187,6 +144,165 @@ pub struct AgentConfig {
     pub planner: PlannerParams,
 }
 
+/// Range checks of one configuration, each naming its key; the first failure is the error.
+struct Checks<'a> {
+    source_name: &'a str,
+}
+
+impl Checks<'_> {
+    /// `Ok` when `ok`, else `key must be {want}, got {got}`.
+    fn check(&self, ok: bool, key: &str, want: &str, got: f64) -> Result<()> {
+        if ok {
+            return Ok(());
+        }
+        Err(Error::ConfigValue {
+            source_name: self.source_name.into(),
+            key: key.into(),
+            problem: format!("must be {want}, got {got}"),
+        })
+    }
+
+    /// `v` is finite and within `lo..=hi`.
+    fn within(&self, v: f64, lo: f64, hi: f64, key: &str, want: &str) -> Result<()> {
+        self.check(v.is_finite() && (lo..=hi).contains(&v), key, want, v)
+    }
+
+    /// `v` is finite and above zero.
+    fn positive(&self, v: f64, key: &str, want: &str) -> Result<()> {
+        self.check(v.is_finite() && v > 0.0, key, want, v)
+    }
+}
+
+impl ConfigFile {
+    /// Checks every range and relation between keys.
+    fn check(&self, source_name: &str) -> Result<()> {
+        let c = Checks { source_name };
+        self.check_graph_and_sensor(&c)?;
+        self.check_communities(&c)?;
+        self.check_episode(&c)?;
+        self.check_planners(&c)
+    }
+
+    fn check_graph_and_sensor(&self, c: &Checks<'_>) -> Result<()> {
+        let (g, s) = (&self.graph, &self.sensor);
+        let res = "graph.node_resolution_m";
+        c.within(g.node_resolution_m, 0.1, 10.0, res, "between 0.1 and 10 metres")?;
+        let in_range = |v: f64, max: f64| v.is_finite() && v > 0.0 && v <= max;
+        c.check(in_range(s.range_m, 100.0), "sensor.range_m", "in (0, 100] metres", s.range_m)?;
+        let step = s.angle_step_deg;
+        c.check(in_range(step, 10.0), "sensor.angle_step_deg", "in (0, 10] degrees", step)?;
+        c.check(
+            g.utility_range_m.is_finite()
+                && g.utility_range_m > 0.0
+                && g.utility_range_m <= s.range_m,
+            "graph.utility_range_m",
+            "positive and at most sensor.range_m",
+            g.utility_range_m,
+        )?;
+        c.check(
+            (1..=16).contains(&g.frontier_block_cells),
+            "graph.frontier_block_cells",
+            "between 1 and 16",
+            f64::from(g.frontier_block_cells),
+        )
+    }
+
+    fn check_communities(&self, c: &Checks<'_>) -> Result<()> {
+        let k = &self.communities;
+        c.check(
+            (1..=256).contains(&k.top_k),
+            "communities.top_k",
+            "between 1 and 256",
+            k.top_k as f64,
+        )?;
+        c.check(
+            k.refresh_growth.is_finite() && k.refresh_growth >= 0.0,
+            "communities.refresh_growth",
+            "a fraction >= 0",
+            k.refresh_growth,
+        )?;
+        c.check(
+            k.refresh_interval >= 1,
+            "communities.refresh_interval",
+            "at least 1",
+            f64::from(k.refresh_interval),
+        )
+    }
+
+    fn check_episode(&self, c: &Checks<'_>) -> Result<()> {
+        let e = &self.episode;
+        c.check(e.max_steps >= 1, "episode.max_steps", "at least 1", f64::from(e.max_steps))?;
+        c.positive(e.speed_mps, "episode.speed_mps", "positive")?;
+        c.check(
+            e.scan_spacing_m.is_finite() && e.scan_spacing_m >= 0.05,
+            "episode.scan_spacing_m",
+            "at least 0.05 metres",
+            e.scan_spacing_m,
+        )?;
+        c.check(
+            e.complete_coverage > 0.0 && e.complete_coverage <= 1.0,
+            "episode.complete_coverage",
+            "in (0, 1]",
+            e.complete_coverage,
+        )
+    }
+
+    fn check_planners(&self, c: &Checks<'_>) -> Result<()> {
+        let (t, d) = (&self.planner.tare, &self.planner.dsvp);
+        for (key, v) in [
+            ("planner.tare.horizon_m", t.horizon_m),
+            ("planner.tare.cell_m", t.cell_m),
+            ("planner.dsvp.horizon_m", d.horizon_m),
+        ] {
+            c.within(v, 1.0, 1000.0, key, "between 1 and 1000 metres")?;
+        }
+        c.check(
+            (1..=10_000).contains(&t.min_cover_points),
+            "planner.tare.min_cover_points",
+            "between 1 and 10000",
+            t.min_cover_points as f64,
+        )?;
+        c.check(
+            (1..=100_000).contains(&d.rrt_samples),
+            "planner.dsvp.rrt_samples",
+            "between 1 and 100000",
+            d.rrt_samples as f64,
+        )?;
+        c.check(
+            d.rrt_step_m.is_finite() && d.rrt_step_m >= 0.1 && d.rrt_step_m <= d.horizon_m,
+            "planner.dsvp.rrt_step_m",
+            "at least 0.1 metres and at most planner.dsvp.horizon_m",
+            d.rrt_step_m,
+        )
+    }
+
+    /// The checked values, with units resolved into the components' parameters.
+    fn into_config(self) -> AgentConfig {
+        let (g, s, e) = (self.graph, self.sensor, self.episode);
+        AgentConfig {
+            node_resolution_m: g.node_resolution_m,
+            utility_range_m: g.utility_range_m,
+            min_utility: g.min_utility,
+            frontier_block_cells: g.frontier_block_cells,
+            communities: self.communities,
+            guidance: self.guidance,
+            sim: SimConfig {
+                lidar: LidarConfig { range_m: s.range_m, angle_step_deg: s.angle_step_deg },
+                speed_mps: e.speed_mps,
+                scan_spacing_m: e.scan_spacing_m,
+            },
+            max_steps: e.max_steps,
+            complete_coverage: e.complete_coverage,
+            planner: self.planner,
+        }
+    }
+}
+
+/// TOML text as a table; `source_name` names it in errors.
+fn parse_table(text: &str, source_name: &str) -> Result<toml::Table> {
+    text.parse().map_err(|source| Error::ConfigParse { source_name: source_name.into(), source })
+}
+
 impl AgentConfig {
     /// The embedded default for `base`.
     pub fn embedded(base: ConfigBase) -> Result<Self> {
@@ -196,179 +312,28 @@ impl AgentConfig {
     /// The embedded default for `base` with the keys of `user` (a TOML file) on top.
     pub fn load(base: ConfigBase, user: Option<&Path>) -> Result<Self> {
         let (name, text) = base.text();
-        let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| Error::Config {
-            source_name: name.into(),
-            message: e.to_string(),
-        })?;
+        let mut table = parse_table(text, name)?;
         let mut source_name = name.to_string();
         if let Some(path) = user {
             source_name = path.display().to_string();
-            let err = |message: String| Error::Config { source_name: source_name.clone(), message };
-            let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
-            let over: toml::Table =
-                text.parse().map_err(|e: toml::de::Error| err(e.message().to_string()))?;
-            merge(&mut table, over, "").map_err(err)?;
+            let text = std::fs::read_to_string(path)
+                .map_err(|source| Error::ConfigRead { path: path.into(), source })?;
+            merge(&mut table, parse_table(&text, &source_name)?, "", &source_name)?;
         }
         Self::from_table(table, &source_name)
     }
 
     /// Parses and checks a complete configuration from TOML text.
     pub fn from_toml(text: &str, source_name: &str) -> Result<Self> {
-        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| Error::Config {
-            source_name: source_name.into(),
-            message: e.message().to_string(),
-        })?;
-        Self::from_table(table, source_name)
+        Self::from_table(parse_table(text, source_name)?, source_name)
     }
 
     fn from_table(table: toml::Table, source_name: &str) -> Result<Self> {
-        let err = |message: String| Error::Config { source_name: source_name.into(), message };
         let file: ConfigFile = toml::Value::Table(table)
             .try_into()
-            .map_err(|e: toml::de::Error| err(e.message().to_string()))?;
-        let check = |ok: bool, key: &str, want: &str, got: f64| {
-            if ok { Ok(()) } else { Err(err(format!("{key} must be {want}, got {got}"))) }
-        };
-        let g = &file.graph;
-        let s = &file.sensor;
-        let e = &file.episode;
-        check(
-            g.node_resolution_m.is_finite() && (0.1..=10.0).contains(&g.node_resolution_m),
-            "graph.node_resolution_m",
-            "between 0.1 and 10 metres",
-            g.node_resolution_m,
-        )?;
-        check(
-            s.range_m.is_finite() && s.range_m > 0.0 && s.range_m <= 100.0,
-            "sensor.range_m",
-            "in (0, 100] metres",
-            s.range_m,
-        )?;
-        check(
-            s.angle_step_deg.is_finite() && s.angle_step_deg > 0.0 && s.angle_step_deg <= 10.0,
-            "sensor.angle_step_deg",
-            "in (0, 10] degrees",
-            s.angle_step_deg,
-        )?;
-        check(
-            g.utility_range_m.is_finite()
-                && g.utility_range_m > 0.0
-                && g.utility_range_m <= s.range_m,
-            "graph.utility_range_m",
-            "positive and at most sensor.range_m",
-            g.utility_range_m,
-        )?;
-        check(
-            (1..=16).contains(&g.frontier_block_cells),
-            "graph.frontier_block_cells",
-            "between 1 and 16",
-            g.frontier_block_cells as f64,
-        )?;
-        let c = &file.communities;
-        check(
-            (1..=256).contains(&c.top_k),
-            "communities.top_k",
-            "between 1 and 256",
-            c.top_k as f64,
-        )?;
-        check(
-            c.refresh_growth.is_finite() && c.refresh_growth >= 0.0,
-            "communities.refresh_growth",
-            "a fraction >= 0",
-            c.refresh_growth,
-        )?;
-        check(
-            c.refresh_interval >= 1,
-            "communities.refresh_interval",
-            "at least 1",
-            c.refresh_interval as f64,
-        )?;
-        check(e.max_steps >= 1, "episode.max_steps", "at least 1", e.max_steps as f64)?;
-        check(
-            e.speed_mps.is_finite() && e.speed_mps > 0.0,
-            "episode.speed_mps",
-            "positive",
-            e.speed_mps,
-        )?;
-        check(
-            e.scan_spacing_m.is_finite() && e.scan_spacing_m >= 0.05,
-            "episode.scan_spacing_m",
-            "at least 0.05 metres",
-            e.scan_spacing_m,
-        )?;
-        check(
-            e.complete_coverage > 0.0 && e.complete_coverage <= 1.0,
-            "episode.complete_coverage",
-            "in (0, 1]",
-            e.complete_coverage,
-        )?;
-        let (t, d) = (&file.planner.tare, &file.planner.dsvp);
-        for (key, v) in [
-            ("planner.tare.horizon_m", t.horizon_m),
-            ("planner.tare.cell_m", t.cell_m),
-            ("planner.dsvp.horizon_m", d.horizon_m),
-        ] {
-            check(
-                v.is_finite() && (1.0..=1000.0).contains(&v),
-                key,
-                "between 1 and 1000 metres",
-                v,
-            )?;
-        }
-        check(
-            (1..=10_000).contains(&t.min_cover_points),
-            "planner.tare.min_cover_points",
-            "between 1 and 10000",
-            t.min_cover_points as f64,
-        )?;
-        check(
-            (1..=100_000).contains(&d.rrt_samples),
-            "planner.dsvp.rrt_samples",
-            "between 1 and 100000",
-            d.rrt_samples as f64,
-        )?;
-        check(
-            d.rrt_step_m.is_finite() && d.rrt_step_m >= 0.1 && d.rrt_step_m <= d.horizon_m,
-            "planner.dsvp.rrt_step_m",
-            "at least 0.1 metres and at most planner.dsvp.horizon_m",
-            d.rrt_step_m,
-        )?;
-        Ok(AgentConfig {
-            node_resolution_m: g.node_resolution_m,
-            utility_range_m: g.utility_range_m,
-            min_utility: g.min_utility,
-            frontier_block_cells: g.frontier_block_cells,
-            communities: GlobalGraphConfig {
-                top_k: c.top_k,
-                seed: c.seed,
-                refresh_growth: c.refresh_growth,
-                refresh_interval: c.refresh_interval,
-            },
-            guidance: GuidanceConfig {
-                stale_ms: file.guidance.stale_ms,
-                stale_decisions: file.guidance.stale_decisions,
-            },
-            sim: SimConfig {
-                lidar: LidarConfig { range_m: s.range_m, angle_step_deg: s.angle_step_deg },
-                speed_mps: e.speed_mps,
-                scan_spacing_m: e.scan_spacing_m,
-            },
-            max_steps: e.max_steps,
-            complete_coverage: e.complete_coverage,
-            planner: PlannerParams {
-                tare: TareParams {
-                    horizon_m: t.horizon_m,
-                    cell_m: t.cell_m,
-                    min_cover_points: t.min_cover_points,
-                },
-                dsvp: DsvpParams {
-                    horizon_m: d.horizon_m,
-                    rrt_samples: d.rrt_samples,
-                    rrt_step_m: d.rrt_step_m,
-                    seed: d.seed,
-                },
-            },
-        })
+            .map_err(|source| Error::ConfigParse { source_name: source_name.into(), source })?;
+        file.check(source_name)?;
+        Ok(file.into_config())
     }
 
     /// Lattice stride in cells of size `cell_m` (at least 1).
@@ -378,18 +343,20 @@ impl AgentConfig {
 }
 
 /// Deep-merges `over` into `base`; a key `over` has that `base` lacks is an error.
-fn merge(
-    base: &mut toml::Table,
-    over: toml::Table,
-    prefix: &str,
-) -> std::result::Result<(), String> {
+fn merge(base: &mut toml::Table, over: toml::Table, prefix: &str, source_name: &str) -> Result<()> {
     for (k, v) in over {
         let key = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
         match (base.get_mut(&k), v) {
-            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o, &key)?,
-            (Some(toml::Value::Table(_)), _) => return Err(format!("{key} must be a table")),
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o, &key, source_name)?,
+            (Some(toml::Value::Table(_)), _) => {
+                return Err(Error::ConfigValue {
+                    source_name: source_name.into(),
+                    key,
+                    problem: "must be a table".into(),
+                });
+            }
             (Some(slot), v) => *slot = v,
-            (None, _) => return Err(format!("unknown key {key}")),
+            (None, _) => return Err(Error::UnknownKey { source_name: source_name.into(), key }),
         }
     }
     Ok(())

@@ -1,16 +1,20 @@
 //! One decision of the fast loop, stage by stage: scans → belief and frontiers → viewpoint
-//! graph → utility → shortest paths → global belief graph → guidance → planner. Each stage is timed into [`StageTimings`].
+//! graph → utility → shortest paths → global belief graph ([`WorldModel`]) → guidance
+//! ([`Guidance`]) → planner. Each stage is timed into [`StageTimings`].
+//!
+//! The time passed in (`now`, see [`crate::clock`]) is the only clock a decision reads; the
+//! stage timings are measured on the wall clock for reports and decide nothing.
 
 use crate::belief::{BeliefGrid, ChangeSet, FrontierMap};
 use crate::communities::GlobalGraphState;
 use crate::config::AgentConfig;
 use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph};
 use crate::guidance::Guidance;
-use crate::planner::{Choice, PlanView, Planner};
-use fare_protocol::GuidepostWeights;
+use crate::planner::{Choice, Planner};
+use crate::world_model::WorldModel;
 use fare_sim::{GridSpec, Point2, Scan};
 use serde::Serialize;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// Time spent in each stage of one decision, milliseconds.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
@@ -62,25 +66,15 @@ pub struct Decision {
     pub timings: StageTimings,
 }
 
-/// The robot's world model and planner: everything one decision needs.
+/// The robot's mind: its world model, its guidance and its planner — everything one decision
+/// needs.
 #[derive(Debug, Clone)]
 pub struct Agent {
-    /// Free / occupied / unknown cells.
-    pub belief: BeliefGrid,
-    /// Frontier cells and down-sampled points.
-    pub frontiers: FrontierMap,
-    /// The viewpoint graph G_t.
-    pub graph: ViewpointGraph,
-    /// Node utilities.
-    pub utility: Utility,
-    /// Shortest paths from the robot, as of the last decision.
-    pub paths: ShortestPaths,
-    /// The global belief graph (communities), refreshed when G_t changed enough.
-    pub global: GlobalGraphState,
+    /// What the robot knows.
+    pub model: WorldModel,
     /// Whether and how a reasoner path steers the planner.
     pub guidance: Guidance,
     planner: Box<dyn Planner>,
-    robot: NodeId,
 }
 
 fn ms_since(t: Instant) -> f64 {
@@ -95,24 +89,20 @@ impl Agent {
         cfg: &AgentConfig,
         planner: Box<dyn Planner>,
     ) -> Self {
-        let mut graph = ViewpointGraph::new(spec, cfg.stride_cells(spec.resolution_m));
-        let robot = graph.add_extra_node(start);
-        Self {
-            belief: BeliefGrid::new(spec),
-            frontiers: FrontierMap::new(spec, cfg.frontier_block_cells),
-            graph,
-            utility: Utility::new(cfg.utility_range_m, cfg.min_utility),
-            paths: ShortestPaths::default(),
-            global: GlobalGraphState::new(cfg.communities),
-            guidance: Guidance::new(cfg.guidance),
-            planner,
-            robot,
-        }
+        let model = WorldModel::new(
+            BeliefGrid::new(spec),
+            FrontierMap::new(spec, cfg.frontier_block_cells),
+            ViewpointGraph::new(spec, cfg.stride_cells(spec.resolution_m)),
+            Utility::new(cfg.utility_range_m, cfg.min_utility),
+            GlobalGraphState::new(cfg.communities),
+            start,
+        );
+        Self { model, guidance: Guidance::new(cfg.guidance), planner }
     }
 
     /// The node the robot stands on.
     pub fn robot(&self) -> NodeId {
-        self.robot
+        self.model.robot()
     }
 
     /// The planner's name.
@@ -125,72 +115,61 @@ impl Agent {
         self.planner.follows_reasoner()
     }
 
-    /// Integrates `scans` (taken since the last decision) and picks the next waypoint.
-    pub fn decide(&mut self, scans: &[Scan]) -> Decision {
-        self.decide_on(Sensing::Scans(scans))
+    /// Integrates `scans` (taken since the last decision) and picks the next waypoint, at
+    /// `now` on the robot's clock.
+    pub fn decide(&mut self, scans: &[Scan], now: Duration) -> Decision {
+        self.decide_on(Sensing::Scans(scans), now)
     }
 
-    /// Integrates what was sensed since the last decision and picks the next waypoint. A map
-    /// update that does not fit the belief is logged and ignored (the decision still runs).
-    pub fn decide_on(&mut self, sensing: Sensing<'_>) -> Decision {
+    /// Integrates what was sensed since the last decision and picks the next waypoint, at
+    /// `now` on the robot's clock. A map update that does not fit the belief is logged and
+    /// ignored (the decision still runs).
+    pub fn decide_on(&mut self, sensing: Sensing<'_>, now: Duration) -> Decision {
         let mut t = StageTimings::default();
+        let m = &mut self.model;
 
         let t0 = Instant::now();
         let mut changes = ChangeSet::default();
         match sensing {
             Sensing::Scans(scans) => {
                 for scan in scans {
-                    self.belief.update_from_scan(scan, &mut changes);
+                    m.belief.update_from_scan(scan, &mut changes);
                 }
             }
             Sensing::Map(map) => {
-                if let Err(e) = self.belief.update_from_map(map, &mut changes) {
+                if let Err(e) = m.belief.update_from_map(map, &mut changes) {
                     tracing::warn!("ignored map update: {e}");
                 }
             }
         }
-        self.frontiers.update(&self.belief, &changes);
+        m.frontiers.update(&m.belief, &changes);
         t.mapping_ms = ms_since(t0);
 
         let t0 = Instant::now();
-        let created = self.graph.update(&self.belief, &changes.bbox);
+        let created = m.graph.update(&m.belief, &changes.bbox);
         t.graph_ms = ms_since(t0);
 
         let t0 = Instant::now();
-        self.utility.mark_visited(self.robot);
-        self.utility.update(&self.graph, &self.belief, &self.frontiers, &changes.bbox, &created);
+        let robot = m.robot();
+        m.utility.mark_visited(robot);
+        m.utility.update(&m.graph, &m.belief, &m.frontiers, &changes.bbox, &created);
         t.utility_ms = ms_since(t0);
 
         let t0 = Instant::now();
-        self.paths = ShortestPaths::compute(&self.graph, self.robot);
+        m.paths = ShortestPaths::compute(&m.graph, robot);
         t.paths_ms = ms_since(t0);
 
         let t0 = Instant::now();
-        self.global.update(&self.graph, &self.utility, &self.paths, self.robot);
+        m.global.update(&m.graph, &m.utility, &m.paths, robot);
         t.communities_ms = ms_since(t0);
 
         let t0 = Instant::now();
-        let target = self.guidance.target(self.global.current());
-        let weights = match target {
-            Some(_) => self.guidance.path_weights(),
-            None => GuidepostWeights::FRONTIER,
-        };
+        let steer = self.guidance.steer(m.global.current(), now);
         t.guidance_ms = ms_since(t0);
 
         let t0 = Instant::now();
-        let view = PlanView {
-            graph: &self.graph,
-            utility: &self.utility,
-            paths: &self.paths,
-            robot: self.robot,
-            global: self.global.current(),
-            target,
-            weights,
-            belief: &self.belief,
-            frontiers: &self.frontiers,
-        };
-        let choice = self.planner.choose(&view);
-        self.guidance.end_decision(target.is_some());
+        let choice = self.planner.choose(&m.view(steer));
+        self.guidance.end_decision(steer.target.is_some());
         t.planning_ms = ms_since(t0);
 
         Decision { choice, timings: t }
@@ -198,31 +177,17 @@ impl Agent {
 
     /// Rebuilds the global belief graph now, on the graph and paths of the last decision.
     pub fn refresh_global(&mut self) {
-        self.global.refresh(&self.graph, &self.utility, &self.paths, self.robot);
+        self.model.refresh_global();
     }
 
     /// Puts the robot on the viewpoint nearest `pos` (for hardware, where the robot may not
     /// stop exactly on the node it was sent to). Keeps the current node if none is closer.
     pub fn relocate(&mut self, pos: Point2) {
-        let cur = self.graph.node(self.robot).pos.distance(pos);
-        let best = self
-            .graph
-            .nodes()
-            .iter()
-            .enumerate()
-            .filter(|(_, n)| n.active)
-            .min_by(|a, b| a.1.pos.distance(pos).total_cmp(&b.1.pos.distance(pos)))
-            .map(|(i, n)| (NodeId(i as u32), n.pos.distance(pos)));
-        if let Some((id, d)) = best
-            && d + 1e-9 < cur
-        {
-            self.arrive(id);
-        }
+        self.model.relocate(pos);
     }
 
     /// Records that the robot has reached `node`.
     pub fn arrive(&mut self, node: NodeId) {
-        self.robot = node;
-        self.utility.mark_visited(node);
+        self.model.arrive(node);
     }
 }

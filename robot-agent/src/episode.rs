@@ -2,8 +2,14 @@
 //!
 //! Done means ≥ `complete_coverage` of the reachable free area is known (`complete`), no
 //! reachable node has utility (`no_utility`), or the decision cap was hit (`step_cap`, a
-//! failure). The same loop serves `explore`, `graph` and the benchmarks.
+//! failure). The same loop serves `explore`, `graph`, the benchmarks and training.
+//!
+//! The episode's clock is simulated: [`Episode::now`] counts decisions, one tick each
+//! ([`SIM_DECISION_TICK`](crate::clock::SIM_DECISION_TICK), or the period it is
+//! [`paced`](Episode::paced) to), and it is what decisions and guidance sources get as `now`
+//! (see [`crate::clock`]), so a seed gives the same run on any machine under any load.
 
+use crate::clock::SIM_DECISION_TICK;
 use crate::config::AgentConfig;
 use crate::decision::{Agent, StageTimings};
 use crate::error::Result;
@@ -11,6 +17,7 @@ use crate::link::{GuidanceSource, InlineReasoner};
 use crate::planner::Planner;
 use fare_sim::{Point2, Scan, Simulator, World};
 use serde::Serialize;
+use std::time::Duration;
 
 /// Why an episode ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -47,6 +54,7 @@ pub struct Episode {
     /// Timings of every decision made.
     pub decisions: Vec<StageTimings>,
     pending: Vec<Scan>,
+    tick: Duration,
     max_steps: u32,
     complete_coverage: f64,
     done: Option<DoneReason>,
@@ -65,6 +73,7 @@ impl Episode {
             trajectory: vec![start],
             decisions: Vec::new(),
             pending,
+            tick: SIM_DECISION_TICK,
             max_steps: cfg.max_steps,
             complete_coverage: cfg.complete_coverage,
             done: None,
@@ -81,6 +90,18 @@ impl Episode {
         self.done
     }
 
+    /// Counts each decision as `period` of simulated time (for an episode paced to the wall
+    /// clock, e.g. `explore --decision-hz`) instead of [`SIM_DECISION_TICK`].
+    pub fn paced(mut self, period: Duration) -> Self {
+        self.tick = period;
+        self
+    }
+
+    /// The episode's clock: one tick per decision made so far.
+    pub fn now(&self) -> Duration {
+        self.tick.saturating_mul(self.decisions.len().try_into().unwrap_or(u32::MAX))
+    }
+
     /// One decision and the move it chose. Returns the reason once the episode is over.
     pub fn step(&mut self) -> Result<Option<DoneReason>> {
         if self.done.is_some() {
@@ -91,12 +112,12 @@ impl Episode {
         } else if self.sim.metrics().steps >= self.max_steps {
             self.done = Some(DoneReason::StepCap);
         } else {
-            let d = self.agent.decide(&self.pending);
+            let d = self.agent.decide(&self.pending, self.now());
             self.decisions.push(d.timings);
             match d.choice {
                 None => self.done = Some(DoneReason::NoUtility),
                 Some(c) => {
-                    let to = self.agent.graph.node(c.waypoint).pos;
+                    let to = self.agent.model.graph.node(c.waypoint).pos;
                     self.pending = self.sim.move_along(&[to])?;
                     self.agent.arrive(c.waypoint);
                     self.trajectory.push(to);
@@ -109,11 +130,12 @@ impl Episode {
     /// One step with a source of reasoner paths around the decision (see
     /// [`GuidanceSource`]: the Zenoh link or the inline reasoner).
     pub fn step_linked(&mut self, link: &mut dyn GuidanceSource) -> Result<Option<DoneReason>> {
-        link.before_decision(&mut self.agent);
+        link.before_decision(&mut self.agent, self.now());
         let before = self.decisions.len();
         let r = self.step()?;
         if self.decisions.len() > before {
-            link.after_decision(&mut self.agent, Some(self.sim.coverage()), self.sim.pose());
+            let (coverage, pose, now) = (self.sim.coverage(), self.sim.pose(), self.now());
+            link.after_decision(&mut self.agent, Some(coverage), pose, now);
         }
         Ok(r)
     }

@@ -1,6 +1,7 @@
 //! The FARE robot agent: the fast-thinking loop that runs on the robot.
 //!
-//! One decision visits these modules in order (see [`decision::Agent::decide`]):
+//! One decision visits these modules in order (see [`decision::Agent::decide`]); data flows
+//! one way, world model → guidance → planners and policy:
 //!
 //! 1. sensing — LiDAR scans from the in-process simulator ([`episode`]), or map updates and
 //!    poses from a robot over Zenoh ([`io`]);
@@ -8,20 +9,32 @@
 //! 3. [`graph`] — the collision-free viewpoint graph G_t, updated around what changed;
 //! 4. [`graph::utility`] — frontiers observable from each viewpoint (paper eq. 3);
 //! 5. [`communities`] — the global belief graph: Louvain communities, top-k by modularity;
+//!    together these are the [`world_model`], which planners read as a
+//!    [`PlanView`](world_model::PlanView);
 //! 6. [`guidance`] — the reasoner's path while alive, fresh and still useful, else local
-//!    frontier guidance; [`link`] carries graphs and paths over Zenoh;
-//! 7. [`planner`] — the next waypoint (`nearest`, `greedy`, `tare`, and the attention
-//!    [`policy`] as `rl` and `fare`);
+//!    frontier guidance, and the guideposts it points to; [`link`] carries graphs and paths
+//!    over Zenoh (or runs the reasoner's core inline); the time it is judged on is passed in
+//!    ([`clock`]);
+//! 7. [`planner`] — the next waypoint (`nearest`, `greedy`, `guided`, `tare`, `dsvp`, and the
+//!    attention [`policy`] as `rl` and `fare`);
 //! 8. motion — the simulator moves along the chosen edge, sensing on the way.
 //!
-//! [`report`] writes what a run leaves behind; [`commands`] holds the CLI subcommands.
+//! [`scenario`] turns a world spec (a generated kind, size and seed, or a map file) into a
+//! world and its [`config`]; [`episode`] runs one in the simulator. The lab side — [`report`]
+//! (metrics, pictures, charts), [`train`] (the policy's training) and the `explore`, `graph`,
+//! `bench` and `train` [`commands`] — is the cargo feature `lab` (on by default; a robot's
+//! build leaves it out, see the README). [`cli`] holds the command line.
 //!
 //! ```
-//! use fare_agent::{config::{AgentConfig, ConfigBase}, episode::Episode, planner::PlannerKind};
-//! use fare_sim::generate::{generate, WorldKind, WorldSize};
-//! let world = generate(WorldKind::Indoor, WorldSize::Small, 1).unwrap();
-//! let cfg = AgentConfig::embedded(ConfigBase::Indoor).unwrap();
-//! let mut ep = Episode::new(world, &cfg, PlannerKind::Nearest.build().unwrap());
+//! use fare_agent::{episode::Episode, planner::PlannerKind, scenario::{ScenarioSpec, WorldSource}};
+//! use fare_sim::generate::{WorldKind, WorldSize};
+//! let spec = ScenarioSpec::new(WorldSource::Generated {
+//!     kind: WorldKind::Indoor,
+//!     size: WorldSize::Small,
+//!     seed: 1,
+//! });
+//! let s = spec.build().unwrap();
+//! let mut ep = Episode::new(s.world, &s.config, PlannerKind::Nearest.build().unwrap());
 //! for _ in 0..5 { ep.step().unwrap(); }
 //! assert!(ep.sim.metrics().distance_m > 0.0);
 //! ```
@@ -31,6 +44,7 @@
 
 pub mod belief;
 pub mod cli;
+pub mod clock;
 pub mod commands;
 pub mod communities;
 pub mod config;
@@ -43,7 +57,13 @@ pub mod io;
 pub mod link;
 pub mod planner;
 pub mod policy;
+#[cfg(feature = "lab")]
 pub mod report;
+pub mod scenario;
+#[cfg(test)]
+pub(crate) mod testutil;
+#[cfg(feature = "lab")]
 pub mod train;
+pub mod world_model;
 
 pub use error::{Error, Result};

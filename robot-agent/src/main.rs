@@ -18,6 +18,7 @@ fn main() -> ExitCode {
 
 fn run(command: Command) -> anyhow::Result<()> {
     match command {
+        #[cfg(feature = "lab")]
         Command::Explore(args) => {
             let s = fare_agent::commands::explore::run(&args)?;
             println!(
@@ -35,10 +36,12 @@ fn run(command: Command) -> anyhow::Result<()> {
                 args.out.display()
             );
         }
+        #[cfg(feature = "lab")]
         Command::Graph(args) => {
             let g = fare_agent::commands::graph::run(&args)?;
+            let bytes = g.message_bytes.map_or("unencodable".into(), |b| b.to_string());
             println!(
-                "{} seed {} after {} steps: {} viewpoints, {} edges, {} communities (Q = {:.4}), {} global nodes, {} global edges, {} prompt bytes -> {}",
+                "{} seed {} after {} steps: {} viewpoints, {} edges, {} communities (Q = {:.4}), {} global nodes, {} global edges, {} bytes on the wire -> {}",
                 g.world,
                 g.seed,
                 g.steps,
@@ -48,10 +51,11 @@ fn run(command: Command) -> anyhow::Result<()> {
                 g.modularity,
                 g.global_graph.nodes.len(),
                 g.global_graph.edges.len(),
-                g.prompt_bytes,
+                bytes,
                 args.out.display()
             );
         }
+        #[cfg(feature = "lab")]
         Command::Bench(args) => {
             let runs = fare_agent::commands::bench::run(&args)?;
             println!("{} episodes -> {}", runs.len(), args.out.join("table.md").display());
@@ -69,6 +73,7 @@ fn run(command: Command) -> anyhow::Result<()> {
                 r.paths_received
             );
         }
+        #[cfg(feature = "lab")]
         Command::Train(args) => {
             let logs = fare_agent::commands::train::run(&args)?;
             println!(

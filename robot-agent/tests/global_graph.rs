@@ -14,13 +14,13 @@ fn explored(mut ep: Episode, steps: usize) -> Episode {
         }
     }
     let scans = ep.pending_scans().to_vec();
-    ep.agent.decide(&scans);
+    ep.agent.decide(&scans, std::time::Duration::ZERO);
     ep.agent.refresh_global();
     ep
 }
 
 fn check_invariants(ep: &Episode, top_k: usize) -> Result<(), TestCaseError> {
-    let a = &ep.agent;
+    let a = &ep.agent.model;
     let g = a.global.current().expect("global graph");
     prop_assert!(g.is_connected(), "global graph split apart");
     prop_assert!(g.nodes.len() <= top_k.max(1));
@@ -90,9 +90,9 @@ fn global_graph_invariants_hold_on_every_world() {
 fn ids_are_stable_across_a_refresh_that_changes_nothing() {
     let mut ep =
         explored(episode(WorldKind::Warehouse, WorldSize::Medium, 1, PlannerKind::Nearest), 150);
-    let before = ep.agent.global.current().unwrap().clone();
+    let before = ep.agent.model.global.current().unwrap().clone();
     ep.agent.refresh_global();
-    let after = ep.agent.global.current().unwrap();
+    let after = ep.agent.model.global.current().unwrap();
     assert_eq!(&before.nodes, &after.nodes);
     assert_eq!(&before.edges, &after.edges);
     assert_eq!(before.robot, after.robot);
@@ -102,9 +102,9 @@ fn ids_are_stable_across_a_refresh_that_changes_nothing() {
 fn ids_persist_while_communities_persist() {
     // After a few more decisions most communities are still there, and keep their ids.
     let ep = explored(episode(WorldKind::Indoor, WorldSize::Medium, 1, PlannerKind::Greedy), 250);
-    let before = ep.agent.global.current().unwrap().clone();
+    let before = ep.agent.model.global.current().unwrap().clone();
     let ep2 = explored(ep, 3);
-    let after = ep2.agent.global.current().unwrap().clone();
+    let after = ep2.agent.model.global.current().unwrap().clone();
     let mut kept_ids = 0;
     for n in &before.nodes {
         // The node in `after` holding most of n's members should carry n's id.

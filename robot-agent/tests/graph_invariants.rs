@@ -22,7 +22,7 @@ proptest! {
                 break;
             }
         }
-        let a = &ep.agent;
+        let a = &ep.agent.model;
         let spec = *a.belief.spec();
         for (u, v, len) in a.graph.edges() {
             let (pu, pv) = (a.graph.node(u).pos, a.graph.node(v).pos);

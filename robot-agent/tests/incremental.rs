@@ -10,7 +10,7 @@ use fare_sim::generate::{WorldKind, WorldSize};
 
 /// Checks frontiers, utility and the graph of `ep` against brute force.
 fn assert_matches_brute_force(ep: &Episode, what: &str) {
-    let a = &ep.agent;
+    let a = &ep.agent.model;
     let spec = *a.belief.spec();
     // Frontier cells are exactly the free cells with an unknown 8-neighbour.
     let mut n = 0;

@@ -5,7 +5,7 @@ use crate::util::episode;
 use fare_agent::config::{AgentConfig, ConfigBase};
 use fare_agent::episode::DoneReason;
 use fare_agent::planner::PlannerKind;
-use fare_agent::policy::guidepost::{deviation, deviation_reward};
+use fare_agent::policy::deviation::{deviation, deviation_reward};
 use fare_agent::policy::observation::MAX_SLOTS;
 use fare_agent::policy::{ModelMeta, NetConfig, Policy, PolicyModel, PolicyNet, argmax, cpu};
 use fare_agent::train::config::{RewardConfig, SacConfig};
@@ -47,20 +47,20 @@ fn reward() -> RewardConfig {
 }
 
 fn sac() -> SacConfig {
-    let cfg = TrainConfig::parse(fare_agent::commands::train::EMBEDDED_CONFIG, "embedded").unwrap();
+    let cfg = TrainConfig::parse(fare_agent::train::EMBEDDED_CONFIG, "embedded").unwrap();
     SacConfig { batch: 32, min_buffer: 32, ..cfg.sac }
 }
 
 /// A teacher-driven episode on the small `world_seed` world of `kind` (untrained policy from
 /// `model_seed`, rollout rng from `rng_seed`).
 fn teacher_rollout(
-    (kind, base): (WorldKind, ConfigBase),
+    kind: WorldKind,
     world_seed: u64,
     model_seed: u64,
     rng_seed: u64,
 ) -> Rollout {
     let world = generate(kind, WorldSize::Small, world_seed).unwrap();
-    let cfg = AgentConfig::embedded(base).unwrap();
+    let cfg = AgentConfig::embedded(ConfigBase::from(kind)).unwrap();
     let policy = Policy::from_model(untrained(model_seed), cpu());
     let rng = ChaCha8Rng::seed_from_u64(rng_seed);
     rollout(world, &cfg, policy, false, Acting::Teacher, rng, &reward()).unwrap()
@@ -68,7 +68,7 @@ fn teacher_rollout(
 
 /// Observations from a few decisions of a real episode.
 fn observations() -> Vec<fare_agent::policy::Observation> {
-    let r = teacher_rollout((WorldKind::Indoor, ConfigBase::Indoor), 3, 1, 1);
+    let r = teacher_rollout(WorldKind::Indoor, 3, 1, 1);
     r.transitions.iter().take(40).map(|t| (*t.obs).clone()).collect()
 }
 
@@ -165,7 +165,7 @@ fn deviation_reward_is_zero_on_the_guidepost_and_minus_one_at_d_one() {
 
 #[test]
 fn a_short_training_run_lowers_the_critic_loss() {
-    let r = teacher_rollout((WorldKind::Forest, ConfigBase::Forest), 5, 6, 2);
+    let r = teacher_rollout(WorldKind::Forest, 5, 6, 2);
     assert!(r.transitions.len() >= 32);
     let dev = cpu().autodiff();
     dev.seed(9);
@@ -184,7 +184,7 @@ fn a_short_training_run_lowers_the_critic_loss() {
 #[test]
 fn train_command_writes_its_outputs_and_resumes() {
     let mut cfg =
-        TrainConfig::parse(fare_agent::commands::train::EMBEDDED_CONFIG, "embedded").unwrap();
+        TrainConfig::parse(fare_agent::train::EMBEDDED_CONFIG, "embedded").unwrap();
     cfg.net = small_net();
     cfg.worlds.sizes = vec!["24x20".into()];
     cfg.imitation.episodes = 1;
@@ -217,7 +217,7 @@ fn train_command_writes_its_outputs_and_resumes() {
 
 #[test]
 fn bad_training_configs_are_rejected_with_the_key() {
-    let base = fare_agent::commands::train::EMBEDDED_CONFIG;
+    let base = fare_agent::train::EMBEDDED_CONFIG;
     let e = TrainConfig::parse(&base.replace("gamma = 0.97", "gamma = 1.5"), "t.toml")
         .unwrap_err()
         .to_string();

@@ -10,12 +10,7 @@ use rand::{Rng, SeedableRng};
 
 /// A generated world with its embedded config and the given planner.
 pub fn episode(kind: WorldKind, size: WorldSize, seed: u64, planner: PlannerKind) -> Episode {
-    let base = match kind {
-        WorldKind::Indoor => ConfigBase::Indoor,
-        WorldKind::Forest => ConfigBase::Forest,
-        WorldKind::Warehouse => ConfigBase::Warehouse,
-    };
-    let cfg = AgentConfig::embedded(base).unwrap();
+    let cfg = AgentConfig::embedded(ConfigBase::from(kind)).unwrap();
     Episode::new(generate(kind, size, seed).unwrap(), &cfg, planner.build().unwrap())
 }
 

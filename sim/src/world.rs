@@ -1,6 +1,7 @@
 //! Ground truth: which cells are occupied, where the robot starts, and what is reachable.
 
 use crate::error::{Error, Result};
+use crate::generate::WorldKind;
 use crate::grid::{CellIndex, GridSpec};
 use crate::math::Point2;
 use std::collections::VecDeque;
@@ -93,11 +94,14 @@ impl OccupancyGrid {
     }
 }
 
-/// A world to explore: ground truth plus the robot's start position.
+/// A world to explore: ground truth plus the robot's start position, and what made it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct World {
     /// Human-readable name (`indoor`, `forest`, `warehouse`, or the map file's stem).
     pub name: String,
+    /// The generator that made this world; `None` for a map file or a hand-built world, which
+    /// say nothing about what they show.
+    pub kind: Option<WorldKind>,
     /// The ground-truth map.
     pub grid: OccupancyGrid,
     /// Start position, metres, world frame; always on a free cell.
@@ -105,15 +109,14 @@ pub struct World {
 }
 
 impl World {
-    /// The environment description of a generated world ([`WorldKind::description`]);
-    /// `None` for a map file, which says nothing about what it shows.
-    ///
-    /// [`WorldKind::description`]: crate::generate::WorldKind::description
+    /// The environment description of a generated world ([`WorldKind::description`]); `None`
+    /// for a map file, whatever its name.
     pub fn description(&self) -> Option<&'static str> {
-        self.name.parse::<crate::generate::WorldKind>().ok().map(|k| k.description())
+        self.kind.map(WorldKind::description)
     }
 
-    /// Builds a world, checking that the start lies on a free cell.
+    /// Builds a world that no generator made (a map file, a test fixture), checking that the
+    /// start lies on a free cell.
     pub fn new(name: impl Into<String>, grid: OccupancyGrid, start: Point2) -> Result<Self> {
         let c = grid.spec.cell_at(start);
         if !grid.is_free(c) {
@@ -122,7 +125,12 @@ impl World {
                 start.x, start.y
             )));
         }
-        Ok(Self { name: name.into(), grid, start })
+        Ok(Self { name: name.into(), kind: None, grid, start })
+    }
+
+    /// A world the generator of `kind` made, named after it.
+    pub fn generated(kind: WorldKind, grid: OccupancyGrid, start: Point2) -> Result<Self> {
+        Ok(Self { kind: Some(kind), ..Self::new(kind.name(), grid, start)? })
     }
 
     /// Reads a map file: `.yaml`/`.yml` (ROS map_server) or `.png` (DungeonMaps).
@@ -158,5 +166,17 @@ mod tests {
         let r = g.reachable_from(CellIndex::new(0, 0));
         assert_eq!(r.iter().filter(|b| **b).count(), 20);
         assert!(World::new("t", g, Point2::new(4.5, 2.5)).is_err());
+    }
+
+    #[test]
+    fn issue_18_only_a_generated_world_has_a_description() {
+        let spec = GridSpec { width: 4, height: 4, resolution_m: 1.0, origin: Point2::default() };
+        let g = OccupancyGrid::new_free(spec);
+        // A map file named after a generated kind is still a map file.
+        let map = World::new("forest", g.clone(), Point2::new(1.5, 1.5)).unwrap();
+        assert_eq!((map.kind, map.description()), (None, None));
+        let forest = World::generated(WorldKind::Forest, g, Point2::new(1.5, 1.5)).unwrap();
+        assert_eq!(forest.name, "forest");
+        assert_eq!(forest.description(), Some(WorldKind::Forest.description()));
     }
 }

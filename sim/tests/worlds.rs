@@ -66,3 +66,18 @@ fn nearly_all_free_space_is_reachable_from_the_start() {
         }
     }
 }
+
+/// A world knows what made it: a map file named after a generated kind is still a map file,
+/// with no description for the reasoner (it used to be described as the generated forest).
+#[test]
+fn issue_18_a_map_file_named_forest_yaml_has_no_description() {
+    let forest = generate(WorldKind::Forest, WorldSize::Small, 1).unwrap();
+    assert_eq!(forest.kind, Some(WorldKind::Forest));
+    assert_eq!(forest.description(), Some(WorldKind::Forest.description()));
+    let dir = tempfile::tempdir().unwrap();
+    let yaml = dir.path().join("forest.yaml");
+    fare_sim::mapfile::ros::save(&forest, &yaml).unwrap();
+    let map = fare_sim::World::from_path(&yaml).unwrap();
+    assert_eq!(map.name, "forest");
+    assert_eq!((map.kind, map.description()), (None, None));
+}

@@ -85,7 +85,7 @@ fn failed_episodes_stay_in_the_results() {
 fn bad_planner_or_world_fails_before_running() {
     let dir = tempfile::tempdir().unwrap();
     for (args, want) in [
-        (["--planners", "nearest,teleport"], "unknown planner"),
+        (["--planners", "nearest,teleport"], "invalid value 'teleport' for '--planners"),
         (["--worlds", "indoor,moon"], "moon"),
     ] {
         let mut a = vec!["bench", "--quiet", "--runs", "1", "--out", "b"];
@@ -185,7 +185,7 @@ fn the_ariadne_protocol_needs_dungeon_maps() {
     let dir = tempfile::tempdir().unwrap();
     for (args, want) in [
         (vec!["--protocol", "ariadne"], "DungeonMaps PNGs only"),
-        (vec!["--protocol", "pixels"], "must be auto, native or ariadne"),
+        (vec!["--protocol", "pixels"], "[possible values: auto, native, ariadne]"),
     ] {
         let mut a = vec!["bench", "--quiet", "--runs", "1", "--worlds", "indoor", "--out", "b"];
         a.extend(args);

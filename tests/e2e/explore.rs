@@ -205,7 +205,7 @@ fn bad_input_fails_with_a_message_naming_the_problem() {
         (vec!["--world", broken.to_str().unwrap()], "broken.png"),
         (vec!["--world", "jungle"], "neither a world kind"),
         (vec!["--world", "indoor", "--size", "huge"], "bad size"),
-        (vec!["--world", "indoor", "--planner", "teleport"], "unknown planner"),
+        (vec!["--world", "indoor", "--planner", "teleport"], "invalid value 'teleport' for '--planner"),
         (
             vec!["--world", "indoor", "--config", bad_cfg.to_str().unwrap()],
             "graph.node_resolution_m must be",
@@ -228,6 +228,27 @@ fn bad_input_fails_with_a_message_naming_the_problem() {
         assert!(!run.stderr().contains("panicked"), "{}", run.stderr());
         assert!(!d.join("out/metrics.json").exists(), "a failed run must not leave results");
     }
+}
+
+/// CLI choices are value enums: `--help` lists them, so the planners and reasoners a build
+/// offers are documented by the binary itself (issue 18).
+#[test]
+fn issue_18_the_help_lists_every_choice() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = robot_agent(&["explore", "-h"], dir.path());
+    assert!(run.ok(), "{}", run.stderr());
+    let help = run.stdout();
+    for want in [
+        "[possible values: nearest, greedy, guided, tare, dsvp, rl, fare]",
+        "[possible values: inline, embedded, remote, none]",
+    ] {
+        assert!(help.contains(want), "{want:?} not in:\n{help}");
+    }
+    let run = robot_agent(&["run", "-h"], dir.path());
+    assert!(run.stdout().contains("[possible values: remote, embedded, none]"), "{}", run.stdout());
+    let run = robot_agent(&["explore", "--reasoner", "cloud", "--quiet"], dir.path());
+    assert!(!run.ok());
+    assert!(run.stderr().contains("invalid value 'cloud' for '--reasoner"), "{}", run.stderr());
 }
 
 #[test]

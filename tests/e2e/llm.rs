@@ -373,37 +373,9 @@ fn real_smollm2_through_llama_cpp_python_guides_an_exploration() {
     llm.kill();
 }
 
-/// The global graph of a `robot-agent graph` export as the message the robot publishes.
+/// The global graph of a `robot-agent graph` export: the message the robot publishes.
 fn graph_msg(export: &Value) -> fare_protocol::GlobalGraphMsg {
-    let g = &export["global_graph"];
-    let u = |v: &Value| v.as_u64().unwrap() as u32;
-    fare_protocol::GlobalGraphMsg {
-        header: fare_protocol::Header::new("r1", 1, 0),
-        robot_node: u(&g["robot"]),
-        nodes: g["nodes"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|n| fare_protocol::GraphNode {
-                id: u(&n["id"]),
-                x: n["x"].as_f64().unwrap(),
-                y: n["y"].as_f64().unwrap(),
-                utility: u(&n["utility"]),
-                explored: n["explored"].as_bool().unwrap(),
-                members: u(&n["members"]),
-            })
-            .collect(),
-        edges: g["edges"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|e| fare_protocol::GraphEdge {
-                a: u(&e["a"]),
-                b: u(&e["b"]),
-                cost_m: e["cost"].as_f64().unwrap(),
-            })
-            .collect(),
-    }
+    serde_json::from_value(export["global_graph"].clone()).expect("graph.json holds the message")
 }
 
 #[test]

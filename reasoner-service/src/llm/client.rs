@@ -8,7 +8,7 @@
 
 use super::LlmConfig;
 use super::dialect::RawAnswer;
-use crate::error::LlmError;
+use crate::error::{Error, LlmError};
 use serde_json::Value;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -40,20 +40,15 @@ impl LlmClient {
     /// A client for `cfg`.
     ///
     /// # Errors
-    /// A text naming the problem when the URL is not http(s) or the HTTP client cannot be
-    /// built.
-    pub fn new(cfg: LlmConfig) -> Result<Self, String> {
-        if !(cfg.url.starts_with("http://") || cfg.url.starts_with("https://")) {
-            return Err(format!("LLM url must start with http:// or https://, got {:?}", cfg.url));
-        }
-        if cfg.model.is_empty() {
-            return Err("an LLM url needs a model name (--model)".into());
-        }
+    /// [`Error::ConfigValue`] when the URL is not http(s) or there is no model name,
+    /// [`Error::HttpClient`] when the HTTP client cannot be built.
+    pub fn new(cfg: LlmConfig) -> Result<Self, Error> {
+        cfg.check("LLM config")?;
         let http = reqwest::Client::builder()
             .connect_timeout(cfg.connect_timeout)
             .timeout(cfg.timeout)
             .build()
-            .map_err(|e| format!("HTTP client: {e}"))?;
+            .map_err(Error::HttpClient)?;
         let api_key = std::env::var(&cfg.api_key_env).ok().filter(|k| !k.is_empty());
         Ok(Self {
             http,

@@ -6,12 +6,13 @@ use crate::error::LlmError;
 use serde_json::{Value, json};
 use std::str::FromStr;
 
-/// A server family's request and response shape.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// A server family's request and response shape (`--dialect`, `llm.dialect`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Dialect {
     /// OpenAI chat completions with `response_format: {type: "json_schema", json_schema:
     /// {name, schema, strict}}` and `chat_template_kwargs.enable_thinking = false` (vLLM,
     /// SGLang, llama-server, Ollama `/v1`).
+    #[value(name = "openai")]
     OpenAi,
     /// llama-cpp-python's server: `response_format: {type: "json_object", schema}` (it
     /// answers `json_schema` with HTTP 500); thinking is a server setting there.
@@ -22,13 +23,10 @@ pub enum Dialect {
 
 impl FromStr for Dialect {
     type Err = String;
+    /// The `--dialect` names (as `clap` parses them), for the config file's `llm.dialect`.
     fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "openai" => Ok(Self::OpenAi),
-            "llama-cpp-python" => Ok(Self::LlamaCppPython),
-            "ollama" => Ok(Self::Ollama),
-            _ => Err(format!("dialect must be openai, llama-cpp-python or ollama, got {s:?}")),
-        }
+        <Self as clap::ValueEnum>::from_str(s, false)
+            .map_err(|_| format!("must be openai, llama-cpp-python or ollama, got {s:?}"))
     }
 }
 

@@ -25,6 +25,7 @@ pub use dialect::Dialect;
 pub use generate::generate;
 pub use reason::{PathAnswer, ask_path};
 
+use crate::error::Error;
 use std::time::Duration;
 
 /// How to reach and use one LLM endpoint.
@@ -56,6 +57,34 @@ pub struct LlmConfig {
     /// Least time between two graph-reasoning requests for one robot (0 = as soon as the
     /// previous answer is in).
     pub min_interval: Duration,
+}
+
+impl LlmConfig {
+    /// Checks what a client needs: an http(s) URL and a model name; `origin` (a file, or
+    /// `command line`) names where they came from in the error.
+    ///
+    /// # Errors
+    /// [`Error::ConfigValue`] naming `llm.url` or `llm.model`.
+    pub fn check(&self, origin: &str) -> Result<(), Error> {
+        let bad = |key: &str, problem: String| Error::ConfigValue {
+            origin: origin.to_string(),
+            key: key.to_string(),
+            problem,
+        };
+        if !(self.url.starts_with("http://") || self.url.starts_with("https://")) {
+            return Err(bad(
+                "llm.url",
+                format!("must start with http:// or https://, got {:?}", self.url),
+            ));
+        }
+        if self.model.is_empty() {
+            return Err(bad(
+                "llm.model",
+                "is missing: an LLM url needs a model name (llm.model or --model)".into(),
+            ));
+        }
+        Ok(())
+    }
 }
 
 impl Default for LlmConfig {

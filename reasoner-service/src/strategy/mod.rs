@@ -10,7 +10,7 @@
 //! - [`rules`]: the deterministic rule table, characteristics → strategy;
 //! - [`weights`]: what a strategy changes in the heuristic reasoner.
 //!
-//! [`generate`](crate::llm::generate) asks the LLM for both and falls back to these rules;
+//! `llm::generate` (with the `service` feature) asks the LLM for both and falls back to these rules;
 //! [`StrategyCache`] keeps one result per description.
 
 pub mod keywords;

@@ -4,10 +4,9 @@
 
 use clap::Parser;
 use fare_agent::cli::WorldArgs;
-use fare_agent::commands::world_and_config;
-use fare_protocol::{
-    Header, MapUpdateMsg, PROTOCOL_VERSION, Point, PoseMsg, WaypointMsg, decode, encode, keys,
-};
+use fare_agent::link::{open_session, zenoh_config};
+use fare_agent::scenario::Scenario;
+use fare_protocol::{Header, MapUpdateMsg, Point, PoseMsg, WaypointMsg, decode, encode, keys};
 use fare_sim::Simulator;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -37,12 +36,6 @@ struct Cli {
     log: String,
 }
 
-fn now_ms() -> u64 {
-    std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_millis() as u64)
-}
-
 fn main() -> ExitCode {
     let cli = Cli::parse();
     fare_agent::cli::init_logging(&cli.log);
@@ -58,10 +51,8 @@ fn main() -> ExitCode {
 
 /// Runs until complete (true), or until the agent stops sending waypoints (false).
 fn run(cli: &Cli) -> anyhow::Result<bool> {
-    let (world, cfg) = world_and_config(&cli.world)?;
-    let session = zenoh::open(fare_agent::link::zenoh_config(cli.zenoh_config.as_deref())?)
-        .wait()
-        .map_err(|e| anyhow::anyhow!("zenoh: {e}"))?;
+    let Scenario { world, config: cfg } = cli.world.spec()?.build()?;
+    let session = open_session(zenoh_config(cli.zenoh_config.as_deref())?)?;
     let waypoints = session
         .declare_subscriber(keys::waypoint(&cli.robot_id))
         .wait()
@@ -69,12 +60,7 @@ fn run(cli: &Cli) -> anyhow::Result<bool> {
     let name = world.name.clone();
     let mut sim = Simulator::new(world, cfg.sim);
     sim.scan();
-    let header = |seq| Header {
-        version: PROTOCOL_VERSION,
-        robot_id: cli.robot_id.clone(),
-        seq,
-        stamp_ms: now_ms(),
-    };
+    let header = |seq| Header::now(cli.robot_id.clone(), seq);
     let (mut seq, mut blocked, mut done) = (0u64, 0u64, "agent_silent");
     'episode: loop {
         seq += 1;

@@ -10,14 +10,15 @@
 //! rules, and distances are also given in pixels (1 px = 0.1 m, the map loader's scale), so
 //! the figures sit beside ARiADNE's.
 
-use crate::cli::BenchArgs;
-use crate::commands::{map_files, world_and_config};
+use super::create_out_dir;
+use crate::cli::{BenchArgs, ProtocolChoice};
 use crate::config::AgentConfig;
 use crate::episode::{DoneReason, Episode};
 use crate::error::{Error, Result};
 use crate::planner::PlannerKind;
 use crate::report::chart::{Series, coverage_chart};
 use crate::report::{RunSummary, draw_trajectory};
+use crate::scenario::{Scenario, ScenarioSpec, WorldSource, map_files};
 use fare_sim::World;
 use fare_sim::mapfile::dungeon::DungeonOptions;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -54,23 +55,19 @@ pub enum Protocol {
 }
 
 impl Protocol {
-    /// Resolves `--protocol` (`auto`, `native`, `ariadne`) for the episodes' worlds.
-    pub fn resolve(arg: &str, worlds: &[String]) -> Result<Protocol> {
-        let all_png = !worlds.is_empty() && worlds.iter().all(|w| is_dungeon_png(w));
-        match arg {
-            "native" => Ok(Protocol::Native),
-            "auto" if all_png => Ok(Protocol::Ariadne),
-            "auto" => Ok(Protocol::Native),
-            "ariadne" if all_png => Ok(Protocol::Ariadne),
-            "ariadne" => Err(Error::Config {
-                source_name: "--protocol".into(),
-                message: "ariadne runs on DungeonMaps PNGs only: give --maps a folder of .png maps"
-                    .into(),
-            }),
-            other => Err(Error::Config {
-                source_name: "--protocol".into(),
-                message: format!("must be auto, native or ariadne, got {other:?}"),
-            }),
+    /// Resolves `--protocol` for the episodes' worlds: `auto` is `ariadne` when they are all
+    /// DungeonMaps PNGs, else `native`.
+    ///
+    /// # Errors
+    /// [`Error::AriadneNeedsDungeonMaps`] for `ariadne` on other worlds.
+    pub fn resolve(choice: ProtocolChoice, worlds: &[WorldSource]) -> Result<Protocol> {
+        let all_png = !worlds.is_empty() && worlds.iter().all(WorldSource::is_dungeon_png);
+        match choice {
+            ProtocolChoice::Native => Ok(Protocol::Native),
+            ProtocolChoice::Auto if all_png => Ok(Protocol::Ariadne),
+            ProtocolChoice::Auto => Ok(Protocol::Native),
+            ProtocolChoice::Ariadne if all_png => Ok(Protocol::Ariadne),
+            ProtocolChoice::Ariadne => Err(Error::AriadneNeedsDungeonMaps),
         }
     }
 
@@ -109,36 +106,56 @@ impl Protocol {
     }
 }
 
-/// Whether `world` names a DungeonMaps PNG file (distances then also go in pixels).
-fn is_dungeon_png(world: &str) -> bool {
-    Path::new(world)
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"))
-}
-
 /// One episode to run.
 #[derive(Debug, Clone)]
 struct Job {
-    world: String,
+    world: WorldSource,
     /// The table row group: the world's name, or the maps folder's.
     group: String,
     seed: u64,
     planner: PlannerKind,
 }
 
+/// What one episode gave: its summary and exploration curve (distance m, explored fraction),
+/// or the error that stopped it.
+type Outcome = std::result::Result<(RunSummary, Vec<(f64, f64)>), String>;
+
 /// Runs the benchmark; returns the per-episode summaries in job order.
 pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
-    let planners: Vec<PlannerKind> = match &args.planners {
-        Some(list) => list.split(',').map(|p| p.trim().parse()).collect::<Result<_>>()?,
-        None => PlannerKind::ALL.to_vec(),
+    let planners: Vec<PlannerKind> = args.planners.clone().unwrap_or(PlannerKind::ALL.to_vec());
+    let (worlds, jobs) = plan(args, &planners)?;
+    let protocol = Protocol::resolve(args.protocol, &worlds)?;
+    // Check every world once up front, so a bad name fails before hours of work.
+    for w in &worlds {
+        ScenarioSpec { world: w.clone(), config: args.config.clone(), max_steps: Some(1) }
+            .build()?;
+    }
+    create_out_dir(&args.out)?;
+    let results = run_jobs(args, protocol, &jobs, &worlds[0])?;
+    let (csv, summaries, curves) = results_csv(&jobs, results);
+    write(&args.out.join("results.csv"), &csv)?;
+    write(&args.out.join("table.md"), &table(&jobs, &summaries, &planners, protocol, args))?;
+    charts(&jobs, &curves, &planners, &args.out)?;
+    Ok(summaries.into_iter().map(|(_, s)| s).collect())
+}
+
+/// The worlds (generated kinds on the first seed, or the maps) and every episode: each world
+/// × seed × planner, in that order.
+fn plan(args: &BenchArgs, planners: &[PlannerKind]) -> Result<(Vec<WorldSource>, Vec<Job>)> {
+    let seeds: Vec<u64> = if args.maps.is_some() {
+        vec![0]
+    } else {
+        (0..args.runs.max(1) as u64).map(|k| args.seed_base + k).collect()
     };
-    let worlds: Vec<String> = match &args.maps {
-        Some(dir) => map_files(dir)?,
-        None => args.worlds.split(',').map(|w| w.trim().to_string()).collect(),
+    let worlds: Vec<WorldSource> = match &args.maps {
+        Some(dir) => map_files(dir)?.into_iter().map(WorldSource::MapFile).collect(),
+        None => args
+            .worlds
+            .iter()
+            .map(|w| WorldSource::parse(w.trim(), args.size, seeds[0]))
+            .collect::<Result<_>>()?,
     };
-    let protocol = Protocol::resolve(&args.protocol, &worlds)?;
-    let group_of = |w: &str| match &args.maps {
+    let group_of = |w: &WorldSource| match &args.maps {
         Some(dir) => format!(
             "{} ({} maps)",
             dir.file_name().and_then(|s| s.to_str()).unwrap_or("maps"),
@@ -146,35 +163,37 @@ pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
         ),
         None => w.to_string(),
     };
-    let seeds: Vec<u64> = if args.maps.is_some() {
-        vec![0]
-    } else {
-        (0..args.runs.max(1) as u64).map(|k| args.seed_base + k).collect()
-    };
     let mut jobs = Vec::new();
     for w in &worlds {
         for &seed in &seeds {
-            for &planner in &planners {
-                jobs.push(Job { world: w.clone(), group: group_of(w), seed, planner });
+            let world = match w {
+                WorldSource::Generated { kind, size, .. } => {
+                    WorldSource::Generated { kind: *kind, size: *size, seed }
+                }
+                map => map.clone(),
+            };
+            for &planner in planners {
+                jobs.push(Job { world: world.clone(), group: group_of(w), seed, planner });
             }
         }
     }
-    // Check every world once up front, so a bad name fails before hours of work.
-    for w in &worlds {
-        let mut wa = args.world_args(w, seeds[0]);
-        wa.max_steps = Some(1);
-        world_and_config(&wa)?;
-    }
-    std::fs::create_dir_all(&args.out)
-        .map_err(|e| Error::Output { path: args.out.clone(), message: e.to_string() })?;
+    Ok((worlds, jobs))
+}
 
+/// Runs `jobs` on `--jobs` threads (one per core by default), with a progress bar; a result
+/// per job, in job order (`None` for a job no thread got to).
+fn run_jobs(
+    args: &BenchArgs,
+    protocol: Protocol,
+    jobs: &[Job],
+    first_world: &WorldSource,
+) -> Result<Vec<Option<Outcome>>> {
     let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(jobs.len() as u64) };
     bar.set_style(
         ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} episodes  {msg}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let next = AtomicUsize::new(0);
-    type Outcome = std::result::Result<(RunSummary, Vec<(f64, f64)>), String>;
     let results: Mutex<Vec<Option<Outcome>>> = Mutex::new(vec![None; jobs.len()]);
     let threads = args
         .jobs
@@ -186,7 +205,7 @@ pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
                 loop {
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     let Some(job) = jobs.get(i) else { break };
-                    let r = episode(args, protocol, job, &worlds[0]).map_err(|e| format!("{e:#}"));
+                    let r = episode(args, protocol, job, first_world).map_err(|e| format!("{e:#}"));
                     bar.inc(1);
                     bar.set_message(format!("{} {} seed {}", job.world, job.planner, job.seed));
                     if let Ok(mut v) = results.lock() {
@@ -197,10 +216,16 @@ pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
         }
     });
     bar.finish_and_clear();
-    let results = results.into_inner().map_err(|_| Error::Output {
-        path: args.out.clone(),
-        message: "a worker panicked".into(),
-    })?;
+    results.into_inner().map_err(|_| Error::write(&args.out, "a benchmark worker panicked"))
+}
+
+/// `results.csv` (one row per job, failures and errors kept), the summaries of the episodes
+/// that ran, and a curve per job (`None` where it did not run).
+#[allow(clippy::type_complexity)]
+fn results_csv(
+    jobs: &[Job],
+    results: Vec<Option<Outcome>>,
+) -> (String, Vec<(Job, RunSummary)>, Vec<Option<Vec<(f64, f64)>>>) {
     let mut summaries = Vec::new();
     let mut curves = Vec::new();
     let mut csv = String::from(
@@ -251,20 +276,16 @@ pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
             }
         }
     }
-    write(&args.out.join("results.csv"), &csv)?;
-    write(&args.out.join("table.md"), &table(&jobs, &summaries, &planners, protocol, args))?;
-    charts(&jobs, &curves, &planners, &args.out)?;
-    Ok(summaries.into_iter().map(|(_, s)| s).collect())
+    (csv, summaries, curves)
 }
 
 /// The distance in DungeonMaps pixels, for episodes on a PNG map.
-fn distance_px(world: &str, distance_m: f64) -> Option<f64> {
-    is_dungeon_png(world).then(|| distance_m / DungeonOptions::default().pixel_m)
+fn distance_px(world: &WorldSource, distance_m: f64) -> Option<f64> {
+    world.is_dungeon_png().then(|| distance_m / DungeonOptions::default().pixel_m)
 }
 
 fn write(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text)
-        .map_err(|e| Error::Output { path: path.into(), message: e.to_string() })
+    std::fs::write(path, text).map_err(|e| Error::write(path, e))
 }
 
 /// One episode: its summary and exploration curve; the first seed (or the first map) also
@@ -273,16 +294,20 @@ fn episode(
     args: &BenchArgs,
     protocol: Protocol,
     job: &Job,
-    first_world: &str,
+    first_world: &WorldSource,
 ) -> Result<(RunSummary, Vec<(f64, f64)>)> {
-    let (world, mut cfg) = world_and_config(&args.world_args(&job.world, job.seed))?;
+    let spec =
+        ScenarioSpec { world: job.world.clone(), config: args.config.clone(), max_steps: None };
+    let Scenario { world, config: mut cfg } = spec.build()?;
     protocol.apply(&mut cfg, &world);
     let mut ep =
         Episode::new(world, &cfg, job.planner.build_with(&cfg.planner, args.model.as_deref())?);
     let done = ep.run_planned(|_| {})?;
     let summary = RunSummary::from_episode(&ep, job.seed, done, cfg.node_resolution_m);
-    let first =
-        if args.maps.is_some() { job.world == first_world } else { job.seed == args.seed_base };
+    let first = match first_world {
+        WorldSource::MapFile(_) => job.world == *first_world,
+        WorldSource::Generated { .. } => job.seed == args.seed_base,
+    };
     if first {
         draw_trajectory(
             &ep,
@@ -367,7 +392,7 @@ fn table(
     protocol: Protocol,
     args: &BenchArgs,
 ) -> String {
-    let pixels = jobs.iter().any(|j| is_dungeon_png(&j.world));
+    let pixels = jobs.iter().any(|j| j.world.is_dungeon_png());
     let mut groups: Vec<&str> = jobs.iter().map(|j| j.group.as_str()).collect();
     groups.dedup();
     let mut t = String::new();
@@ -377,7 +402,10 @@ fn table(
         Some(dir) => format!("--maps {}", dir.display()),
         None => format!(
             "--worlds {} --runs {} --seed-base {} --size {}",
-            args.worlds, args.runs, args.seed_base, args.size
+            args.worlds.join(","),
+            args.runs,
+            args.seed_base,
+            args.size
         ),
     };
     let _ = writeln!(

@@ -46,8 +46,9 @@ pub struct Output {
 
 /// Parses the input graph into dense adjacency lists and the id of each dense node.
 fn parse(text: &str, source: &str) -> Result<(Vec<Vec<u32>>, Vec<u64>)> {
-    let err = |message: String| Error::Config { source_name: source.into(), message };
-    let input: Input = serde_json::from_str(text).map_err(|e| err(e.to_string()))?;
+    let err = |problem: String| Error::GraphInput { source_name: source.into(), problem };
+    let input: Input = serde_json::from_str(text)
+        .map_err(|e| Error::GraphJson { source_name: source.into(), source: e })?;
     let ids: Vec<u64> = match input.nodes {
         Nodes::Count(n) => (0..n as u64).collect(),
         Nodes::Ids(v) => v,
@@ -78,7 +79,7 @@ fn parse(text: &str, source: &str) -> Result<(Vec<Vec<u32>>, Vec<u64>)> {
 pub fn run(args: &CommunitiesArgs) -> Result<Output> {
     let source = args.graph.display().to_string();
     let text = std::fs::read_to_string(&args.graph)
-        .map_err(|e| Error::Config { source_name: source.clone(), message: e.to_string() })?;
+        .map_err(|source| Error::Read { path: args.graph.clone(), source })?;
     let (adj, ids) = parse(&text, &source)?;
     let repeat = args.repeat.max(1);
     let t0 = Instant::now();
@@ -100,10 +101,8 @@ pub fn run(args: &CommunitiesArgs) -> Result<Output> {
         repeat,
         size: (adj.len(), m),
     };
-    let text = serde_json::to_string(&out)
-        .map_err(|e| Error::Output { path: args.out.clone(), message: e.to_string() })?;
-    std::fs::write(&args.out, text)
-        .map_err(|e| Error::Output { path: args.out.clone(), message: e.to_string() })?;
+    let text = serde_json::to_string(&out).map_err(|e| Error::write(&args.out, e))?;
+    std::fs::write(&args.out, text).map_err(|e| Error::write(&args.out, e))?;
     Ok(out)
 }
 

@@ -1,20 +1,22 @@
 //! `robot-agent graph`: explore S decisions with the greedy planner, then export G_t, its
 //! communities and the global graph (`graph.json`, `communities.png`).
 
+use super::create_out_dir;
 use crate::cli::GraphArgs;
 use crate::episode::Episode;
 use crate::error::{Error, Result};
 use crate::planner::PlannerKind;
 use crate::report::draw_communities;
 use crate::report::graph_json::GraphExport;
+use crate::scenario::Scenario;
 
 /// Runs the command; returns what was written to `graph.json`.
 pub fn run(args: &GraphArgs) -> Result<GraphExport> {
-    let (world, cfg) = super::world_and_config(&args.world)?;
-    std::fs::create_dir_all(&args.out)
-        .map_err(|e| Error::Output { path: args.out.clone(), message: e.to_string() })?;
+    let spec = args.world.spec()?;
+    let Scenario { world, config } = spec.build()?;
+    create_out_dir(&args.out)?;
     let name = world.name.clone();
-    let mut ep = Episode::new(world, &cfg, PlannerKind::Greedy.build()?);
+    let mut ep = Episode::new(world, &config, PlannerKind::Greedy.build()?);
     while ep.sim.metrics().steps < args.steps {
         if ep.step()?.is_some() {
             break;
@@ -22,12 +24,12 @@ pub fn run(args: &GraphArgs) -> Result<GraphExport> {
     }
     // Integrate the last move and rebuild the global graph on exactly this G_t.
     let scans = ep.pending_scans().to_vec();
+    let now = ep.now();
     let agent = &mut ep.agent;
-    agent.decide(&scans);
+    agent.decide(&scans, now);
     agent.refresh_global();
-    let global = agent.global.current().ok_or_else(|| Error::Output {
-        path: args.out.clone(),
-        message: "no global graph".into(),
+    let global = agent.model.global.current().ok_or_else(|| {
+        Error::write(args.out.join("graph.json"), "no global graph: G_t is still empty")
     })?;
     let export = GraphExport::new(&name, args.world.seed, ep.sim.metrics().steps, agent, global);
     export.write(&args.out.join("graph.json"))?;

@@ -1,19 +1,21 @@
 //! `robot-agent run`: the agent on a robot. Map updates and poses come in over Zenoh (from
 //! SLAM, or from the `sim` binary), waypoints go out; the reasoner link works as in
 //! `explore`. When no utility is left the robot is sent to where it stands, and the run ends.
+//! Decisions get the real time since the start ([`WallClock`]).
 
-use crate::cli::RunArgs;
+use super::create_out_dir;
+use crate::cli::{RunArgs, RunReasoner};
+use crate::clock::WallClock;
 use crate::config::{AgentConfig, ConfigBase};
 use crate::decision::{Agent, Sensing};
 use crate::error::{Error, Result};
 use crate::io::ZenohRobot;
-use crate::link::{EmbeddedReasoner, GuidanceSource, Link, zenoh_config};
+use crate::link::{GuidanceSource, Link, open_session, zenoh_config};
 use crate::planner::PlannerKind;
-use fare_reasoner::service::ServiceConfig;
+use fare_protocol::{MapUpdateMsg, PoseMsg};
 use fare_sim::{GridSpec, Point2};
 use serde::Serialize;
 use std::time::Duration;
-use zenoh::Wait;
 
 /// What `run` writes to `metrics.json`.
 #[derive(Debug, Serialize)]
@@ -38,37 +40,28 @@ pub struct RunReport {
 
 /// Runs the agent against a robot on the Zenoh network until no utility is left.
 pub fn run(args: &RunArgs) -> Result<RunReport> {
-    let planner: PlannerKind = args
-        .planner
-        .as_deref()
-        .unwrap_or(if args.reasoner == "none" { "greedy" } else { "guided" })
-        .parse()?;
+    let default_planner =
+        if args.reasoner == RunReasoner::None { PlannerKind::Greedy } else { PlannerKind::Guided };
+    let planner = args.planner.unwrap_or(default_planner);
     let cfg = AgentConfig::load(ConfigBase::Map, args.config.as_deref())?;
-    let session = zenoh::open(zenoh_config(args.zenoh_config.as_deref())?)
-        .wait()
-        .map_err(|e| Error::Link(format!("opening the zenoh session: {e}")))?;
-    let embedded = match args.reasoner.as_str() {
-        "embedded" => Some(EmbeddedReasoner::start(session.clone(), ServiceConfig::default())?),
-        "remote" | "none" => None,
-        other => {
-            return Err(Error::Link(format!(
-                "--reasoner must be none, embedded or remote, got {other:?}"
-            )));
-        }
+    let session = open_session(zenoh_config(args.zenoh_config.as_deref())?)?;
+    #[cfg(feature = "embedded-reasoner")]
+    let embedded = match args.reasoner {
+        RunReasoner::Embedded => Some(crate::link::EmbeddedReasoner::start(
+            session.clone(),
+            fare_reasoner::service::ServiceConfig::default(),
+        )?),
+        _ => None,
     };
-    let mut link = if args.reasoner == "none" {
-        None
-    } else {
-        Some(Link::open(session.clone(), &args.robot_id)?)
+    let mut link = match args.reasoner {
+        RunReasoner::None => None,
+        _ => Some(Link::open(session.clone(), &args.robot_id)?),
     };
     let mut robot = ZenohRobot::open(session, &args.robot_id)?;
     let timeout = Duration::from_secs_f64(args.timeout_s.max(0.1));
 
-    let Some((mut map, mut pose)) = robot.next(timeout) else {
-        return Err(Error::Link(format!(
-            "no map update and pose from robot {:?} within {} s",
-            args.robot_id, args.timeout_s
-        )));
+    let Some((map, pose)) = robot.next(timeout) else {
+        return Err(Error::RobotSilent { robot: args.robot_id.clone(), timeout_s: args.timeout_s });
     };
     let spec = GridSpec {
         width: map.width,
@@ -83,34 +76,9 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
         planner.build_with(&cfg.planner, None)?,
     );
     tracing::info!(robot = %args.robot_id, width = map.width, height = map.height, "robot connected");
-    let done_reason = loop {
-        if let Some(l) = link.as_mut() {
-            l.before_decision(&mut agent);
-        }
-        let here = Point2::new(pose.x, pose.y);
-        let d = agent.decide_on(Sensing::Map(&map));
-        agent.relocate(here);
-        if let Some(l) = link.as_mut() {
-            l.after_decision(&mut agent, None, here);
-        }
-        let (node, at) = match d.choice {
-            Some(c) => (c.waypoint, agent.graph.node(c.waypoint).pos),
-            None => (agent.robot(), here),
-        };
-        robot.send_waypoint(map.header.seq, node.0, at.x, at.y)?;
-        if d.choice.is_none() {
-            tracing::info!(
-                decision = agent.guidance.decision(),
-                "no utility left: exploration done"
-            );
-            break "no_utility";
-        }
-        agent.arrive(node);
-        match robot.next(timeout) {
-            Some((m, p)) => (map, pose) = (m, p),
-            None => break "robot_silent",
-        }
-    };
+    let guidance = link.as_mut().map(|l| l as &mut dyn GuidanceSource);
+    let done_reason = drive(&mut agent, &mut robot, guidance, (map, pose), timeout)?;
+    #[cfg(feature = "embedded-reasoner")]
     drop(embedded);
     let c = agent.guidance.counters;
     let report = RunReport {
@@ -124,12 +92,50 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
         done_reason: done_reason.into(),
     };
     if let Some(out) = &args.out {
-        std::fs::create_dir_all(out)
-            .map_err(|e| Error::Output { path: out.clone(), message: e.to_string() })?;
+        create_out_dir(out)?;
         let path = out.join("metrics.json");
-        let text = serde_json::to_string_pretty(&report)
-            .map_err(|e| Error::Output { path: path.clone(), message: e.to_string() })?;
-        std::fs::write(&path, text).map_err(|e| Error::Output { path, message: e.to_string() })?;
+        let text = serde_json::to_string_pretty(&report).map_err(|e| Error::write(&path, e))?;
+        std::fs::write(&path, text).map_err(|e| Error::write(&path, e))?;
     }
     Ok(report)
+}
+
+/// Decides on each map update and pose the robot sends, on the wall clock, until no utility
+/// is left (`no_utility`) or the robot goes silent (`robot_silent`).
+fn drive(
+    agent: &mut Agent,
+    robot: &mut ZenohRobot,
+    mut guidance: Option<&mut dyn GuidanceSource>,
+    (mut map, mut pose): (MapUpdateMsg, PoseMsg),
+    timeout: Duration,
+) -> Result<&'static str> {
+    let clock = WallClock::start();
+    loop {
+        if let Some(g) = guidance.as_deref_mut() {
+            g.before_decision(agent, clock.now());
+        }
+        let here = Point2::new(pose.x, pose.y);
+        let d = agent.decide_on(Sensing::Map(&map), clock.now());
+        agent.relocate(here);
+        if let Some(g) = guidance.as_deref_mut() {
+            g.after_decision(agent, None, here, clock.now());
+        }
+        let (node, at) = match d.choice {
+            Some(c) => (c.waypoint, agent.model.graph.node(c.waypoint).pos),
+            None => (agent.robot(), here),
+        };
+        robot.send_waypoint(map.header.seq, node.0, at.x, at.y)?;
+        if d.choice.is_none() {
+            tracing::info!(
+                decision = agent.guidance.decision(),
+                "no utility left: exploration done"
+            );
+            return Ok("no_utility");
+        }
+        agent.arrive(node);
+        match robot.next(timeout) {
+            Some((m, p)) => (map, pose) = (m, p),
+            None => return Ok("robot_silent"),
+        }
+    }
 }

@@ -2,10 +2,7 @@
 
 use crate::cli::TrainArgs;
 use crate::error::Result;
-use crate::train::{EpisodeLog, TrainConfig, TrainOptions, train};
-
-/// The training config shipped with the binary (`configs/train.toml`).
-pub const EMBEDDED_CONFIG: &str = include_str!("../../../configs/train.toml");
+use crate::train::{EMBEDDED_CONFIG, EpisodeLog, TrainConfig, TrainOptions, train};
 
 /// Runs `robot-agent train`.
 pub fn run(args: &TrainArgs) -> Result<Vec<EpisodeLog>> {

@@ -23,8 +23,9 @@ use fare_sim::Point2;
 use serde::Serialize;
 use std::collections::HashMap;
 
-/// How the global graph is built and refreshed.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// How the global graph is built and refreshed (`[communities]` in the planner TOML).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct GlobalGraphConfig {
     /// Communities kept by modularity (k of eq. 10).
     pub top_k: usize,
@@ -308,7 +309,9 @@ impl GlobalGraphState {
     }
 }
 
-/// Builds a global graph with provisional ids (= group index).
+/// Builds a global graph with provisional ids (= group index), stage by stage: G_t densely
+/// indexed → Louvain → top k by Q(c) → pruned communities merged into groups → one global
+/// node per group → global edges with path-length costs.
 fn build(
     graph: &ViewpointGraph,
     utility: &Utility,
@@ -316,38 +319,80 @@ fn build(
     robot: NodeId,
     cfg: &GlobalGraphConfig,
 ) -> GlobalGraph {
-    // G_t: the viewpoints reachable from the robot, densely indexed in NodeId order.
-    let nodes: Vec<NodeId> =
-        (0..graph.nodes().len() as u32).map(NodeId).filter(|&n| paths.reachable(n)).collect();
-    let mut dense = vec![u32::MAX; graph.nodes().len()];
-    for (i, n) in nodes.iter().enumerate() {
-        dense[n.index()] = i as u32;
-    }
-    let adjacency: Vec<Vec<u32>> = nodes
-        .iter()
-        .map(|&n| {
-            let mut a: Vec<u32> = graph
-                .node(n)
-                .neighbors
-                .iter()
-                .map(|e| dense[e.0.index()])
-                .filter(|&d| d != u32::MAX)
-                .collect();
-            a.sort_unstable();
-            a
-        })
-        .collect();
-    let partition = louvain(&adjacency, cfg.seed);
-    let terms = community_terms(&adjacency, &partition);
-    let modularity = total_modularity(&adjacency, &partition);
-    let count = partition.count();
+    let dense = Dense::of(graph, paths);
+    let partition = louvain(&dense.adjacency, cfg.seed);
+    let terms = community_terms(&dense.adjacency, &partition);
+    let modularity = total_modularity(&dense.adjacency, &partition);
 
     // Top k by Q(c).
-    let mut order: Vec<usize> = (0..count).collect();
+    let mut order: Vec<usize> = (0..partition.count()).collect();
     order.sort_by(|&a, &b| terms[b].q.total_cmp(&terms[a].q).then(a.cmp(&b)));
     let kept: Vec<usize> = order.iter().copied().take(cfg.top_k.max(1)).collect();
 
-    // Edges between communities.
+    let between = edges_between(&dense.adjacency, &partition);
+    let groups = Groups::merge(&partition, &order, &kept, &between);
+    let global_nodes = groups.nodes(graph, utility, robot, &dense, &order);
+    let edges = groups.edges(graph, &dense, &between, &global_nodes);
+
+    let robot_group = dense
+        .index
+        .get(robot.index())
+        .and_then(|&d| groups.of_node.get(d as usize))
+        .copied()
+        .unwrap_or(0);
+    let member_of = global_nodes
+        .iter()
+        .enumerate()
+        .flat_map(|(i, n)| n.members.iter().map(move |&m| (m, i)))
+        .collect();
+    let Dense { nodes, adjacency, .. } = dense;
+    GlobalGraph {
+        nodes: global_nodes,
+        edges,
+        robot: GlobalId(robot_group as u32),
+        analysis: CommunityAnalysis { nodes, adjacency, partition, terms, modularity, kept },
+        member_of,
+    }
+}
+
+/// G_t — the viewpoints reachable from the robot — densely indexed in `NodeId` order.
+struct Dense {
+    /// Viewpoint of each dense index.
+    nodes: Vec<NodeId>,
+    /// Dense index of each viewpoint (`u32::MAX` outside G_t).
+    index: Vec<u32>,
+    /// Sorted adjacency lists over dense indices.
+    adjacency: Vec<Vec<u32>>,
+}
+
+impl Dense {
+    fn of(graph: &ViewpointGraph, paths: &ShortestPaths) -> Self {
+        let nodes: Vec<NodeId> =
+            (0..graph.nodes().len() as u32).map(NodeId).filter(|&n| paths.reachable(n)).collect();
+        let mut index = vec![u32::MAX; graph.nodes().len()];
+        for (i, n) in nodes.iter().enumerate() {
+            index[n.index()] = i as u32;
+        }
+        let adjacency: Vec<Vec<u32>> = nodes
+            .iter()
+            .map(|&n| {
+                let mut a: Vec<u32> = graph
+                    .node(n)
+                    .neighbors
+                    .iter()
+                    .map(|e| index[e.0.index()])
+                    .filter(|&d| d != u32::MAX)
+                    .collect();
+                a.sort_unstable();
+                a
+            })
+            .collect();
+        Self { nodes, index, adjacency }
+    }
+}
+
+/// G_t edges between two communities, counted per (lower, higher) community pair.
+fn edges_between(adjacency: &[Vec<u32>], partition: &Partition) -> HashMap<(u32, u32), u32> {
     let mut between: HashMap<(u32, u32), u32> = HashMap::new();
     for (u, nbrs) in adjacency.iter().enumerate() {
         let cu = partition.community[u];
@@ -358,140 +403,174 @@ fn build(
             }
         }
     }
-    let mut touching: Vec<Vec<(usize, u32)>> = vec![Vec::new(); count];
-    for (&(a, b), &c) in &between {
-        touching[a as usize].push((b as usize, c));
-        touching[b as usize].push((a as usize, c));
-    }
-    for t in &mut touching {
-        t.sort_unstable();
-    }
+    between
+}
 
-    // Merge pruned communities into groups, most-connected first; a community that touches
-    // only pruned ones joins once one of them has joined.
-    let mut group_of: Vec<Option<usize>> = vec![None; count];
-    for (gi, &c) in kept.iter().enumerate() {
-        group_of[c] = Some(gi);
-    }
-    loop {
-        let mut changed = false;
-        for &c in &order {
-            if group_of[c].is_some() {
-                continue;
-            }
-            let mut per_group: Vec<(usize, u32)> = Vec::new();
-            for &(o, n) in &touching[c] {
-                if let Some(g) = group_of[o] {
-                    match per_group.iter_mut().find(|e| e.0 == g) {
-                        Some(e) => e.1 += n,
-                        None => per_group.push((g, n)),
+/// The kept communities with the pruned ones merged in: one group per global node.
+struct Groups {
+    /// Group of each community.
+    of_community: Vec<Option<usize>>,
+    /// Group of each dense node.
+    of_node: Vec<usize>,
+    /// Dense members of each group.
+    members: Vec<Vec<u32>>,
+    /// Number of groups.
+    count: usize,
+}
+
+impl Groups {
+    /// Merges pruned communities into the kept group they share the most edges with,
+    /// most-connected first; a community that touches only pruned ones joins once one of them
+    /// has joined; communities cut off from every kept one (only if G_t is disconnected) get
+    /// groups of their own.
+    fn merge(
+        partition: &Partition,
+        order: &[usize],
+        kept: &[usize],
+        between: &HashMap<(u32, u32), u32>,
+    ) -> Self {
+        let count = partition.count();
+        let mut touching: Vec<Vec<(usize, u32)>> = vec![Vec::new(); count];
+        for (&(a, b), &c) in between {
+            touching[a as usize].push((b as usize, c));
+            touching[b as usize].push((a as usize, c));
+        }
+        for t in &mut touching {
+            t.sort_unstable();
+        }
+        let mut group_of: Vec<Option<usize>> = vec![None; count];
+        for (gi, &c) in kept.iter().enumerate() {
+            group_of[c] = Some(gi);
+        }
+        loop {
+            let mut changed = false;
+            for &c in order {
+                if group_of[c].is_some() {
+                    continue;
+                }
+                let mut per_group: Vec<(usize, u32)> = Vec::new();
+                for &(o, n) in &touching[c] {
+                    if let Some(g) = group_of[o] {
+                        match per_group.iter_mut().find(|e| e.0 == g) {
+                            Some(e) => e.1 += n,
+                            None => per_group.push((g, n)),
+                        }
                     }
                 }
+                if let Some(&(g, _)) =
+                    per_group.iter().max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)))
+                {
+                    group_of[c] = Some(g);
+                    changed = true;
+                }
             }
-            if let Some(&(g, _)) = per_group.iter().max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)))
-            {
-                group_of[c] = Some(g);
-                changed = true;
+            if !changed {
+                break;
             }
         }
-        if !changed {
-            break;
-        }
-    }
-    // Communities cut off from every kept one (only if G_t is disconnected) get groups too.
-    let mut groups = kept.len();
-    for &c in &order {
-        if group_of[c].is_none() {
-            group_of[c] = Some(groups);
-            groups += 1;
-        }
-    }
-
-    let mut members: Vec<Vec<u32>> = vec![Vec::new(); groups];
-    for (i, &c) in partition.community.iter().enumerate() {
-        if let Some(g) = group_of[c as usize] {
-            members[g].push(i as u32);
-        }
-    }
-    let mut comms: Vec<Vec<usize>> = vec![Vec::new(); groups];
-    for &c in &order {
-        if let Some(g) = group_of[c] {
-            comms[g].push(c);
-        }
-    }
-    let group_of_node: Vec<usize> =
-        partition.community.iter().map(|&c| group_of[c as usize].unwrap_or(0)).collect();
-
-    let global_nodes: Vec<GlobalNode> = (0..groups)
-        .map(|g| {
-            let ms: Vec<NodeId> = members[g].iter().map(|&i| nodes[i as usize]).collect();
-            let (sx, sy) = ms
-                .iter()
-                .fold((0.0, 0.0), |(x, y), &m| (x + graph.node(m).pos.x, y + graph.node(m).pos.y));
-            let mean = Point2::new(sx / ms.len().max(1) as f64, sy / ms.len().max(1) as f64);
-            let viewpoint = ms
-                .iter()
-                .copied()
-                .min_by(|&a, &b| {
-                    graph
-                        .node(a)
-                        .pos
-                        .distance(mean)
-                        .total_cmp(&graph.node(b).pos.distance(mean))
-                        .then(a.cmp(&b))
-                })
-                .unwrap_or(robot);
-            let u: u32 = ms.iter().map(|&m| utility.value(m)).sum();
-            GlobalNode {
-                id: GlobalId(g as u32),
-                viewpoint,
-                pos: graph.node(viewpoint).pos,
-                utility: u,
-                explored: u == 0,
-                members: ms,
-                communities: comms[g].clone(),
+        let mut groups = kept.len();
+        for &c in order {
+            if group_of[c].is_none() {
+                group_of[c] = Some(groups);
+                groups += 1;
             }
-        })
-        .collect();
-
-    // Global edges with path-length costs through the two groups.
-    let mut pairs: Vec<(usize, usize)> = Vec::new();
-    for &(a, b) in between.keys() {
-        let (ga, gb) = (group_of[a as usize].unwrap_or(0), group_of[b as usize].unwrap_or(0));
-        if ga != gb {
-            pairs.push((ga.min(gb), ga.max(gb)));
         }
+        let mut members: Vec<Vec<u32>> = vec![Vec::new(); groups];
+        for (i, &c) in partition.community.iter().enumerate() {
+            if let Some(g) = group_of[c as usize] {
+                members[g].push(i as u32);
+            }
+        }
+        let of_node =
+            partition.community.iter().map(|&c| group_of[c as usize].unwrap_or(0)).collect();
+        Self { of_community: group_of, of_node, members, count: groups }
     }
-    pairs.sort_unstable();
-    pairs.dedup();
-    let edges = pairs
-        .into_iter()
-        .map(|(a, b)| {
-            let (sa, sb) = (global_nodes[a].viewpoint, global_nodes[b].viewpoint);
-            let in_pair = |v: NodeId| {
-                let d = dense[v.index()];
-                d != u32::MAX && (group_of_node[d as usize] == a || group_of_node[d as usize] == b)
-            };
-            let cost = distance_within(graph, sa, sb, in_pair)
-                .or_else(|| paths_between(graph, sa, sb))
-                .unwrap_or(f64::INFINITY);
-            GlobalEdge { a: GlobalId(a as u32), b: GlobalId(b as u32), cost_m: cost }
-        })
-        .collect();
 
-    let robot_group =
-        dense.get(robot.index()).and_then(|&d| group_of_node.get(d as usize)).copied().unwrap_or(0);
-    let member_of = global_nodes
-        .iter()
-        .enumerate()
-        .flat_map(|(i, n)| n.members.iter().map(move |&m| (m, i)))
-        .collect();
-    GlobalGraph {
-        nodes: global_nodes,
-        edges,
-        robot: GlobalId(robot_group as u32),
-        analysis: CommunityAnalysis { nodes, adjacency, partition, terms, modularity, kept },
-        member_of,
+    /// One global node per group: centroid snapped to the member nearest the members' mean,
+    /// summed utility, explored flag, members, and its communities (the kept one first).
+    fn nodes(
+        &self,
+        graph: &ViewpointGraph,
+        utility: &Utility,
+        robot: NodeId,
+        dense: &Dense,
+        order: &[usize],
+    ) -> Vec<GlobalNode> {
+        let mut comms: Vec<Vec<usize>> = vec![Vec::new(); self.count];
+        for &c in order {
+            if let Some(g) = self.of_community[c] {
+                comms[g].push(c);
+            }
+        }
+        (0..self.count)
+            .map(|g| {
+                let ms: Vec<NodeId> =
+                    self.members[g].iter().map(|&i| dense.nodes[i as usize]).collect();
+                let (sx, sy) = ms.iter().fold((0.0, 0.0), |(x, y), &m| {
+                    (x + graph.node(m).pos.x, y + graph.node(m).pos.y)
+                });
+                let mean = Point2::new(sx / ms.len().max(1) as f64, sy / ms.len().max(1) as f64);
+                let viewpoint = ms
+                    .iter()
+                    .copied()
+                    .min_by(|&a, &b| {
+                        graph
+                            .node(a)
+                            .pos
+                            .distance(mean)
+                            .total_cmp(&graph.node(b).pos.distance(mean))
+                            .then(a.cmp(&b))
+                    })
+                    .unwrap_or(robot);
+                let u: u32 = ms.iter().map(|&m| utility.value(m)).sum();
+                GlobalNode {
+                    id: GlobalId(g as u32),
+                    viewpoint,
+                    pos: graph.node(viewpoint).pos,
+                    utility: u,
+                    explored: u == 0,
+                    members: ms,
+                    communities: comms[g].clone(),
+                }
+            })
+            .collect()
+    }
+
+    /// A global edge between every two groups that share G_t edges, costing the shortest
+    /// path between their centroids through the two groups (through all of G_t when the two
+    /// alone do not connect them).
+    fn edges(
+        &self,
+        graph: &ViewpointGraph,
+        dense: &Dense,
+        between: &HashMap<(u32, u32), u32>,
+        nodes: &[GlobalNode],
+    ) -> Vec<GlobalEdge> {
+        let mut pairs: Vec<(usize, usize)> = Vec::new();
+        for &(a, b) in between.keys() {
+            let group = |c: u32| self.of_community[c as usize].unwrap_or(0);
+            let (ga, gb) = (group(a), group(b));
+            if ga != gb {
+                pairs.push((ga.min(gb), ga.max(gb)));
+            }
+        }
+        pairs.sort_unstable();
+        pairs.dedup();
+        pairs
+            .into_iter()
+            .map(|(a, b)| {
+                let (sa, sb) = (nodes[a].viewpoint, nodes[b].viewpoint);
+                let in_pair = |v: NodeId| {
+                    let d = dense.index[v.index()];
+                    d != u32::MAX
+                        && (self.of_node[d as usize] == a || self.of_node[d as usize] == b)
+                };
+                let cost = distance_within(graph, sa, sb, in_pair)
+                    .or_else(|| paths_between(graph, sa, sb))
+                    .unwrap_or(f64::INFINITY);
+                GlobalEdge { a: GlobalId(a as u32), b: GlobalId(b as u32), cost_m: cost }
+            })
+            .collect()
     }
 }
 

@@ -2,8 +2,9 @@
 //! metres). Nodes it cannot reach are not part of G_t for planning.
 
 use super::viewpoint_graph::{NodeId, ViewpointGraph};
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
+use ordered_float::OrderedFloat;
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, HashMap};
 
 /// Distances and predecessors from one source node.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -13,19 +14,52 @@ pub struct ShortestPaths {
     prev: Vec<u32>,
 }
 
-#[derive(PartialEq)]
-struct Item(f64, u32);
-impl Eq for Item {}
-impl Ord for Item {
-    fn cmp(&self, o: &Self) -> Ordering {
-        // Min-heap on distance; ties broken by node id for determinism.
-        o.0.total_cmp(&self.0).then_with(|| o.1.cmp(&self.1))
+/// A Dijkstra queue: pops the nearest node first, the lower id on equal distances, so every
+/// run visits nodes in the same order.
+#[derive(Debug, Default)]
+struct Frontier(BinaryHeap<Reverse<(OrderedFloat<f64>, u32)>>);
+
+impl Frontier {
+    fn push(&mut self, d: f64, node: u32) {
+        self.0.push(Reverse((OrderedFloat(d), node)));
+    }
+
+    fn pop(&mut self) -> Option<(f64, u32)> {
+        self.0.pop().map(|Reverse((OrderedFloat(d), node))| (d, node))
     }
 }
-impl PartialOrd for Item {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
+
+/// Shortest path lengths from `s` to each of `targets` using only nodes for which `allow`
+/// holds (`s` is always allowed), metres; `None` where a target cannot be reached that way.
+/// Dijkstra, stopped once every target is settled.
+pub fn distances_within(
+    graph: &ViewpointGraph,
+    s: NodeId,
+    targets: &[NodeId],
+    allow: impl Fn(NodeId) -> bool,
+) -> Vec<Option<f64>> {
+    let mut dist: HashMap<u32, f64> = HashMap::from([(s.0, 0.0)]);
+    let mut left = targets.iter().filter(|t| **t != s).count();
+    let mut queue = Frontier::default();
+    queue.push(0.0, s.0);
+    while left > 0
+        && let Some((d, u)) = queue.pop()
+    {
+        if dist.get(&u).is_some_and(|&best| d > best) {
+            continue;
+        }
+        if u != s.0 && targets.contains(&NodeId(u)) {
+            left -= 1;
+        }
+        for &(v, w) in &graph.node(NodeId(u)).neighbors {
+            let nd = d + w;
+            if allow(v) && dist.get(&v.0).is_none_or(|&best| nd < best) {
+                dist.insert(v.0, nd);
+                queue.push(nd, v.0);
+            }
+        }
     }
+    targets.iter().map(|t| dist.get(&t.0).copied()).collect()
 }
 
 /// Shortest path length from `s` to `t` using only nodes for which `allow` holds (`s` is
@@ -36,25 +70,7 @@ pub fn distance_within(
     t: NodeId,
     allow: impl Fn(NodeId) -> bool,
 ) -> Option<f64> {
-    let mut dist: std::collections::HashMap<u32, f64> =
-        std::collections::HashMap::from([(s.0, 0.0)]);
-    let mut heap = BinaryHeap::from([Item(0.0, s.0)]);
-    while let Some(Item(d, u)) = heap.pop() {
-        if u == t.0 {
-            return Some(d);
-        }
-        if dist.get(&u).is_some_and(|&best| d > best) {
-            continue;
-        }
-        for &(v, w) in &graph.node(NodeId(u)).neighbors {
-            let nd = d + w;
-            if allow(v) && dist.get(&v.0).is_none_or(|&best| nd < best) {
-                dist.insert(v.0, nd);
-                heap.push(Item(nd, v.0));
-            }
-        }
-    }
-    None
+    distances_within(graph, s, &[t], allow)[0]
 }
 
 impl ShortestPaths {
@@ -63,10 +79,10 @@ impl ShortestPaths {
         let n = graph.nodes().len();
         let mut dist = vec![f64::INFINITY; n];
         let mut prev = vec![u32::MAX; n];
-        let mut heap = BinaryHeap::new();
+        let mut queue = Frontier::default();
         dist[source.index()] = 0.0;
-        heap.push(Item(0.0, source.0));
-        while let Some(Item(d, u)) = heap.pop() {
+        queue.push(0.0, source.0);
+        while let Some((d, u)) = queue.pop() {
             if d > dist[u as usize] {
                 continue;
             }
@@ -75,7 +91,7 @@ impl ShortestPaths {
                 if nd < dist[v.index()] {
                     dist[v.index()] = nd;
                     prev[v.index()] = u;
-                    heap.push(Item(nd, v.0));
+                    queue.push(nd, v.0);
                 }
             }
         }

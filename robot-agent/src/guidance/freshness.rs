@@ -2,8 +2,10 @@
 
 use std::time::Duration;
 
-/// Staleness bounds of a reasoner path, measured on the robot's clock from its arrival.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Staleness bounds of a reasoner path, measured on the robot's clock from its arrival
+/// (`[guidance]` in the planner TOML).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct GuidanceConfig {
     /// Oldest usable path, milliseconds.
     pub stale_ms: u64,

@@ -1,21 +1,30 @@
-//! Step 6 of a decision: which global path, if any, steers the planner.
+//! Step 6 of a decision: which global path, if any, steers the planner, and which viewpoints
+//! it points to.
 //!
-//! A reasoner path is used only while (1) the reasoner is alive (Zenoh liveliness), (2) the
-//! path is fresh — younger than `stale_ms` and `stale_decisions` — and answers a graph this
-//! robot actually published, and (3) its target global node still has unexplored space.
-//! Otherwise the robot falls back to local frontier guidance within the same decision. Every
-//! switch is logged with its decision index, and decisions are counted per mode.
+//! [`Guidance`] decides the mode. A reasoner path is used only while (1) the reasoner is alive
+//! (Zenoh liveliness), (2) the path is fresh — younger than `stale_ms` and `stale_decisions`
+//! ([`freshness`]) — and answers a graph this robot actually published, and (3) its target
+//! global node still has unexplored space. Otherwise the robot falls back to local frontier
+//! guidance within the same decision. Every switch is logged with its decision index, and
+//! decisions are counted per mode. The time a path's age is measured on is passed in by the
+//! caller ([`crate::clock`]), never read here.
+//!
+//! [`guideposts`] turns the decision's [`Steer`] into the frontier viewpoint to head for and
+//! the path of guideposts there, which the planners and the policy read.
 
 pub mod freshness;
+pub mod guideposts;
 
 pub use freshness::{GuidanceConfig, Staleness};
+pub use guideposts::{Guideposts, best_frontier, guided_goal, local_goal};
 
 use crate::communities::{GlobalGraph, GlobalId};
+use crate::world_model::Steer;
 use fare_protocol::validate::check_path_against_graph;
 use fare_protocol::{GlobalGraphMsg, GlobalPathMsg, GuidepostWeights};
 use serde::Serialize;
 use std::collections::VecDeque;
-use std::time::Instant;
+use std::time::Duration;
 
 /// Where the planner takes its direction from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -59,8 +68,10 @@ pub struct GuidanceCounters {
 #[derive(Debug, Clone)]
 struct ActivePath {
     msg: GlobalPathMsg,
+    /// The decision during which it arrived.
     decision: u64,
-    at: Instant,
+    /// When it arrived, on the caller's clock.
+    at: Duration,
 }
 
 /// The guidance state of one robot.
@@ -132,8 +143,9 @@ impl Guidance {
         }
     }
 
-    /// Offers a path from the link: accepted only if it is valid for the graph it answers.
-    pub fn offer_path(&mut self, msg: GlobalPathMsg) {
+    /// Offers a path from the link, arriving at `now` on the robot's clock: accepted only if
+    /// it is valid for the graph it answers.
+    pub fn offer_path(&mut self, msg: GlobalPathMsg, now: Duration) {
         let Some(graph) = self.published.iter().find(|g| g.header.seq == msg.graph_seq) else {
             self.counters.paths_rejected += 1;
             self.event(
@@ -151,12 +163,23 @@ impl Guidance {
         if msg.source == fare_protocol::PathSource::Llm {
             self.counters.paths_received_llm += 1;
         }
-        self.path = Some(ActivePath { msg, decision: self.decision, at: Instant::now() });
+        self.path = Some(ActivePath { msg, decision: self.decision, at: now });
     }
 
-    /// The global node to head for, if a usable path exists, deciding this decision's mode.
-    pub fn target(&mut self, global: Option<&GlobalGraph>) -> Option<GlobalId> {
-        let verdict = self.usable(global);
+    /// How this decision is steered at `now` on the robot's clock: toward the target of a
+    /// usable reasoner path with its guidepost weights, else [`Steer::LOCAL`]; decides this
+    /// decision's mode (see [`target`](Self::target)).
+    pub fn steer(&mut self, global: Option<&GlobalGraph>, now: Duration) -> Steer {
+        match self.target(global, now) {
+            Some(t) => Steer { target: Some(t), weights: self.path_weights() },
+            None => Steer::LOCAL,
+        }
+    }
+
+    /// The global node to head for at `now` on the robot's clock, if a usable path exists,
+    /// deciding this decision's mode.
+    pub fn target(&mut self, global: Option<&GlobalGraph>, now: Duration) -> Option<GlobalId> {
+        let verdict = self.usable(global, now);
         let want = if verdict.is_ok() { Mode::Guided } else { Mode::Fallback };
         if want != self.mode {
             self.mode = want;
@@ -173,12 +196,13 @@ impl Guidance {
         verdict.ok()
     }
 
-    fn usable(&self, global: Option<&GlobalGraph>) -> Result<GlobalId, String> {
+    fn usable(&self, global: Option<&GlobalGraph>, now: Duration) -> Result<GlobalId, String> {
         if !self.alive {
             return Err("reasoner not alive".into());
         }
         let Some(p) = &self.path else { return Err("no path from the reasoner yet".into()) };
-        self.cfg.check(p.at.elapsed(), self.decision - p.decision).map_err(|s| s.to_string())?;
+        let age = now.saturating_sub(p.at);
+        self.cfg.check(age, self.decision - p.decision).map_err(|s| s.to_string())?;
         let target = GlobalId(*p.msg.nodes.last().ok_or("empty path")?);
         let node = global
             .and_then(|g| g.node(target))

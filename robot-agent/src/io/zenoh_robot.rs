@@ -3,9 +3,7 @@
 //! dropped.
 
 use crate::error::{Error, Result};
-use fare_protocol::{
-    Header, MapUpdateMsg, PROTOCOL_VERSION, PoseMsg, WaypointMsg, decode, encode, keys,
-};
+use fare_protocol::{Header, MapUpdateMsg, PoseMsg, WaypointMsg, decode, encode, keys};
 use std::time::{Duration, Instant};
 use zenoh::Wait;
 use zenoh::handlers::FifoChannelHandler;
@@ -32,12 +30,6 @@ impl std::fmt::Debug for ZenohRobot {
     }
 }
 
-fn now_ms() -> u64 {
-    std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_millis() as u64)
-}
-
 impl ZenohRobot {
     /// Subscribes to the robot's map and pose keys.
     pub fn open(session: zenoh::Session, robot: &str) -> Result<Self> {
@@ -45,7 +37,7 @@ impl ZenohRobot {
             session
                 .declare_subscriber(k)
                 .wait()
-                .map_err(|e| Error::Link(format!("subscribing: {e}")))
+                .map_err(|source| Error::Zenoh { action: "subscribing to the robot", source })
         };
         Ok(Self {
             maps: sub(keys::map(robot))?,
@@ -101,21 +93,11 @@ impl ZenohRobot {
 
     /// Sends the robot to viewpoint `node` at (x, y), answering map update `seq`.
     pub fn send_waypoint(&mut self, seq: u64, node: u32, x: f64, y: f64) -> Result<()> {
-        let msg = WaypointMsg {
-            header: Header {
-                version: PROTOCOL_VERSION,
-                robot_id: self.robot.clone(),
-                seq,
-                stamp_ms: now_ms(),
-            },
-            node,
-            x,
-            y,
-        };
-        let payload = encode(&msg).map_err(|e| Error::Link(format!("encoding waypoint: {e}")))?;
+        let msg = WaypointMsg { header: Header::now(self.robot.clone(), seq), node, x, y };
+        let payload = encode(&msg).map_err(|source| Error::Encode { what: "waypoint", source })?;
         self.session
             .put(keys::waypoint(&self.robot), payload)
             .wait()
-            .map_err(|e| Error::Link(format!("publishing waypoint: {e}")))
+            .map_err(|source| Error::Zenoh { action: "publishing a waypoint", source })
     }
 }

@@ -19,7 +19,7 @@ impl EmbeddedReasoner {
         let rt = tokio::runtime::Builder::new_current_thread()
             .enable_all()
             .build()
-            .map_err(|e| Error::Link(format!("reasoner runtime: {e}")))?;
+            .map_err(Error::EmbeddedReasoner)?;
         let thread = std::thread::Builder::new()
             .name("embedded-reasoner".into())
             .spawn(move || {
@@ -27,7 +27,7 @@ impl EmbeddedReasoner {
                     tracing::error!("embedded reasoner stopped: {e}");
                 }
             })
-            .map_err(|e| Error::Link(format!("reasoner thread: {e}")))?;
+            .map_err(Error::EmbeddedReasoner)?;
         Ok(Self { stop, thread: Some(thread) })
     }
 }

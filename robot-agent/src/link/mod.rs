@@ -1,42 +1,53 @@
 //! The robot's side of the Zenoh link: publish the global graph, receive paths, watch the
 //! reasoner's liveliness ([`session::Link`]); run the reasoner in-process over the same
-//! session for the demo ([`embedded::EmbeddedReasoner`]); or answer in the decision loop
-//! without Zenoh, deterministically ([`inline::InlineReasoner`], for bench and training).
+//! session for the demo (`embedded::EmbeddedReasoner`, cargo feature `embedded-reasoner`); or
+//! answer in the decision loop without Zenoh, deterministically ([`inline::InlineReasoner`],
+//! the reasoner's pure core, for bench and training).
 //!
 //! Keys (robot id in every key, so one reasoner serves many robots; see `fare_protocol::keys`):
 //! `fare/<robot>/graph` out, `fare/<robot>/path` in, `fare/<robot>/status` out, liveliness
 //! `fare/<robot>/alive/agent` declared and `fare/<robot>/alive/reasoner` watched.
 
+#[cfg(feature = "embedded-reasoner")]
 pub mod embedded;
 pub mod graph_msg;
 pub mod inline;
 pub mod session;
 
+#[cfg(feature = "embedded-reasoner")]
 pub use embedded::EmbeddedReasoner;
 pub use inline::InlineReasoner;
-pub use session::Link;
+pub use session::{Link, LinkStats};
 
 use crate::decision::Agent;
-
-/// Whatever brings reasoner paths to a decision: the Zenoh [`Link`] or the synchronous
-/// [`InlineReasoner`].
-pub trait GuidanceSource {
-    /// Before a decision: hand what arrived to the agent's guidance.
-    fn before_decision(&mut self, agent: &mut Agent);
-
-    /// After a decision: send the global graph when it is due (and telemetry).
-    fn after_decision(&mut self, agent: &mut Agent, coverage: Option<f64>, pose: fare_sim::Point2);
-}
-
 use crate::error::{Error, Result};
 use std::path::Path;
+use std::time::Duration;
+use zenoh::Wait;
+
+/// Whatever brings reasoner paths to a decision: the Zenoh [`Link`] or the synchronous
+/// [`InlineReasoner`]. `now` is the time on the robot's clock (see [`crate::clock`]): what
+/// arrives is stamped with it, so a path's age is measured on the same clock as decisions.
+pub trait GuidanceSource {
+    /// Before a decision: hand what arrived to the agent's guidance.
+    fn before_decision(&mut self, agent: &mut Agent, now: Duration);
+
+    /// After a decision: send the global graph when it is due (and telemetry).
+    fn after_decision(
+        &mut self,
+        agent: &mut Agent,
+        coverage: Option<f64>,
+        pose: fare_sim::Point2,
+        now: Duration,
+    );
+}
 
 /// A Zenoh config from a JSON5 file, or — without one — a peer that listens nowhere and does
 /// not scout (everything in one process, as for `--reasoner embedded`).
 pub fn zenoh_config(file: Option<&Path>) -> Result<zenoh::Config> {
     match file {
         Some(p) => zenoh::Config::from_file(p)
-            .map_err(|e| Error::Link(format!("zenoh config {}: {e}", p.display()))),
+            .map_err(|source| Error::ZenohConfig { what: p.display().to_string(), source }),
         None => {
             let mut c = zenoh::Config::default();
             for (k, v) in [
@@ -44,11 +55,17 @@ pub fn zenoh_config(file: Option<&Path>) -> Result<zenoh::Config> {
                 ("scouting/multicast/enabled", "false"),
                 ("listen/endpoints", "[]"),
             ] {
-                c.insert_json5(k, v).map_err(|e| Error::Link(format!("zenoh config {k}: {e}")))?;
+                c.insert_json5(k, v)
+                    .map_err(|source| Error::ZenohConfig { what: k.to_string(), source })?;
             }
             Ok(c)
         }
     }
+}
+
+/// Opens a Zenoh session on `cfg`.
+pub fn open_session(cfg: zenoh::Config) -> Result<zenoh::Session> {
+    zenoh::open(cfg).wait().map_err(|source| Error::Zenoh { action: "opening the session", source })
 }
 
 #[cfg(test)]

@@ -8,8 +8,9 @@ use crate::error::{Error, Result};
 use crate::guidance::{Guidance, Mode};
 use fare_protocol::codec::{decode, encode};
 use fare_protocol::{
-    EnvironmentMsg, GlobalPathMsg, GuidanceMode, Header, PROTOCOL_VERSION, Point, StatusMsg, keys,
+    EnvironmentMsg, GlobalPathMsg, GuidanceMode, Header, Point, StatusMsg, keys, now_ms,
 };
+use std::time::Duration;
 use zenoh::Wait;
 use zenoh::handlers::FifoChannelHandler;
 use zenoh::liveliness::LivelinessToken;
@@ -45,21 +46,14 @@ impl std::fmt::Debug for Link {
     }
 }
 
-fn link_err(what: &str) -> impl Fn(zenoh::Error) -> Error + '_ {
-    move |e| Error::Link(format!("{what}: {e}"))
-}
-
-/// Milliseconds since the UNIX epoch.
-fn now_ms() -> u64 {
-    std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_millis() as u64)
+fn link_err(action: &'static str) -> impl Fn(zenoh::Error) -> Error {
+    move |source| Error::Zenoh { action, source }
 }
 
 impl Link {
     /// Declares the robot's subscribers and its liveliness token on `session`.
     pub fn open(session: zenoh::Session, robot: &str) -> Result<Self> {
-        fare_protocol::keys::check_robot_id(robot).map_err(|e| Error::Link(e.to_string()))?;
+        keys::check_robot_id(robot).map_err(Error::RobotId)?;
         let paths = session
             .declare_subscriber(keys::path(robot))
             .wait()
@@ -93,14 +87,11 @@ impl Link {
     /// characterises each description once).
     ///
     /// # Errors
-    /// [`Error::Link`] when the description is too long for the message.
+    /// [`Error::DescriptionTooLong`] when the description is too long for the message.
     pub fn set_description(&mut self, description: &str) -> Result<()> {
         let max = fare_protocol::validate::MAX_DESCRIPTION_BYTES;
         if description.len() > max {
-            return Err(Error::Link(format!(
-                "the environment description has {} bytes, more than {max}",
-                description.len()
-            )));
+            return Err(Error::DescriptionTooLong { bytes: description.len(), max });
         }
         self.description = Some(description.to_string());
         self.publish_description()
@@ -110,31 +101,27 @@ impl Link {
         let Some(d) = &self.description else { return Ok(()) };
         self.env_seq += 1;
         let msg = EnvironmentMsg {
-            header: Header {
-                version: PROTOCOL_VERSION,
-                robot_id: self.robot.clone(),
-                seq: self.env_seq,
-                stamp_ms: now_ms(),
-            },
+            header: Header::now(self.robot.clone(), self.env_seq),
             description: d.clone(),
         };
         let payload =
-            encode(&msg).map_err(|e| Error::Link(format!("encoding the description: {e}")))?;
+            encode(&msg).map_err(|source| Error::Encode { what: "description", source })?;
         self.session
             .put(keys::env(&self.robot), payload)
             .wait()
             .map_err(link_err("publishing the description"))
     }
 
-    /// Hands what arrived since the last call to `guidance`: liveliness changes, then paths.
-    pub fn poll(&mut self, guidance: &mut Guidance) {
+    /// Hands what arrived since the last call to `guidance`: liveliness changes, then paths,
+    /// which arrive at `now` on the robot's clock.
+    pub fn poll(&mut self, guidance: &mut Guidance, now: Duration) {
         while let Ok(Some(s)) = self.alive.try_recv() {
             guidance.set_reasoner_alive(s.kind() == SampleKind::Put);
         }
         while let Ok(Some(s)) = self.paths.try_recv() {
             let bytes = s.payload().to_bytes();
             match decode::<GlobalPathMsg>(&bytes) {
-                Ok(p) if p.header.robot_id == self.robot => guidance.offer_path(p),
+                Ok(p) if p.header.robot_id == self.robot => guidance.offer_path(p, now),
                 Ok(p) => {
                     self.stats.bad_messages += 1;
                     tracing::warn!(claimed = %p.header.robot_id, "path for another robot on our key, dropped");
@@ -159,7 +146,7 @@ impl Link {
         let Some(msg) = self.schedule.due(g, refreshes, decision, now_ms()) else {
             return Ok(());
         };
-        let payload = encode(&msg).map_err(|e| Error::Link(format!("encoding the graph: {e}")))?;
+        let payload = encode(&msg).map_err(|source| Error::Encode { what: "graph", source })?;
         self.session
             .put(keys::graph(&self.robot), payload)
             .wait()
@@ -172,18 +159,24 @@ impl Link {
 
 impl GuidanceSource for Link {
     /// Hands what arrived since the last call to the agent's guidance.
-    fn before_decision(&mut self, agent: &mut Agent) {
-        self.poll(&mut agent.guidance);
+    fn before_decision(&mut self, agent: &mut Agent, now: Duration) {
+        self.poll(&mut agent.guidance, now);
     }
 
     /// What the link does after a decision: publish the global graph when it changed and,
     /// every 10 decisions, the status. Failures are logged and survived: the robot keeps
     /// exploring on local guidance.
-    fn after_decision(&mut self, agent: &mut Agent, coverage: Option<f64>, pose: fare_sim::Point2) {
+    fn after_decision(
+        &mut self,
+        agent: &mut Agent,
+        coverage: Option<f64>,
+        pose: fare_sim::Point2,
+        _now: Duration,
+    ) {
         let decision = agent.guidance.decision();
-        if let Some(g) = agent.global.current()
-            && let Err(e) =
-                self.publish_graph(g, agent.global.refreshes(), decision, &mut agent.guidance)
+        let global = &agent.model.global;
+        if let Some(g) = global.current()
+            && let Err(e) = self.publish_graph(g, global.refreshes(), decision, &mut agent.guidance)
         {
             tracing::warn!(decision, "{e}");
         }
@@ -210,12 +203,7 @@ impl Link {
     ) -> Result<()> {
         let c = guidance.counters;
         let msg = StatusMsg {
-            header: Header {
-                version: PROTOCOL_VERSION,
-                robot_id: self.robot.clone(),
-                seq: guidance.decision(),
-                stamp_ms: now_ms(),
-            },
+            header: Header::now(self.robot.clone(), guidance.decision()),
             mode: if guidance.mode() == Mode::Guided {
                 GuidanceMode::Guided
             } else {
@@ -229,7 +217,7 @@ impl Link {
             coverage,
             pose: Point { x: pose.x, y: pose.y },
         };
-        let payload = encode(&msg).map_err(|e| Error::Link(format!("encoding status: {e}")))?;
+        let payload = encode(&msg).map_err(|source| Error::Encode { what: "status", source })?;
         self.session
             .put(keys::status(&self.robot), payload)
             .wait()

@@ -4,9 +4,9 @@
 //! frontier viewpoint (the greedy goal) and follows the shortest path to it until it is
 //! reached or has nothing left to see (the idea of CogniPlan's safe mode).
 
-use super::greedy::GreedyUtility;
-use super::{PlanView, Planner};
 use crate::graph::NodeId;
+use crate::guidance::local_goal;
+use crate::world_model::PlanView;
 use std::collections::VecDeque;
 
 /// Recent positions and the committed escape goal.
@@ -33,7 +33,7 @@ impl LoopGuard {
         let n = self.recent.len();
         let loops = n >= 2 && self.recent[n - 2] == view.robot && self.recent[n - 1] == next;
         if loops && self.escape.is_none() {
-            self.escape = GreedyUtility.choose(view).map(|c| c.goal);
+            self.escape = local_goal(view);
             if self.escape.is_some() {
                 self.overrides += 1;
             }
@@ -54,7 +54,7 @@ impl LoopGuard {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planner::testutil::{explored_episode, plan_view};
+    use crate::testutil::{explored_episode, plan_view};
 
     #[test]
     fn a_back_and_forth_commits_to_the_greedy_goal_until_it_is_reached() {
@@ -69,7 +69,7 @@ mod tests {
         assert_eq!(g.check(&view, b), None, "B, A then B is not a loop yet");
         g.recent.clear();
         g.recent.extend([here, b]);
-        let want = GreedyUtility.choose(&view).map(|c| c.goal);
+        let want = local_goal(&view);
         assert!(want.is_some());
         assert_eq!(g.check(&view, b), want);
         assert_eq!(g.escape(&view), want, "the escape stays committed");

@@ -1,8 +1,10 @@
 //! Step 7 of a decision: choosing the next waypoint. Every planner sits behind [`Planner`] and
 //! is driven identically by every command (explore, graph, bench).
 //!
-//! A planner sees a [`PlanView`] of the current world model and returns the neighbouring node
-//! to move to next (and the goal it is heading for). Planners replan at every decision.
+//! A planner sees a [`PlanView`] of the current world model (steered by guidance) and returns
+//! the neighbouring node to move to next (and the goal it is heading for). Planners replan at
+//! every decision. Frontier goals come from [`guidance::guideposts`](crate::guidance::guideposts),
+//! so the baselines and the policy share one definition of "the best frontier".
 //!
 //! - [`nearest`]: go to the nearest frontier node (Yamauchi 1997);
 //! - [`greedy`]: go to the node with the best utility per metre of path;
@@ -26,61 +28,15 @@ pub mod loop_guard;
 pub mod nearest;
 pub mod rl;
 pub mod tare;
-#[cfg(test)]
-mod testutil;
 pub mod tour;
 pub mod visibility;
 
-use crate::belief::{BeliefGrid, FrontierMap};
-use crate::communities::{GlobalGraph, GlobalId};
-use crate::error::{Error, Result};
-use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph};
+use crate::error::Result;
+use crate::graph::NodeId;
 use crate::policy::Policy;
-use fare_protocol::GuidepostWeights;
+use crate::world_model::PlanView;
 use std::fmt;
 use std::path::Path;
-use std::str::FromStr;
-
-/// What a planner may look at.
-#[derive(Debug, Clone, Copy)]
-pub struct PlanView<'a> {
-    /// The viewpoint graph.
-    pub graph: &'a ViewpointGraph,
-    /// Node utilities.
-    pub utility: &'a Utility,
-    /// Shortest paths from the robot's node.
-    pub paths: &'a ShortestPaths,
-    /// The node the robot stands on.
-    pub robot: NodeId,
-    /// The global belief graph, once built.
-    pub global: Option<&'a GlobalGraph>,
-    /// The global node the reasoner's path leads to, while guidance allows following it.
-    pub target: Option<GlobalId>,
-    /// How guideposts are chosen: the followed path's weights (the reasoner's strategy), the
-    /// frontier rule [`GuidepostWeights::FRONTIER`] while no path is followed.
-    pub weights: GuidepostWeights,
-    /// The belief grid (free / occupied / unknown), for planners that check lines of sight
-    /// or grow trees in known free space.
-    pub belief: &'a BeliefGrid,
-    /// Frontier cells and their down-sampled points.
-    pub frontiers: &'a FrontierMap,
-}
-
-impl PlanView<'_> {
-    /// Reachable nodes other than the robot's with positive utility, as (node, utility,
-    /// path length in metres), in node order.
-    pub fn frontier_nodes(&self) -> impl Iterator<Item = (NodeId, u32, f64)> + '_ {
-        (0..self.graph.nodes().len() as u32).map(NodeId).filter(|&n| n != self.robot).filter_map(
-            |n| {
-                let u = self.utility.value(n);
-                if u == 0 {
-                    return None;
-                }
-                self.paths.distance(n).map(|d| (n, u, d))
-            },
-        )
-    }
-}
 
 /// A planner's answer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -121,27 +77,30 @@ impl fmt::Debug for dyn Planner {
     }
 }
 
-/// The planners this build offers.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+/// The planners this build offers (`--planner`, `--planners`: clap lists them in `--help`
+/// and refuses any other name).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, clap::ValueEnum)]
 pub enum PlannerKind {
-    /// [`nearest::NearestFrontier`].
+    /// The nearest frontier by path length (Yamauchi 1997; `nearest::NearestFrontier`).
     Nearest,
-    /// [`greedy::GreedyUtility`].
+    /// The best utility per metre of path (`greedy::GreedyUtility`).
     Greedy,
-    /// [`guided::GuidedPlanner`].
+    /// The frontier choice weighted by the reasoner's strategy and target
+    /// (`guided::GuidedPlanner`).
     Guided,
-    /// [`tare::TareLike`].
+    /// TARE-like: set cover and tours, local and global (`tare::TareLike`).
     Tare,
-    /// [`dsvp::DsvpLike`].
+    /// DSVP-like: a random tree locally, relocation globally (`dsvp::DsvpLike`).
     Dsvp,
-    /// [`rl::RlPlanner`] on local guidance only.
+    /// The attention policy on local frontier guidance (`rl::RlPlanner`).
     Rl,
-    /// [`rl::RlPlanner`] steered by the reasoner.
+    /// The attention policy steered by the reasoner's path (`rl::RlPlanner`).
     Fare,
 }
 
 /// Parameters of the planners that have any (`[planner.*]` in the planner TOML).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PlannerParams {
     /// `[planner.tare]`.
     pub tare: tare::TareParams,
@@ -160,11 +119,6 @@ impl PlannerKind {
         PlannerKind::Rl,
         PlannerKind::Fare,
     ];
-
-    /// All names, comma-separated (for messages).
-    pub fn names() -> String {
-        Self::ALL.map(|k| k.name()).join(", ")
-    }
 
     /// Name on the command line.
     pub fn name(self) -> &'static str {
@@ -205,17 +159,6 @@ impl PlannerKind {
             PlannerKind::Rl => Box::new(rl::RlPlanner::new(policy()?, false)),
             PlannerKind::Fare => Box::new(rl::RlPlanner::new(policy()?, true)),
         })
-    }
-}
-
-impl FromStr for PlannerKind {
-    type Err = Error;
-
-    fn from_str(s: &str) -> Result<Self> {
-        PlannerKind::ALL
-            .into_iter()
-            .find(|k| k.name() == s)
-            .ok_or_else(|| Error::UnknownPlanner(s.into()))
     }
 }
 

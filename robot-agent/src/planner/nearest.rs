@@ -1,7 +1,8 @@
 //! Nearest-frontier exploration (Yamauchi 1997): head for the closest node, by path length,
 //! that still has utility.
 
-use super::{Choice, PlanView, Planner, towards};
+use super::{Choice, Planner, towards};
+use crate::world_model::PlanView;
 
 /// Goes to the nearest frontier node.
 #[derive(Debug, Clone, Copy, Default)]

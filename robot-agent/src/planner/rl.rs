@@ -10,9 +10,11 @@
 //! every decision.
 
 use super::loop_guard::LoopGuard;
-use super::{Choice, PlanView, Planner};
-use crate::policy::guidepost::{Guideposts, deviation, guideposts};
+use super::{Choice, Planner};
+use crate::guidance::guideposts::{Guideposts, guideposts};
+use crate::policy::deviation::deviation;
 use crate::policy::{Observation, Policy, argmax, observe};
+use crate::world_model::PlanView;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use std::sync::{Arc, Mutex};

@@ -1,20 +1,20 @@
 //! The fast-thinking policy (paper §"Fast-Thinking Module"): an attention network over the
 //! local informative graph that picks the next neighbouring viewpoint, steered by guideposts.
 //!
-//! - [`observation`]: the local graph as fixed-size arrays (features, edge mask, slots);
-//! - [`guidepost`]: which nodes carry the guidepost flag g_i — the path the guidance points
-//!   along (the reasoner's target while guided, the best local frontier otherwise);
+//! - [`observation`]: the local graph as fixed-size arrays (features, edge mask, slots), the
+//!   guidepost flag g_i on the path the guidance points along
+//!   ([`crate::guidance::guideposts`]);
+//! - [`deviation`]: how far a move strays from the guidepost waypoint (d_t, r_dev);
 //! - [`network`]: the burn networks (policy pointer and SAC critics);
 //! - [`model`]: the model file (metadata + burnpack weights) and the shipped weights.
 //!
 //! Inference runs on burn's `flex` CPU backend by default.
 
-pub mod guidepost;
+pub mod deviation;
 pub mod model;
 pub mod network;
 pub mod observation;
 
-pub use guidepost::Guideposts;
 pub use model::{ModelMeta, PolicyModel};
 pub use network::{Batch, NetConfig, PolicyNet, QNet};
 pub use observation::{Observation, observe};

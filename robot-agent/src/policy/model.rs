@@ -9,7 +9,7 @@
 //! `configs/train.toml`) is embedded in the binary; `--model FILE` loads another one.
 
 use super::network::{NetConfig, PolicyNet};
-use crate::error::{Error, Result};
+use crate::error::{BoxError, Error, Result};
 use burn::module::Module;
 use burn::prelude::*;
 use burn::store::ModuleRecord;
@@ -48,15 +48,14 @@ pub struct PolicyModel {
     pub meta: ModelMeta,
 }
 
-fn err(path: &Path, message: impl Into<String>) -> Error {
-    Error::Model { path: path.to_path_buf(), message: message.into() }
+fn err(path: &Path, source: impl Into<BoxError>) -> Error {
+    Error::Model { path: path.to_path_buf(), source: source.into() }
 }
 
 impl PolicyModel {
     /// Encodes the model.
     pub fn to_bytes(&self) -> Result<Vec<u8>> {
-        let meta = serde_json::to_vec(&self.meta)
-            .map_err(|e| err(Path::new("<memory>"), format!("metadata: {e}")))?;
+        let meta = serde_json::to_vec(&self.meta).map_err(|e| err(Path::new("<memory>"), e))?;
         let record = self
             .net
             .clone()
@@ -80,8 +79,8 @@ impl PolicyModel {
         if len > MAX_META || 12 + len > bytes.len() {
             return Err(err(path, format!("truncated or corrupt header (metadata {len} bytes)")));
         }
-        let meta: ModelMeta = serde_json::from_slice(&bytes[12..12 + len])
-            .map_err(|e| err(path, format!("metadata: {e}")))?;
+        let meta: ModelMeta =
+            serde_json::from_slice(&bytes[12..12 + len]).map_err(|e| err(path, e))?;
         meta.net.validate().map_err(|e| err(path, e))?;
         if !(meta.window_m.is_finite() && meta.window_m > 0.0) {
             return Err(err(path, format!("window_m {} must be positive", meta.window_m)));
@@ -104,13 +103,12 @@ impl PolicyModel {
     /// Writes the model to `path`.
     pub fn save(&self, path: &Path) -> Result<()> {
         let bytes = self.to_bytes()?;
-        std::fs::write(path, bytes)
-            .map_err(|e| Error::Output { path: path.into(), message: e.to_string() })
+        std::fs::write(path, bytes).map_err(|e| Error::write(path, e))
     }
 
     /// Reads a model from `path`.
     pub fn load(path: &Path, device: &Device) -> Result<Self> {
-        let bytes = std::fs::read(path).map_err(|e| err(path, format!("cannot read: {e}")))?;
+        let bytes = std::fs::read(path).map_err(|e| err(path, e))?;
         Self::from_bytes(&bytes, path, device)
     }
 

@@ -9,7 +9,7 @@
 //! The action slots are the robot's neighbours, at most [`MAX_SLOTS`], nearest first.
 
 use crate::graph::NodeId;
-use crate::planner::PlanView;
+use crate::world_model::PlanView;
 use std::collections::HashMap;
 
 /// Nodes in the local graph (padded to this size).

@@ -48,7 +48,7 @@ pub(crate) fn nice_step(span: f64) -> f64 {
 
 /// Draws the chart to `path`.
 pub fn coverage_chart(title: &str, series: &[Series], path: &Path) -> Result<()> {
-    let err = |m: String| Error::Output { path: path.into(), message: m };
+    let err = |m: String| Error::write(path, m);
     let x_max = series
         .iter()
         .flat_map(|s| s.runs.iter().flat_map(|r| r.last().map(|p| p.0)))

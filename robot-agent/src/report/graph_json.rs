@@ -1,9 +1,12 @@
-//! `graph.json`: G_t, its Louvain communities and modularity, and the global graph as
-//! published to the reasoner. External tools (the networkx checks) read this file.
+//! `graph.json`: G_t, its Louvain communities and modularity, and the global graph exactly as
+//! the robot publishes it to the reasoner (the wire message, [`to_msg`]), with how each global
+//! node was made. External tools (the networkx checks, the prompt tests) read this file.
 
 use crate::communities::{GlobalGraph, community_shares, edge_count};
 use crate::decision::Agent;
 use crate::error::{Error, Result};
+use crate::link::graph_msg::to_msg;
+use fare_protocol::{GlobalGraphMsg, encode};
 use serde::Serialize;
 use std::path::Path;
 
@@ -20,107 +23,15 @@ pub struct JsonNode {
     pub utility: u32,
 }
 
-/// A global node as the reasoner sees it (the prompt-sized view).
+/// What the wire message leaves out of a global node: how it was made.
 #[derive(Debug, Serialize)]
-pub struct PromptNode {
-    /// Global id.
+pub struct GlobalNodeDetail {
+    /// Global id (as in `global_graph.nodes`).
     pub id: u32,
-    /// Centroid position, metres, rounded to 0.1 m.
-    pub x: f64,
-    /// Centroid position, metres, rounded to 0.1 m.
-    pub y: f64,
-    /// Summed utility.
-    pub utility: u32,
-    /// No utility left.
-    pub explored: bool,
-}
-
-/// A global edge as the reasoner sees it.
-#[derive(Debug, Serialize)]
-pub struct PromptEdge {
-    /// One end.
-    pub a: u32,
-    /// Other end.
-    pub b: u32,
-    /// Path length, metres, rounded to 0.1 m.
-    pub cost: f64,
-}
-
-/// The global graph in prompt form: the nodes and edges the reasoner gets.
-#[derive(Debug, Serialize)]
-pub struct PromptGraph {
-    /// Where the robot is.
-    pub robot: u32,
-    /// Global nodes.
-    pub nodes: Vec<PromptNode>,
-    /// Global edges.
-    pub edges: Vec<PromptEdge>,
-}
-
-fn r1(v: f64) -> f64 {
-    (v * 10.0).round() / 10.0
-}
-
-impl PromptGraph {
-    /// The prompt view of `g`.
-    pub fn of(g: &GlobalGraph) -> Self {
-        PromptGraph {
-            robot: g.robot.0,
-            nodes: g
-                .nodes
-                .iter()
-                .map(|n| PromptNode {
-                    id: n.id.0,
-                    x: r1(n.pos.x),
-                    y: r1(n.pos.y),
-                    utility: n.utility,
-                    explored: n.explored,
-                })
-                .collect(),
-            edges: g
-                .edges
-                .iter()
-                .map(|e| PromptEdge { a: e.a.0, b: e.b.0, cost: r1(e.cost_m) })
-                .collect(),
-        }
-    }
-
-    /// Size of the compact JSON text, bytes.
-    pub fn json_bytes(&self) -> usize {
-        serde_json::to_string(self).map_or(0, |s| s.len())
-    }
-}
-
-/// A global node with its detail.
-#[derive(Debug, Serialize)]
-pub struct JsonGlobalNode {
-    /// Global id.
-    pub id: u32,
-    /// Centroid, metres.
-    pub x: f64,
-    /// Centroid, metres.
-    pub y: f64,
     /// The member viewpoint used as centroid.
     pub viewpoint: u32,
-    /// Summed utility.
-    pub utility: u32,
-    /// No utility left.
-    pub explored: bool,
-    /// Number of member viewpoints.
-    pub members: usize,
     /// Indices into `communities`: the kept one, then the merged ones.
     pub communities: Vec<usize>,
-}
-
-/// The global graph with its detail.
-#[derive(Debug, Serialize)]
-pub struct JsonGlobalGraph {
-    /// The robot's global node.
-    pub robot: u32,
-    /// Global nodes.
-    pub nodes: Vec<JsonGlobalNode>,
-    /// Global edges.
-    pub edges: Vec<PromptEdge>,
 }
 
 /// Everything in `graph.json`.
@@ -147,23 +58,27 @@ pub struct GraphExport {
     pub community_q: Vec<f64>,
     /// Indices of the kept communities, highest Q(c) first.
     pub kept: Vec<usize>,
-    /// The global graph.
-    pub global_graph: JsonGlobalGraph,
-    /// Bytes of the global graph in compact prompt form.
-    pub prompt_bytes: usize,
+    /// The global graph as published on `fare/<robot>/graph` (robot id `robot`, seq 1).
+    pub global_graph: GlobalGraphMsg,
+    /// Per global node, what the message leaves out, in the message's node order.
+    pub global_detail: Vec<GlobalNodeDetail>,
+    /// Bytes of the encoded message on the wire; `None` when it does not encode (too large, or
+    /// an edge without a finite cost), so the robot would not send it.
+    pub message_bytes: Option<usize>,
 }
 
 impl GraphExport {
     /// Collects the export from an agent and its current global graph.
     pub fn new(world: &str, seed: u64, steps: u32, agent: &Agent, g: &GlobalGraph) -> Self {
         let a = &g.analysis;
-        let prompt = PromptGraph::of(g);
+        let msg = to_msg(g, "robot", 1, 0);
         let nodes = a
             .nodes
             .iter()
             .map(|&n| {
-                let v = agent.graph.node(n);
-                JsonNode { id: n.0, x: v.pos.x, y: v.pos.y, utility: agent.utility.value(n) }
+                let v = agent.model.graph.node(n);
+                let utility = agent.model.utility.value(n);
+                JsonNode { id: n.0, x: v.pos.x, y: v.pos.y, utility }
             })
             .collect();
         let edges = a
@@ -176,7 +91,7 @@ impl GraphExport {
                     .map(move |&v| [a.nodes[u].0, a.nodes[v as usize].0])
             })
             .collect();
-        let prompt_bytes = prompt.json_bytes();
+        let message_bytes = encode(&msg).ok().map(|b| b.len());
         GraphExport {
             world: world.to_string(),
             seed,
@@ -192,32 +107,23 @@ impl GraphExport {
             modularity: a.modularity,
             community_q: community_shares(&a.terms, edge_count(&a.adjacency)),
             kept: a.kept.clone(),
-            global_graph: JsonGlobalGraph {
-                robot: g.robot.0,
-                nodes: g
-                    .nodes
-                    .iter()
-                    .map(|n| JsonGlobalNode {
-                        id: n.id.0,
-                        x: n.pos.x,
-                        y: n.pos.y,
-                        viewpoint: n.viewpoint.0,
-                        utility: n.utility,
-                        explored: n.explored,
-                        members: n.members.len(),
-                        communities: n.communities.clone(),
-                    })
-                    .collect(),
-                edges: prompt.edges,
-            },
-            prompt_bytes,
+            global_detail: g
+                .nodes
+                .iter()
+                .map(|n| GlobalNodeDetail {
+                    id: n.id.0,
+                    viewpoint: n.viewpoint.0,
+                    communities: n.communities.clone(),
+                })
+                .collect(),
+            global_graph: msg,
+            message_bytes,
         }
     }
 
     /// Writes the export as JSON.
     pub fn write(&self, path: &Path) -> Result<()> {
-        let err = |m: String| Error::Output { path: path.into(), message: m };
-        let text = serde_json::to_string(self).map_err(|e| err(e.to_string()))?;
-        std::fs::write(path, text).map_err(|e| err(e.to_string()))
+        let text = serde_json::to_string(self).map_err(|e| Error::write(path, e))?;
+        std::fs::write(path, text).map_err(|e| Error::write(path, e))
     }
 }

@@ -91,7 +91,7 @@ impl Canvas {
             i32,
         ) -> Result<(), String>,
     ) -> Result<()> {
-        let err = |m: String| Error::Output { path: path.into(), message: m };
+        let err = |m: String| Error::write(path, m);
         let (map, w, h) = (self.map, self.w, self.map.h);
         let px = move |p: Point2| map.px(p);
         {
@@ -173,8 +173,8 @@ fn community_color(k: usize) -> RGBColor {
 /// (kept communities' nodes as ringed discs, global edges as black lines, the robot's node
 /// ringed in red).
 pub fn draw_communities(agent: &Agent, global: &GlobalGraph, path: &Path) -> Result<()> {
-    let cells = agent.belief.cells();
-    let canvas = Canvas::new(*agent.belief.spec(), |i| match cells[i] {
+    let cells = agent.model.belief.cells();
+    let canvas = Canvas::new(*agent.model.belief.spec(), |i| match cells[i] {
         CellState::Free => EXPLORED,
         CellState::Occupied => OCCUPIED,
         CellState::Unknown => UNEXPLORED,
@@ -184,7 +184,7 @@ pub fn draw_communities(agent: &Agent, global: &GlobalGraph, path: &Path) -> Res
         let e = |e: DrawingAreaErrorKind<_>| e.to_string();
         for (i, &n) in a.nodes.iter().enumerate() {
             let c = community_color(a.partition.community[i] as usize);
-            root.draw(&Circle::new(px(agent.graph.node(n).pos), scale.max(2), c.filled()))
+            root.draw(&Circle::new(px(agent.model.graph.node(n).pos), scale.max(2), c.filled()))
                 .map_err(e)?;
         }
         for edge in &global.edges {

@@ -129,10 +129,10 @@ impl RunSummary {
             node_resolution_m,
             cell_m: spec.resolution_m,
             map_size_m: spec.extent_m(),
-            graph_nodes: ep.agent.graph.active_count(),
-            graph_edges: ep.agent.graph.edge_count(),
-            global_refreshes: ep.agent.global.refreshes(),
-            global_nodes: ep.agent.global.current().map_or(0, |g| g.nodes.len()),
+            graph_nodes: ep.agent.model.graph.active_count(),
+            graph_edges: ep.agent.model.graph.edge_count(),
+            global_refreshes: ep.agent.model.global.refreshes(),
+            global_nodes: ep.agent.model.global.current().map_or(0, |g| g.nodes.len()),
             reasoner: "none".into(),
             guidance: ep.agent.guidance.counters,
             graphs_sent: 0,
@@ -143,17 +143,15 @@ impl RunSummary {
 
     /// Writes the summary as pretty JSON.
     pub fn write_json(&self, path: &Path) -> Result<()> {
-        let text = serde_json::to_string_pretty(self)
-            .map_err(|e| Error::Output { path: path.into(), message: e.to_string() })?;
-        std::fs::write(path, text + "\n")
-            .map_err(|e| Error::Output { path: path.into(), message: e.to_string() })
+        let text = serde_json::to_string_pretty(self).map_err(|e| Error::write(path, e))?;
+        std::fs::write(path, text + "\n").map_err(|e| Error::write(path, e))
     }
 }
 
 /// Writes `step,distance_m,time_s,coverage,decision_ms`, one row per decision (row 0 is the
 /// start, before any decision).
 pub fn write_coverage_csv(ep: &Episode, path: &Path) -> Result<()> {
-    let out = |e: std::io::Error| Error::Output { path: path.into(), message: e.to_string() };
+    let out = |e: std::io::Error| Error::write(path, e);
     let mut f = std::io::BufWriter::new(std::fs::File::create(path).map_err(out)?);
     writeln!(f, "step,distance_m,time_s,coverage,decision_ms").map_err(out)?;
     for s in &ep.sim.metrics().curve {

@@ -6,6 +6,9 @@ use crate::policy::NetConfig;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+/// The training config shipped with the binary (`configs/train.toml`).
+pub const EMBEDDED_CONFIG: &str = include_str!("../../../configs/train.toml");
+
 /// Everything a training run needs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -113,17 +116,21 @@ pub struct RewardConfig {
 impl TrainConfig {
     /// Reads and checks a config file.
     pub fn load(path: &Path) -> Result<Self> {
-        let name = path.display().to_string();
         let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::Config { source_name: name.clone(), message: e.to_string() })?;
-        Self::parse(&text, &name)
+            .map_err(|source| Error::ConfigRead { path: path.into(), source })?;
+        Self::parse(&text, &path.display().to_string())
     }
 
     /// Parses and checks config text; `name` labels errors.
     pub fn parse(text: &str, name: &str) -> Result<Self> {
-        let err = |m: String| Error::Config { source_name: name.into(), message: m };
-        let cfg: TrainConfig = toml::from_str(text).map_err(|e| err(e.to_string()))?;
-        cfg.net.validate().map_err(|m| err(format!("net: {m}")))?;
+        let err = |key: &str, problem: String| Error::ConfigValue {
+            source_name: name.into(),
+            key: key.into(),
+            problem,
+        };
+        let cfg: TrainConfig = toml::from_str(text)
+            .map_err(|source| Error::ConfigParse { source_name: name.into(), source })?;
+        cfg.net.validate().map_err(|m| err("net", m))?;
         let positive = [
             ("window_m", cfg.window_m),
             ("sac.lr_policy", cfg.sac.lr_policy),
@@ -134,36 +141,49 @@ impl TrainConfig {
         ];
         for (k, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(err(format!("{k} must be a positive number, got {v}")));
+                return Err(err(k, format!("must be a positive number, got {v}")));
             }
         }
         if !(0.0..=1.0).contains(&cfg.sac.gamma) {
-            return Err(err(format!("sac.gamma must be in [0, 1], got {}", cfg.sac.gamma)));
+            return Err(err("sac.gamma", format!("must be in [0, 1], got {}", cfg.sac.gamma)));
         }
         if !(0.0..=1.0).contains(&cfg.worlds.reasoner_share) {
-            return Err(err("worlds.reasoner_share must be in [0, 1]".into()));
+            let v = cfg.worlds.reasoner_share;
+            return Err(err("worlds.reasoner_share", format!("must be in [0, 1], got {v}")));
         }
         if cfg.sac.batch == 0
             || cfg.sac.buffer < cfg.sac.batch
             || cfg.sac.min_buffer > cfg.sac.buffer
         {
             return Err(err(
-                "need 0 < sac.batch <= sac.buffer and sac.min_buffer <= sac.buffer".into()
+                "sac.batch",
+                "must be positive and at most sac.buffer, and sac.min_buffer at most sac.buffer"
+                    .into(),
             ));
         }
-        if cfg.sac.target_every == 0 || cfg.sac.checkpoint_every == 0 {
-            return Err(err("sac.target_every and sac.checkpoint_every must be positive".into()));
+        for (k, v) in [
+            ("sac.target_every", cfg.sac.target_every),
+            ("sac.checkpoint_every", cfg.sac.checkpoint_every),
+        ] {
+            if v == 0 {
+                return Err(err(k, "must be positive".into()));
+            }
         }
-        if cfg.worlds.kinds.is_empty() || cfg.worlds.sizes.is_empty() {
-            return Err(err("worlds.kinds and worlds.sizes must not be empty".into()));
+        for (k, empty) in [
+            ("worlds.kinds", cfg.worlds.kinds.is_empty()),
+            ("worlds.sizes", cfg.worlds.sizes.is_empty()),
+        ] {
+            if empty {
+                return Err(err(k, "must not be empty".into()));
+            }
         }
         for k in &cfg.worlds.kinds {
             k.parse::<fare_sim::generate::WorldKind>()
-                .map_err(|e| err(format!("worlds.kinds: {e}")))?;
+                .map_err(|e| err("worlds.kinds", e.to_string()))?;
         }
         for s in &cfg.worlds.sizes {
             s.parse::<fare_sim::generate::WorldSize>()
-                .map_err(|e| err(format!("worlds.sizes: {e}")))?;
+                .map_err(|e| err("worlds.sizes", e.to_string()))?;
         }
         Ok(cfg)
     }

@@ -15,8 +15,9 @@ const TOP: i32 = 64;
 
 /// Reads `csv` (written by the training loop) and draws the three panels to `png`.
 pub fn draw(csv: &Path, png: &Path) -> Result<()> {
-    let err = |m: String| Error::Output { path: png.into(), message: m };
-    let text = std::fs::read_to_string(csv).map_err(|e| err(format!("{}: {e}", csv.display())))?;
+    let err = |m: String| Error::write(png, m);
+    let text =
+        std::fs::read_to_string(csv).map_err(|source| Error::Read { path: csv.into(), source })?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name);

@@ -18,12 +18,11 @@ pub mod replay;
 pub mod rollout;
 pub mod sac;
 
-pub use config::TrainConfig;
+pub use config::{EMBEDDED_CONFIG, TrainConfig};
 
-use crate::cli::WorldArgs;
-use crate::commands::{map_files, world_and_config};
 use crate::error::{Error, Result};
 use crate::policy::{ModelMeta, Policy};
+use crate::scenario::{Scenario, ScenarioSpec, WorldSource, map_files};
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -121,8 +120,7 @@ fn train_device() -> burn::prelude::Device {
 /// Trains as `cfg` says; returns the episode logs of this invocation.
 pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> {
     let out = &opts.out;
-    std::fs::create_dir_all(out)
-        .map_err(|e| Error::Output { path: out.clone(), message: e.to_string() })?;
+    std::fs::create_dir_all(out).map_err(|e| Error::write(out, e))?;
     let maps = opts.maps.as_deref().map(map_files).transpose()?;
     let device = train_device();
     device.seed(cfg.seed);
@@ -135,8 +133,7 @@ pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> 
     };
     let csv_path = out.join("train.csv");
     if learner.state.episodes == 0 || !csv_path.exists() {
-        std::fs::write(&csv_path, CSV_HEADER)
-            .map_err(|e| Error::Output { path: csv_path.clone(), message: e.to_string() })?;
+        std::fs::write(&csv_path, CSV_HEADER).map_err(|e| Error::write(&csv_path, e))?;
     }
     let total = cfg.imitation.episodes + cfg.sac.episodes;
     let first = learner.state.episodes;
@@ -160,27 +157,10 @@ pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> 
     };
     for e in first..last {
         let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed ^ e.wrapping_mul(0x9E37_79B9_7F4A_7C15));
-        let w = &cfg.worlds;
-        let kinds = w.kinds.len() as u64;
-        let on_map =
-            maps.as_ref().filter(|_| w.map_every > 0 && (e + 1).is_multiple_of(w.map_every));
-        let (world_name, size) = match on_map {
-            Some(m) => (m[(e / w.map_every) as usize % m.len()].clone(), "map".to_string()),
-            None => (
-                w.kinds[(e % kinds) as usize].clone(),
-                w.sizes[((e / kinds) % w.sizes.len() as u64) as usize].clone(),
-            ),
-        };
-        let seed = w.seed_base + e;
-        let wa = WorldArgs {
-            world: world_name.clone(),
-            size: size.clone(),
-            seed,
-            config: None,
-            max_steps: None,
-        };
-        let (world, agent_cfg) = world_and_config(&wa)?;
-        let follow = rng.random::<f64>() < w.reasoner_share;
+        let plan = EpisodePlan::for_episode(cfg, maps.as_deref(), e)?;
+        let Scenario { world, config: agent_cfg } =
+            ScenarioSpec::new(plan.world.clone()).build()?;
+        let follow = rng.random::<f64>() < cfg.worlds.reasoner_share;
         let imitation = e < cfg.imitation.episodes;
         let policy = Policy::from_model(
             learner.model(meta(&learner)),
@@ -191,41 +171,14 @@ pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> 
         for t in &r.transitions {
             replay.push(t.clone());
         }
-        let updates = if imitation {
-            cfg.imitation.updates_per_episode
-        } else if replay.len() >= cfg.sac.min_buffer {
-            ((r.decisions as f64 * cfg.sac.updates_per_decision) as u64)
-                .min(cfg.sac.max_updates_per_episode)
-        } else {
-            0
-        };
-        let mut sum = StepStats::default();
-        for _ in 0..updates {
-            let batch = replay.sample(cfg.sac.batch, &mut rng);
-            let s = if imitation {
-                learner.imitation_step(&batch, cfg.imitation.lr, &cfg.sac)
-            } else {
-                learner.sac_step(&batch, &cfg.sac)
-            };
-            sum.q_loss += s.q_loss;
-            sum.policy_loss += s.policy_loss;
-            sum.entropy += s.entropy;
-            sum.imitation_loss += s.imitation_loss;
-        }
-        let k = updates.max(1) as f64;
-        let stats = StepStats {
-            q_loss: sum.q_loss / k,
-            policy_loss: sum.policy_loss / k,
-            entropy: sum.entropy / k,
-            imitation_loss: sum.imitation_loss / k,
-        };
+        let stats = learn(cfg, &mut learner, &replay, &mut rng, imitation, r.decisions);
         learner.state.episodes = e + 1;
         let log = EpisodeLog {
             episode: e,
             phase: if imitation { "imitation" } else { "sac" },
-            world: world_name,
-            size,
-            seed,
+            world: plan.name,
+            size: plan.size,
+            seed: plan.seed,
             mode: if follow { "fare" } else { "rl" },
             ret: r.ret,
             distance_m: r.distance_m,
@@ -254,14 +207,88 @@ pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> 
     Ok(logs)
 }
 
+/// The world of one training episode, as the config's cycle picks it.
+struct EpisodePlan {
+    /// Where the world comes from.
+    world: WorldSource,
+    /// The `world` column: the kind, or the map file.
+    name: String,
+    /// The `size` column: the size as the config writes it, or `map`.
+    size: String,
+    /// The `seed` column: `worlds.seed_base + e`.
+    seed: u64,
+}
+
+impl EpisodePlan {
+    /// Episode `e`: kind `e mod kinds`, size `(e / kinds) mod sizes`, seed `seed_base + e`, or
+    /// map `(e / map_every) mod maps` on every `map_every`-th episode when maps are given.
+    fn for_episode(cfg: &TrainConfig, maps: Option<&[PathBuf]>, e: u64) -> Result<Self> {
+        let w = &cfg.worlds;
+        let kinds = w.kinds.len() as u64;
+        let seed = w.seed_base + e;
+        let on_map = maps.filter(|_| w.map_every > 0 && (e + 1).is_multiple_of(w.map_every));
+        if let Some(m) = on_map {
+            let path = m[(e / w.map_every) as usize % m.len()].clone();
+            return Ok(Self {
+                name: path.display().to_string(),
+                world: WorldSource::MapFile(path),
+                size: "map".into(),
+                seed,
+            });
+        }
+        let kind = &w.kinds[(e % kinds) as usize];
+        let size = &w.sizes[((e / kinds) % w.sizes.len() as u64) as usize];
+        // Both were checked when the config was parsed ([`TrainConfig::parse`]).
+        let world = WorldSource::Generated { kind: kind.parse()?, size: size.parse()?, seed };
+        Ok(Self { world, name: kind.clone(), size: size.clone(), seed })
+    }
+}
+
+/// The gradient steps after one episode of `decisions` decisions: imitation steps during the
+/// warm-up, SAC steps once the replay buffer is full enough; their mean losses.
+fn learn(
+    cfg: &TrainConfig,
+    learner: &mut Learner,
+    replay: &Replay,
+    rng: &mut ChaCha8Rng,
+    imitation: bool,
+    decisions: usize,
+) -> StepStats {
+    let updates = if imitation {
+        cfg.imitation.updates_per_episode
+    } else if replay.len() >= cfg.sac.min_buffer {
+        ((decisions as f64 * cfg.sac.updates_per_decision) as u64)
+            .min(cfg.sac.max_updates_per_episode)
+    } else {
+        0
+    };
+    let mut sum = StepStats::default();
+    for _ in 0..updates {
+        let batch = replay.sample(cfg.sac.batch, rng);
+        let s = if imitation {
+            learner.imitation_step(&batch, cfg.imitation.lr, &cfg.sac)
+        } else {
+            learner.sac_step(&batch, &cfg.sac)
+        };
+        sum.q_loss += s.q_loss;
+        sum.policy_loss += s.policy_loss;
+        sum.entropy += s.entropy;
+        sum.imitation_loss += s.imitation_loss;
+    }
+    let k = updates.max(1) as f64;
+    StepStats {
+        q_loss: sum.q_loss / k,
+        policy_loss: sum.policy_loss / k,
+        entropy: sum.entropy / k,
+        imitation_loss: sum.imitation_loss / k,
+    }
+}
+
 fn append(path: &Path, line: &str) -> Result<()> {
     use std::io::Write;
-    let mut f = std::fs::OpenOptions::new()
-        .append(true)
-        .open(path)
-        .map_err(|e| Error::Output { path: path.into(), message: e.to_string() })?;
-    f.write_all(line.as_bytes())
-        .map_err(|e| Error::Output { path: path.into(), message: e.to_string() })
+    let mut f =
+        std::fs::OpenOptions::new().append(true).open(path).map_err(|e| Error::write(path, e))?;
+    f.write_all(line.as_bytes()).map_err(|e| Error::write(path, e))
 }
 
 /// A one-line summary of logs (for the command's final message).

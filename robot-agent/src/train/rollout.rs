@@ -59,14 +59,10 @@ pub fn rollout(
     // After every step: the frontier points the last decision saw and the distance so far.
     let mut after: Vec<(HashSet<(i64, i64)>, f64)> = Vec::new();
     let done = ep.run_planned(|e| {
-        let pts = e.agent.frontiers.points().map(|c| (c.x, c.y)).collect();
+        let pts = e.agent.model.frontiers.points().map(|c| (c.x, c.y)).collect();
         after.push((pts, e.sim.metrics().distance_m));
     })?;
-    let steps = std::mem::take(
-        &mut *trace
-            .lock()
-            .map_err(|_| crate::error::Error::Train("the decision trace was poisoned".into()))?,
-    );
+    let steps = std::mem::take(&mut *trace.lock().map_err(|_| crate::error::Error::TracePoisoned)?);
     let distance_m = ep.sim.metrics().distance_m;
     // `after[t]` follows decision t (the last entry may follow no decision when the episode
     // ended by coverage). A transition t is rewarded with the distance of its move and the

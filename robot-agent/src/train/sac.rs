@@ -63,7 +63,7 @@ fn scalar(t: Tensor<1>) -> f64 {
 }
 
 fn ck_err(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Train(format!("checkpoint {}: {e}", path.display()))
+    Error::Checkpoint { path: path.into(), source: e.to_string().into() }
 }
 
 impl Learner {

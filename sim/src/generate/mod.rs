@@ -113,6 +113,18 @@ impl WorldSize {
     }
 }
 
+impl fmt::Display for WorldSize {
+    /// The name [`FromStr`] reads: `small`, `medium`, `large`, or `WxH` in metres.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            WorldSize::Small => f.write_str("small"),
+            WorldSize::Medium => f.write_str("medium"),
+            WorldSize::Large => f.write_str("large"),
+            WorldSize::Custom { width_m, height_m } => write!(f, "{width_m}x{height_m}"),
+        }
+    }
+}
+
 impl FromStr for WorldSize {
     type Err = Error;
 
@@ -158,7 +170,7 @@ pub fn generate(kind: WorldKind, size: WorldSize, seed: u64) -> Result<World> {
         resolution_m: CELL_M,
         origin: Point2::default(),
     };
-    World::new(kind.name(), obstacles.rasterise(spec), start)
+    World::generated(kind, obstacles.rasterise(spec), start)
 }
 
 /// Rounds to the nearest multiple of the cell size, so axis-aligned walls rasterise exactly.
@@ -311,6 +323,9 @@ mod tests {
     fn sizes_parse_and_reject_nonsense() {
         assert_eq!("large".parse::<WorldSize>().unwrap().dimensions_m(), (130.0, 100.0));
         assert_eq!("100x70".parse::<WorldSize>().unwrap().dimensions_m(), (100.0, 70.0));
+        for s in ["small", "medium", "large", "100x70", "20.5x400"] {
+            assert_eq!(s.parse::<WorldSize>().unwrap().to_string(), s, "Display reads back");
+        }
         for bad in ["huge", "10x10", "axb", "100", "100x9999"] {
             let e = bad.parse::<WorldSize>().unwrap_err().to_string();
             assert!(e.contains("bad size"), "{e}");

@@ -19,12 +19,13 @@
 
 pub mod rrt;
 
-use super::greedy::GreedyUtility;
 use super::visibility::visible_frontier;
-use super::{Choice, PlanView, Planner, keep_goal, towards};
+use super::{Choice, Planner, keep_goal, towards};
 use crate::belief::CellBox;
 use crate::graph::NodeId;
 use crate::graph::edge_check::segment_is_free;
+use crate::guidance::local_goal;
+use crate::world_model::PlanView;
 use fare_sim::{CellIndex, Point2};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -32,7 +33,8 @@ use rrt::{Rrt, SampleBox};
 use std::collections::HashMap;
 
 /// Parameters of [`DsvpLike`] (`[planner.dsvp]` in the planner TOML).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct DsvpParams {
     /// Side of the local horizon square centred on the robot, metres.
     pub horizon_m: f64,
@@ -140,12 +142,6 @@ impl DsvpLike {
     }
 }
 
-/// Global stage: the frontier viewpoint with the best utility per metre of path (the greedy
-/// planner's pick).
-fn global_goal(view: &PlanView<'_>) -> Option<NodeId> {
-    GreedyUtility.choose(view).map(|c| c.goal)
-}
-
 impl Planner for DsvpLike {
     fn name(&self) -> &'static str {
         "dsvp"
@@ -157,7 +153,8 @@ impl Planner for DsvpLike {
         }
         let goal = match self.local_goal(view) {
             Some(g) => g,
-            None => global_goal(view)?,
+            // Global stage: the frontier viewpoint with the best utility per metre of path.
+            None => local_goal(view)?,
         };
         self.goal = Some(goal);
         towards(view, goal)
@@ -171,7 +168,7 @@ impl Planner for DsvpLike {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planner::testutil::{explored_episode, plan_view};
+    use crate::testutil::{explored_episode, plan_view};
 
     #[test]
     fn the_waypoint_is_a_graph_neighbour_heading_for_a_frontier_viewpoint() {

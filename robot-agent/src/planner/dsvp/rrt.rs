@@ -89,13 +89,13 @@ impl Rrt {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planner::testutil::explored_episode;
+    use crate::testutil::explored_episode;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
-    fn tree(kind: &str, seed: u64) -> (Rrt, crate::planner::testutil::Explored) {
+    fn tree(kind: &str, seed: u64) -> (Rrt, crate::testutil::Explored) {
         let x = explored_episode(kind, 20);
-        let a = &x.ep.agent;
+        let a = &x.ep.agent.model;
         let root = a.graph.node(a.robot()).pos;
         let spec = a.belief.spec();
         let (w, h) = spec.extent_m();
@@ -109,7 +109,7 @@ mod tests {
     fn edges_never_cross_occupied_or_unknown_cells() {
         for kind in ["indoor", "forest", "warehouse"] {
             let (t, x) = tree(kind, 5);
-            let belief = &x.ep.agent.belief;
+            let belief = &x.ep.agent.model.belief;
             assert!(t.vertices.len() > 20, "{kind}: the tree grew ({})", t.vertices.len());
             for (a, b) in t.edges() {
                 assert!(a.distance(b) <= 2.0 + 1e-9);

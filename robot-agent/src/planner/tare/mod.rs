@@ -23,16 +23,18 @@ pub mod set_cover;
 
 use super::tour::{TourCosts, open_tour};
 use super::visibility::visible_frontier;
-use super::{Choice, PlanView, Planner, keep_goal, towards};
+use super::{Choice, Planner, keep_goal, towards};
 use crate::belief::CellBox;
 use crate::graph::NodeId;
+use crate::graph::paths::distances_within;
+use crate::world_model::PlanView;
 use fare_sim::{CellIndex, Point2};
 use set_cover::greedy_set_cover;
-use std::cmp::Reverse;
-use std::collections::{BTreeMap, BinaryHeap, HashMap};
+use std::collections::{BTreeMap, HashMap};
 
 /// Parameters of [`TareLike`] (`[planner.tare]` in the planner TOML).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct TareParams {
     /// Side of the local horizon square centred on the robot, metres.
     pub horizon_m: f64,
@@ -81,37 +83,17 @@ fn in_square(c: Point2, side_m: f64, p: Point2) -> bool {
 }
 
 /// Graph path lengths from `from` to each of `targets`, over nodes `allow` accepts (`from`
-/// always); `INFINITY` where none exists. Dijkstra, stopped once every target is settled.
+/// always); `INFINITY` where none exists.
 fn graph_distances(
     view: &PlanView<'_>,
     from: NodeId,
     targets: &[NodeId],
     allow: impl Fn(NodeId) -> bool,
 ) -> Vec<f64> {
-    let mut dist: HashMap<u32, f64> = HashMap::from([(from.0, 0.0)]);
-    let mut left = targets.iter().filter(|t| **t != from).count();
-    // Non-negative floats order like their bit patterns, so the heap key is exact.
-    let mut heap = BinaryHeap::from([Reverse((0f64.to_bits(), from.0))]);
-    while let Some(Reverse((bits, u))) = heap.pop() {
-        let d = f64::from_bits(bits);
-        if dist.get(&u).is_some_and(|&best| d > best) {
-            continue;
-        }
-        if u != from.0 && targets.contains(&NodeId(u)) {
-            left -= 1;
-            if left == 0 {
-                break;
-            }
-        }
-        for &(v, w) in &view.graph.node(NodeId(u)).neighbors {
-            let nd = d + w;
-            if allow(v) && dist.get(&v.0).is_none_or(|&best| nd < best) {
-                dist.insert(v.0, nd);
-                heap.push(Reverse((nd.to_bits(), v.0)));
-            }
-        }
-    }
-    targets.iter().map(|t| dist.get(&t.0).copied().unwrap_or(f64::INFINITY)).collect()
+    distances_within(view.graph, from, targets, allow)
+        .into_iter()
+        .map(|d| d.unwrap_or(f64::INFINITY))
+        .collect()
 }
 
 impl TareLike {
@@ -237,7 +219,7 @@ impl Planner for TareLike {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planner::testutil::{explored_episode, plan_view};
+    use crate::testutil::{explored_episode, plan_view};
 
     #[test]
     fn the_local_cover_sees_every_frontier_point_the_horizon_can_see() {

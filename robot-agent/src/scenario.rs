@@ -1,0 +1,185 @@
+//! Scenarios: the world an episode runs in and the agent configuration for it, from a plain
+//! spec — a generated world (kind, size, seed) or a map file — with optional overrides (a
+//! planner TOML, a decision cap).
+//!
+//! This is the one place that turns a world's name into a world and picks the embedded
+//! planner defaults for it (by what the world is, [`World::kind`]): `explore`, `graph`,
+//! `bench`, `train`, `run` and the `sim` binary all come through here.
+
+use crate::config::{AgentConfig, ConfigBase};
+use crate::error::{Error, Result};
+use fare_sim::World;
+use fare_sim::generate::{WorldKind, WorldSize, generate};
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// Where a world comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum WorldSource {
+    /// A procedural world: the same kind, size and seed give the same world everywhere.
+    Generated {
+        /// Which generator.
+        kind: WorldKind,
+        /// How large.
+        size: WorldSize,
+        /// The generator's seed.
+        seed: u64,
+    },
+    /// A map file: `.yaml`/`.yml` (ROS map_server) or `.png` (DungeonMaps).
+    MapFile(PathBuf),
+}
+
+impl WorldSource {
+    /// The world named `name` — `indoor`, `forest`, `warehouse`, or the path of an existing
+    /// map file — with `size` and `seed` for a generated one.
+    ///
+    /// # Errors
+    /// [`Error::UnknownWorld`] when `name` is neither.
+    pub fn parse(name: &str, size: WorldSize, seed: u64) -> Result<Self> {
+        if let Ok(kind) = name.parse::<WorldKind>() {
+            return Ok(Self::Generated { kind, size, seed });
+        }
+        let path = Path::new(name);
+        if !path.exists() {
+            return Err(Error::UnknownWorld { name: name.into() });
+        }
+        Ok(Self::MapFile(path.into()))
+    }
+
+    /// Generates or reads the world.
+    ///
+    /// # Errors
+    /// [`Error::Sim`] when the map file cannot be read or the world not be generated.
+    pub fn build(&self) -> Result<World> {
+        Ok(match self {
+            Self::Generated { kind, size, seed } => generate(*kind, *size, *seed)?,
+            Self::MapFile(path) => World::from_path(path)?,
+        })
+    }
+
+    /// The seed a run on this world reports: the generator's, 0 for a map file.
+    pub fn seed(&self) -> u64 {
+        match self {
+            Self::Generated { seed, .. } => *seed,
+            Self::MapFile(_) => 0,
+        }
+    }
+
+    /// Whether this is a DungeonMaps PNG (whose distances are also given in pixels).
+    pub fn is_dungeon_png(&self) -> bool {
+        match self {
+            Self::Generated { .. } => false,
+            Self::MapFile(path) => path
+                .extension()
+                .and_then(|e| e.to_str())
+                .is_some_and(|e| e.eq_ignore_ascii_case("png")),
+        }
+    }
+}
+
+impl fmt::Display for WorldSource {
+    /// The kind's name, or the map file's path as given.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Generated { kind, .. } => f.write_str(kind.name()),
+            Self::MapFile(path) => write!(f, "{}", path.display()),
+        }
+    }
+}
+
+/// A scenario as asked for: the world, and what to change in its embedded planner defaults.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScenarioSpec {
+    /// The world.
+    pub world: WorldSource,
+    /// A planner TOML whose keys override the embedded defaults for this kind of world.
+    pub config: Option<PathBuf>,
+    /// Override of `episode.max_steps` (at least 1).
+    pub max_steps: Option<u32>,
+}
+
+/// A world and the agent configuration to explore it with.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// The world.
+    pub world: World,
+    /// The checked configuration: the embedded default for what the world is
+    /// ([`ConfigBase::for_world`]), the spec's overrides on top.
+    pub config: AgentConfig,
+}
+
+impl ScenarioSpec {
+    /// `world` with its embedded defaults as they are.
+    pub fn new(world: WorldSource) -> Self {
+        Self { world, config: None, max_steps: None }
+    }
+
+    /// Builds the world and its configuration.
+    ///
+    /// # Errors
+    /// The world's ([`WorldSource::build`]) or the configuration's ([`AgentConfig::load`]).
+    pub fn build(&self) -> Result<Scenario> {
+        let world = self.world.build()?;
+        let mut config =
+            AgentConfig::load(ConfigBase::for_world(world.kind), self.config.as_deref())?;
+        if let Some(n) = self.max_steps {
+            config.max_steps = n.max(1);
+        }
+        Ok(Scenario { world, config })
+    }
+}
+
+/// Map files (`.png`, `.yaml`, `.yml`) in `dir`, sorted by path.
+///
+/// # Errors
+/// [`Error::MapFolder`] when `dir` cannot be listed, [`Error::NoMaps`] when it holds none.
+pub fn map_files(dir: &Path) -> Result<Vec<PathBuf>> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|source| Error::MapFolder { path: dir.into(), source })?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.extension()
+                .and_then(|e| e.to_str())
+                .is_some_and(|e| matches!(e, "png" | "yaml" | "yml"))
+        })
+        .filter(|p| p.to_str().is_some())
+        .collect();
+    v.sort();
+    if v.is_empty() {
+        return Err(Error::NoMaps { path: dir.into() });
+    }
+    Ok(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_name_is_a_generated_kind_or_an_existing_map_file() {
+        let w = WorldSource::parse("forest", WorldSize::Small, 3).unwrap();
+        assert_eq!(
+            w,
+            WorldSource::Generated { kind: WorldKind::Forest, size: WorldSize::Small, seed: 3 }
+        );
+        assert_eq!((w.to_string().as_str(), w.seed(), w.is_dungeon_png()), ("forest", 3, false));
+        let e = WorldSource::parse("jungle", WorldSize::Small, 3).unwrap_err();
+        assert!(e.to_string().contains("\"jungle\" is neither a world kind"), "{e}");
+        let dir = tempfile::tempdir().unwrap();
+        let yaml = dir.path().join("forest.yaml");
+        let generated = w.build().unwrap();
+        fare_sim::mapfile::ros::save(&generated, &yaml).unwrap();
+        let name = yaml.to_str().unwrap();
+        let m = WorldSource::parse(name, WorldSize::Small, 3).unwrap();
+        assert_eq!((m.to_string().as_str(), m.seed()), (name, 0));
+        // A map file named after a generated kind gets the map defaults (issue 18).
+        let s = ScenarioSpec { max_steps: Some(0), ..ScenarioSpec::new(m) }.build().unwrap();
+        assert_eq!(s.world.kind, None);
+        let map_defaults = AgentConfig::embedded(ConfigBase::Map).unwrap();
+        assert_eq!(s.config, AgentConfig { max_steps: 1, ..map_defaults });
+        let g = ScenarioSpec::new(w).build().unwrap();
+        assert_eq!(g.config, AgentConfig::embedded(ConfigBase::Forest).unwrap());
+        assert_eq!(map_files(dir.path()).unwrap(), vec![yaml]);
+        assert!(matches!(map_files(&dir.path().join("none")), Err(Error::MapFolder { .. })));
+    }
+}

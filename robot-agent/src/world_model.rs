@@ -1,0 +1,155 @@
+//! The robot's world model — what it knows after the scans so far — and [`PlanView`], the
+//! view of it that guidepost choice, every planner and the policy read.
+//!
+//! Data flows one way: the decision stages update the [`WorldModel`] (steps 2–5), guidance
+//! decides how the reasoner's path steers this decision ([`Steer`], step 6), and the planner
+//! gets both as one [`PlanView`] (step 7). Nothing here knows about planners, the policy or
+//! guidance; they all know this module.
+
+use crate::belief::{BeliefGrid, FrontierMap};
+use crate::communities::{GlobalGraph, GlobalGraphState, GlobalId};
+use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph};
+use fare_protocol::GuidepostWeights;
+use fare_sim::Point2;
+
+/// Everything the robot knows: the belief and what is derived from it, and where it stands.
+#[derive(Debug, Clone)]
+pub struct WorldModel {
+    /// Free / occupied / unknown cells.
+    pub belief: BeliefGrid,
+    /// Frontier cells and down-sampled points.
+    pub frontiers: FrontierMap,
+    /// The viewpoint graph G_t.
+    pub graph: ViewpointGraph,
+    /// Node utilities.
+    pub utility: Utility,
+    /// Shortest paths from the robot, as of the last decision.
+    pub paths: ShortestPaths,
+    /// The global belief graph (communities), refreshed when G_t changed enough.
+    pub global: GlobalGraphState,
+    robot: NodeId,
+}
+
+/// How the reasoner's path steers one decision: the global node it leads to while guidance
+/// allows following it, and the guidepost weights of the reasoner's strategy.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Steer {
+    /// The global node the reasoner's path leads to, while guidance allows following it.
+    pub target: Option<GlobalId>,
+    /// How guideposts are chosen: the followed path's weights (the reasoner's strategy), the
+    /// frontier rule [`GuidepostWeights::FRONTIER`] while no path is followed.
+    pub weights: GuidepostWeights,
+}
+
+impl Steer {
+    /// No reasoner path: local frontier guidance.
+    pub const LOCAL: Steer = Steer { target: None, weights: GuidepostWeights::FRONTIER };
+}
+
+/// What a planner may look at.
+#[derive(Debug, Clone, Copy)]
+pub struct PlanView<'a> {
+    /// The viewpoint graph.
+    pub graph: &'a ViewpointGraph,
+    /// Node utilities.
+    pub utility: &'a Utility,
+    /// Shortest paths from the robot's node.
+    pub paths: &'a ShortestPaths,
+    /// The node the robot stands on.
+    pub robot: NodeId,
+    /// The global belief graph, once built.
+    pub global: Option<&'a GlobalGraph>,
+    /// How the reasoner's path steers this decision.
+    pub steer: Steer,
+    /// The belief grid (free / occupied / unknown), for planners that check lines of sight
+    /// or grow trees in known free space.
+    pub belief: &'a BeliefGrid,
+    /// Frontier cells and their down-sampled points.
+    pub frontiers: &'a FrontierMap,
+}
+
+impl WorldModel {
+    /// A world model that knows nothing yet, from its empty parts, with the robot on a node
+    /// of its own at `start`.
+    pub fn new(
+        belief: BeliefGrid,
+        frontiers: FrontierMap,
+        mut graph: ViewpointGraph,
+        utility: Utility,
+        global: GlobalGraphState,
+        start: Point2,
+    ) -> Self {
+        let robot = graph.add_extra_node(start);
+        Self { belief, frontiers, graph, utility, paths: ShortestPaths::default(), global, robot }
+    }
+
+    /// The node the robot stands on.
+    pub fn robot(&self) -> NodeId {
+        self.robot
+    }
+
+    /// The view planners read, steered by `steer`.
+    pub fn view(&self, steer: Steer) -> PlanView<'_> {
+        PlanView {
+            graph: &self.graph,
+            utility: &self.utility,
+            paths: &self.paths,
+            robot: self.robot,
+            global: self.global.current(),
+            steer,
+            belief: &self.belief,
+            frontiers: &self.frontiers,
+        }
+    }
+
+    /// Records that the robot has reached `node`.
+    pub fn arrive(&mut self, node: NodeId) {
+        self.robot = node;
+        self.utility.mark_visited(node);
+    }
+
+    /// Puts the robot on the viewpoint nearest `pos` (for hardware, where the robot may not
+    /// stop exactly on the node it was sent to). Keeps the current node if none is closer.
+    pub fn relocate(&mut self, pos: Point2) {
+        let cur = self.graph.node(self.robot).pos.distance(pos);
+        let best = self
+            .graph
+            .nodes()
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| n.active)
+            .min_by(|a, b| a.1.pos.distance(pos).total_cmp(&b.1.pos.distance(pos)))
+            .map(|(i, n)| (NodeId(i as u32), n.pos.distance(pos)));
+        if let Some((id, d)) = best
+            && d + 1e-9 < cur
+        {
+            self.arrive(id);
+        }
+    }
+
+    /// Rebuilds the global belief graph now, on the graph and paths of the last decision.
+    pub fn refresh_global(&mut self) {
+        self.global.refresh(&self.graph, &self.utility, &self.paths, self.robot);
+    }
+}
+
+impl PlanView<'_> {
+    /// Reachable nodes other than the robot's with positive utility, as (node, utility,
+    /// path length in metres), in node order.
+    pub fn frontier_nodes(&self) -> impl Iterator<Item = (NodeId, u32, f64)> + '_ {
+        (0..self.graph.nodes().len() as u32).map(NodeId).filter(|&n| n != self.robot).filter_map(
+            |n| {
+                let u = self.utility.value(n);
+                if u == 0 {
+                    return None;
+                }
+                self.paths.distance(n).map(|d| (n, u, d))
+            },
+        )
+    }
+
+    /// The same view with local frontier guidance ([`Steer::LOCAL`]).
+    pub fn local(&self) -> Self {
+        Self { steer: Steer::LOCAL, ..*self }
+    }
+}
