@@ -16,7 +16,7 @@ fn half_explored(planner: PlannerKind) -> (Episode, InlineReasoner) {
     let world = generate(WorldKind::Indoor, WorldSize::Large, 1).unwrap();
     let cfg = AgentConfig::embedded(ConfigBase::Indoor).unwrap();
     let mut ep = Episode::new(world, &cfg, planner.build().unwrap());
-    let mut inline = InlineReasoner::new(Default::default());
+    let mut inline = InlineReasoner::for_environment(None);
     while ep.sim.coverage() < 0.5 {
         if ep.step_linked(&mut inline).unwrap().is_some() {
             break;

@@ -130,7 +130,8 @@ impl Episode {
     /// One step with a source of reasoner paths around the decision (see
     /// [`GuidanceSource`]: the Zenoh link or the inline reasoner).
     pub fn step_linked(&mut self, link: &mut dyn GuidanceSource) -> Result<Option<DoneReason>> {
-        link.before_decision(&mut self.agent, self.now());
+        let now = self.now();
+        link.before_decision(&mut self.agent, now);
         let before = self.decisions.len();
         let r = self.step()?;
         if self.decisions.len() > before {

@@ -116,9 +116,11 @@ struct Job {
     planner: PlannerKind,
 }
 
-/// What one episode gave: its summary and exploration curve (distance m, explored fraction),
-/// or the error that stopped it.
-type Outcome = std::result::Result<(RunSummary, Vec<(f64, f64)>), String>;
+/// An exploration curve: (distance m, explored fraction) samples.
+type Curve = Vec<(f64, f64)>;
+
+/// What one episode gave: its summary and exploration curve, or the error that stopped it.
+type Outcome = std::result::Result<(RunSummary, Curve), String>;
 
 /// Runs the benchmark; returns the per-episode summaries in job order.
 pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
@@ -221,11 +223,10 @@ fn run_jobs(
 
 /// `results.csv` (one row per job, failures and errors kept), the summaries of the episodes
 /// that ran, and a curve per job (`None` where it did not run).
-#[allow(clippy::type_complexity)]
 fn results_csv(
     jobs: &[Job],
     results: Vec<Option<Outcome>>,
-) -> (String, Vec<(Job, RunSummary)>, Vec<Option<Vec<(f64, f64)>>>) {
+) -> (String, Vec<(Job, RunSummary)>, Vec<Option<Curve>>) {
     let mut summaries = Vec::new();
     let mut curves = Vec::new();
     let mut csv = String::from(
@@ -295,7 +296,7 @@ fn episode(
     protocol: Protocol,
     job: &Job,
     first_world: &WorldSource,
-) -> Result<(RunSummary, Vec<(f64, f64)>)> {
+) -> Result<(RunSummary, Curve)> {
     let spec =
         ScenarioSpec { world: job.world.clone(), config: args.config.clone(), max_steps: None };
     let Scenario { world, config: mut cfg } = spec.build()?;
@@ -340,7 +341,7 @@ fn planner_color(p: PlannerKind) -> [u8; 3] {
 /// `coverage_<world>.png`: explored fraction against distance, one band per planner.
 fn charts(
     jobs: &[Job],
-    curves: &[Option<Vec<(f64, f64)>>],
+    curves: &[Option<Curve>],
     planners: &[PlannerKind],
     out: &Path,
 ) -> Result<()> {

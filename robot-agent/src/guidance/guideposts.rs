@@ -89,7 +89,7 @@ pub fn guideposts(view: &PlanView<'_>, follow_reasoner: bool) -> Guideposts {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planner::testutil::{explored_episode, plan_view};
+    use crate::testutil::{explored_episode, plan_view};
 
     fn score(u: u32, d: f64, exponent: f64) -> f64 {
         f64::from(u).powf(exponent) / d.max(1e-6)

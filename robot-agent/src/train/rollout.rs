@@ -8,7 +8,7 @@ use crate::episode::{DoneReason, Episode};
 use crate::error::Result;
 use crate::planner::rl::{RlPlanner, Trace};
 use crate::policy::Policy;
-use crate::policy::guidepost::deviation_reward;
+use crate::policy::deviation::deviation_reward;
 use fare_sim::World;
 use rand_chacha::ChaCha8Rng;
 use std::collections::HashSet;
