@@ -13,11 +13,18 @@ use fare_reasoner::strategy::weights::weights_for;
 fn main() {
     // A corridor of five regions: the robot in region 0, the far end still unexplored and
     // rich, a small unexplored side room (4) off region 1.
-    let node = |id, x, y, utility| GraphNode { id, x, y, utility, explored: utility == 0, members: 20 };
+    let node =
+        |id, x, y, utility| GraphNode { id, x, y, utility, explored: utility == 0, members: 20 };
     let graph = GlobalGraphMsg {
         header: Header::new("r1", 1, 0),
         robot_node: 0,
-        nodes: vec![node(0, 0.0, 0.0, 0), node(1, 8.0, 0.0, 0), node(2, 16.0, 0.0, 0), node(3, 24.0, 0.0, 90), node(4, 8.0, 6.0, 6)],
+        nodes: vec![
+            node(0, 0.0, 0.0, 0),
+            node(1, 8.0, 0.0, 0),
+            node(2, 16.0, 0.0, 0),
+            node(3, 24.0, 0.0, 90),
+            node(4, 8.0, 6.0, 6),
+        ],
         edges: vec![
             GraphEdge { a: 0, b: 1, cost_m: 8.0 },
             GraphEdge { a: 1, b: 2, cost_m: 8.0 },
@@ -29,7 +36,8 @@ fn main() {
 
     // The default weights: utility gained per metre of path.
     let w = HeuristicWeights::default();
-    let path = answer(&graph, &memory, &w, "heuristic-default", 1, 0).expect("something is unexplored");
+    let path =
+        answer(&graph, &memory, &w, "heuristic-default", 1, 0).expect("something is unexplored");
     println!("default weights: path {:?} to the rich end of the corridor", path.nodes);
     check_path_against_graph(&path, &graph).expect("every answer checks against its graph");
     assert_eq!(path.nodes, vec![0, 1, 2, 3]);

@@ -25,15 +25,28 @@ fn main() -> anyhow::Result<()> {
     // A map file gets the embedded map defaults (configs/planner/map.toml).
     let scenario = ScenarioSpec::new(WorldSource::MapFile(map)).build()?;
     let spec = scenario.world.grid.spec;
-    println!("{}: {} x {} cells of {} m", scenario.world.name, spec.width, spec.height, spec.resolution_m);
+    println!(
+        "{}: {} x {} cells of {} m",
+        scenario.world.name, spec.width, spec.height, spec.resolution_m
+    );
     let mut ep = Episode::new(scenario.world, &scenario.config, PlannerKind::Greedy.build()?);
     let done = ep.run(|e| {
         if e.sim.metrics().steps % 50 == 0 {
-            println!("  {} decisions, {:.0}% explored", e.sim.metrics().steps, e.sim.coverage() * 100.0);
+            println!(
+                "  {} decisions, {:.0}% explored",
+                e.sim.metrics().steps,
+                e.sim.coverage() * 100.0
+            );
         }
     })?;
     let m = ep.sim.metrics();
-    println!("{}: {:.1} m in {} decisions, {:.1}% explored", done.name(), m.distance_m, m.steps, ep.sim.coverage() * 100.0);
+    println!(
+        "{}: {:.1} m in {} decisions, {:.1}% explored",
+        done.name(),
+        m.distance_m,
+        m.steps,
+        ep.sim.coverage() * 100.0
+    );
     assert!(m.distance_m > 0.0 && ep.sim.coverage() > 0.0, "the robot moved and saw something");
     Ok(())
 }

@@ -68,7 +68,13 @@ fn main() -> anyhow::Result<()> {
                 let coverage = s.coverage.map_or("?".into(), |c| format!("{:.1}%", c * 100.0));
                 println!(
                     "decision {:>4}: {:?}, {} guided / {} fallback, {} paths, {coverage} explored, at ({:.1}, {:.1})",
-                    s.decisions, s.mode, s.guided_steps, s.fallback_steps, s.paths_received, s.pose.x, s.pose.y
+                    s.decisions,
+                    s.mode,
+                    s.guided_steps,
+                    s.fallback_steps,
+                    s.paths_received,
+                    s.pose.x,
+                    s.pose.y
                 );
             }
             Err(e) => println!("rejected a status message: {e}"),

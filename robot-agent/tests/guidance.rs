@@ -106,7 +106,10 @@ fn stale_paths_stop_guiding() {
         assert!(gd.target(ep.agent.model.global.current(), T0).is_some());
         gd.end_decision(true);
     }
-    assert!(gd.target(ep.agent.model.global.current(), T0).is_some(), "3 decisions old is still fresh");
+    assert!(
+        gd.target(ep.agent.model.global.current(), T0).is_some(),
+        "3 decisions old is still fresh"
+    );
     gd.end_decision(true);
     assert_eq!(gd.target(ep.agent.model.global.current(), T0), None);
     let why = &gd.events.last().unwrap().reason;

@@ -53,12 +53,7 @@ fn sac() -> SacConfig {
 
 /// A teacher-driven episode on the small `world_seed` world of `kind` (untrained policy from
 /// `model_seed`, rollout rng from `rng_seed`).
-fn teacher_rollout(
-    kind: WorldKind,
-    world_seed: u64,
-    model_seed: u64,
-    rng_seed: u64,
-) -> Rollout {
+fn teacher_rollout(kind: WorldKind, world_seed: u64, model_seed: u64, rng_seed: u64) -> Rollout {
     let world = generate(kind, WorldSize::Small, world_seed).unwrap();
     let cfg = AgentConfig::embedded(ConfigBase::from(kind)).unwrap();
     let policy = Policy::from_model(untrained(model_seed), cpu());
@@ -183,8 +178,7 @@ fn a_short_training_run_lowers_the_critic_loss() {
 
 #[test]
 fn train_command_writes_its_outputs_and_resumes() {
-    let mut cfg =
-        TrainConfig::parse(fare_agent::train::EMBEDDED_CONFIG, "embedded").unwrap();
+    let mut cfg = TrainConfig::parse(fare_agent::train::EMBEDDED_CONFIG, "embedded").unwrap();
     cfg.net = small_net();
     cfg.worlds.sizes = vec!["24x20".into()];
     cfg.imitation.episodes = 1;

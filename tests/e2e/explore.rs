@@ -205,7 +205,10 @@ fn bad_input_fails_with_a_message_naming_the_problem() {
         (vec!["--world", broken.to_str().unwrap()], "broken.png"),
         (vec!["--world", "jungle"], "neither a world kind"),
         (vec!["--world", "indoor", "--size", "huge"], "bad size"),
-        (vec!["--world", "indoor", "--planner", "teleport"], "invalid value 'teleport' for '--planner"),
+        (
+            vec!["--world", "indoor", "--planner", "teleport"],
+            "invalid value 'teleport' for '--planner",
+        ),
         (
             vec!["--world", "indoor", "--config", bad_cfg.to_str().unwrap()],
             "graph.node_resolution_m must be",

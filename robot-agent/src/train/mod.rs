@@ -120,21 +120,9 @@ fn train_device() -> burn::prelude::Device {
 /// Trains as `cfg` says; returns the episode logs of this invocation.
 pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> {
     let out = &opts.out;
-    std::fs::create_dir_all(out).map_err(|e| Error::write(out, e))?;
     let maps = opts.maps.as_deref().map(map_files).transpose()?;
-    let device = train_device();
-    device.seed(cfg.seed);
     let ck = out.join("checkpoint");
-    let mut learner = if ck.join("state.json").exists() {
-        tracing::info!(checkpoint = %ck.display(), "resuming");
-        Learner::load(&ck, cfg.net, &cfg.sac, device.clone())?
-    } else {
-        Learner::new(cfg.net, &cfg.sac, device.clone())
-    };
-    let csv_path = out.join("train.csv");
-    if learner.state.episodes == 0 || !csv_path.exists() {
-        std::fs::write(&csv_path, CSV_HEADER).map_err(|e| Error::write(&csv_path, e))?;
-    }
+    let (mut learner, csv_path) = open_run(cfg, out, &ck)?;
     let total = cfg.imitation.episodes + cfg.sac.episodes;
     let first = learner.state.episodes;
     let last = opts.max_episodes.map_or(total, |m| total.min(first + m));
@@ -156,39 +144,8 @@ pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> 
         note: format!("robot-agent train --config {}", opts.config_name),
     };
     for e in first..last {
-        let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed ^ e.wrapping_mul(0x9E37_79B9_7F4A_7C15));
         let plan = EpisodePlan::for_episode(cfg, maps.as_deref(), e)?;
-        let Scenario { world, config: agent_cfg } =
-            ScenarioSpec::new(plan.world.clone()).build()?;
-        let follow = rng.random::<f64>() < cfg.worlds.reasoner_share;
-        let imitation = e < cfg.imitation.episodes;
-        let policy = Policy::from_model(
-            learner.model(meta(&learner)),
-            learner.device().clone().without_autodiff(),
-        );
-        let acting = if imitation { Acting::Teacher } else { Acting::Policy };
-        let r = rollout(world, &agent_cfg, policy, follow, acting, rng.clone(), &cfg.reward)?;
-        for t in &r.transitions {
-            replay.push(t.clone());
-        }
-        let stats = learn(cfg, &mut learner, &replay, &mut rng, imitation, r.decisions);
-        learner.state.episodes = e + 1;
-        let log = EpisodeLog {
-            episode: e,
-            phase: if imitation { "imitation" } else { "sac" },
-            world: plan.name,
-            size: plan.size,
-            seed: plan.seed,
-            mode: if follow { "fare" } else { "rl" },
-            ret: r.ret,
-            distance_m: r.distance_m,
-            decisions: r.decisions,
-            done: r.done.name(),
-            mean_deviation: r.mean_deviation,
-            stats,
-            alpha: learner.state.log_alpha.exp(),
-            wall_s: started.elapsed().as_secs_f64(),
-        };
+        let log = train_episode(cfg, &mut learner, &mut replay, plan, e, &meta, started)?;
         append(&csv_path, &log.csv_row())?;
         bar.inc(1);
         bar.set_message(format!(
@@ -205,6 +162,69 @@ pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> 
     }
     bar.finish_and_clear();
     Ok(logs)
+}
+
+/// The output folder, the learner (resumed from the checkpoint in `ck` when there is one)
+/// and `train.csv` (with its header when the run starts afresh).
+fn open_run(cfg: &TrainConfig, out: &Path, ck: &Path) -> Result<(Learner, PathBuf)> {
+    std::fs::create_dir_all(out).map_err(|e| Error::write(out, e))?;
+    let device = train_device();
+    device.seed(cfg.seed);
+    let learner = if ck.join("state.json").exists() {
+        tracing::info!(checkpoint = %ck.display(), "resuming");
+        Learner::load(ck, cfg.net, &cfg.sac, device.clone())?
+    } else {
+        Learner::new(cfg.net, &cfg.sac, device.clone())
+    };
+    let csv_path = out.join("train.csv");
+    if learner.state.episodes == 0 || !csv_path.exists() {
+        std::fs::write(&csv_path, CSV_HEADER).map_err(|e| Error::write(&csv_path, e))?;
+    }
+    Ok((learner, csv_path))
+}
+
+/// Episode `e` on the world of `plan`: a rollout of the current policy (the teacher acting
+/// during the warm-up), its transitions into the replay buffer, then the gradient steps.
+fn train_episode(
+    cfg: &TrainConfig,
+    learner: &mut Learner,
+    replay: &mut Replay,
+    plan: EpisodePlan,
+    e: u64,
+    meta: &impl Fn(&Learner) -> ModelMeta,
+    started: Instant,
+) -> Result<EpisodeLog> {
+    let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed ^ e.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    let Scenario { world, config: agent_cfg } = ScenarioSpec::new(plan.world).build()?;
+    let follow = rng.random::<f64>() < cfg.worlds.reasoner_share;
+    let imitation = e < cfg.imitation.episodes;
+    let policy = Policy::from_model(
+        learner.model(meta(learner)),
+        learner.device().clone().without_autodiff(),
+    );
+    let acting = if imitation { Acting::Teacher } else { Acting::Policy };
+    let r = rollout(world, &agent_cfg, policy, follow, acting, rng.clone(), &cfg.reward)?;
+    for t in &r.transitions {
+        replay.push(t.clone());
+    }
+    let stats = learn(cfg, learner, replay, &mut rng, imitation, r.decisions);
+    learner.state.episodes = e + 1;
+    Ok(EpisodeLog {
+        episode: e,
+        phase: if imitation { "imitation" } else { "sac" },
+        world: plan.name,
+        size: plan.size,
+        seed: plan.seed,
+        mode: if follow { "fare" } else { "rl" },
+        ret: r.ret,
+        distance_m: r.distance_m,
+        decisions: r.decisions,
+        done: r.done.name(),
+        mean_deviation: r.mean_deviation,
+        stats,
+        alpha: learner.state.log_alpha.exp(),
+        wall_s: started.elapsed().as_secs_f64(),
+    })
 }
 
 /// The world of one training episode, as the config's cycle picks it.
