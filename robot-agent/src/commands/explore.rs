@@ -76,13 +76,9 @@ impl ReasonerLink {
             _ => open_session(zenoh_config(args.zenoh_config.as_deref())?)?,
         };
         #[cfg(feature = "embedded-reasoner")]
-        let embedded = match args.reasoner {
-            ReasonerMode::Embedded => Some(crate::link::EmbeddedReasoner::start(
-                session.clone(),
-                fare_reasoner::service::ServiceConfig::default(),
-            )?),
-            _ => None,
-        };
+        let embedded = (args.reasoner == ReasonerMode::Embedded)
+            .then(|| crate::link::EmbeddedReasoner::start_default(session.clone()))
+            .transpose()?;
         let mut link = Link::open(session, &args.robot_id)?;
         if let Some(d) = description {
             link.set_description(d)?;

@@ -46,13 +46,9 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
     let cfg = AgentConfig::load(ConfigBase::Map, args.config.as_deref())?;
     let session = open_session(zenoh_config(args.zenoh_config.as_deref())?)?;
     #[cfg(feature = "embedded-reasoner")]
-    let embedded = match args.reasoner {
-        RunReasoner::Embedded => Some(crate::link::EmbeddedReasoner::start(
-            session.clone(),
-            fare_reasoner::service::ServiceConfig::default(),
-        )?),
-        _ => None,
-    };
+    let embedded = (args.reasoner == RunReasoner::Embedded)
+        .then(|| crate::link::EmbeddedReasoner::start_default(session.clone()))
+        .transpose()?;
     let mut link = match args.reasoner {
         RunReasoner::None => None,
         _ => Some(Link::open(session.clone(), &args.robot_id)?),

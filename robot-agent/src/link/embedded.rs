@@ -13,6 +13,11 @@ pub struct EmbeddedReasoner {
 }
 
 impl EmbeddedReasoner {
+    /// Starts the reasoner service with its defaults (the heuristic, no LLM) on `session`.
+    pub fn start_default(session: zenoh::Session) -> Result<Self> {
+        Self::start(session, ServiceConfig::default())
+    }
+
     /// Starts the reasoner service on `session` in a thread of its own.
     pub fn start(session: zenoh::Session, cfg: ServiceConfig) -> Result<Self> {
         let (stop, rx) = watch::channel(false);
