@@ -19,6 +19,8 @@
 //! - [`keys`]: the key expressions, with the robot id in them so that one reasoner serves many
 //!   robots.
 //! - [`error`]: [`ProtocolError`] for the codec, wrapping [`ValidationError`] for the rules.
+//! - [`input`]: reading files that come from outside (maps, configs, models): a regular file,
+//!   under a size cap, before any byte is read.
 //!
 //! | key                          | message            | from → to               | limit   |
 //! |------------------------------|--------------------|-------------------------|---------|
@@ -73,6 +75,7 @@
 
 pub mod codec;
 pub mod error;
+pub mod input;
 pub mod keys;
 pub mod messages;
 pub mod validate;
