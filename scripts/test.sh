@@ -4,10 +4,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-echo "== python test requirements (.venv: networkx, the independent check of our communities)"
-if ! .venv/bin/python -c 'import networkx; assert networkx.__version__ == "3.6.1"' 2>/dev/null; then
+echo "== python test requirements (.venv: scripts/python-requirements.txt; ~370 MB, once)"
+# Reinstalled only when the pinned list changes (its copy in .venv is the stamp).
+if ! cmp -s scripts/python-requirements.txt .venv/fare-requirements.txt 2>/dev/null; then
   python3 -m venv .venv
-  .venv/bin/pip install --quiet --disable-pip-version-check networkx==3.6.1
+  .venv/bin/pip install --quiet --disable-pip-version-check -r scripts/python-requirements.txt
+  cp scripts/python-requirements.txt .venv/fare-requirements.txt
 fi
 export FARE_PYTHON="$PWD/.venv/bin/python"
 
