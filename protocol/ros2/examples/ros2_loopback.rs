@@ -8,16 +8,20 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use std::time::Duration;
 use zenoh::Wait;
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     let mut cfg = zenoh::Config::default();
     cfg.insert_json5("scouting/multicast/enabled", "false")?;
     cfg.insert_json5("listen/endpoints", "[]")?;
     let session = zenoh::open(cfg).wait()?;
 
     // The "robot": a SLAM node that publishes its map once, latched, and TF.
-    let slam = RosNode::declare(&session, NodeConfig { name: "slam".into(), ..NodeConfig::default() })?;
+    let slam =
+        RosNode::declare(&session, NodeConfig { name: "slam".into(), ..NodeConfig::default() })?;
     let mut map_pub = slam.publisher::<OccupancyGrid>("map", Qos::latched(1))?;
-    let mut map = OccupancyGrid { header: Header::new(Time { sec: 1, nanosec: 0 }, "map"), ..Default::default() };
+    let mut map = OccupancyGrid {
+        header: Header::new(Time { sec: 1, nanosec: 0 }, "map"),
+        ..Default::default()
+    };
     map.info.resolution = 0.05;
     map.info.width = 4;
     map.info.height = 3;
@@ -31,7 +35,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut map_sub = agent.subscription::<OccupancyGrid>("map", Qos::latched(1))?;
     let got = map_sub.recv_timeout(Duration::from_secs(5)).ok_or("no map")?;
     let geo = validate_grid(&got.message)?;
-    println!("2. late subscriber got the {}×{} map (seq {})", geo.width, geo.height, got.attachment.sequence_number);
+    println!(
+        "2. late subscriber got the {}×{} map (seq {})",
+        geo.width, geo.height, got.attachment.sequence_number
+    );
     assert_eq!(got.message, map);
 
     // TF: map → odom → base_link.
@@ -45,7 +52,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             UnitQuaternion::from_euler_angles(0.0, 0.0, yaw),
         )),
     };
-    tf_pub.publish(&TFMessage { transforms: vec![edge("map", "odom", 1.0, 0.5), edge("odom", "base_link", 2.0, 0.0)] })?;
+    tf_pub.publish(&TFMessage {
+        transforms: vec![edge("map", "odom", 1.0, 0.5), edge("odom", "base_link", 2.0, 0.0)],
+    })?;
     let mut tf = TfBuffer::new();
     let msg = tf_sub.recv_timeout(Duration::from_secs(5)).ok_or("no tf")?;
     tf.apply(&msg.message, false);
@@ -58,9 +67,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut goal_sub = slam.subscription::<PoseStamped>("goal_pose", Qos::reliable(10))?;
     let mut goal_pub = agent.publisher::<PoseStamped>("goal_pose", Qos::reliable(10))?;
     let ahead = pose.iso * Translation3::new(1.0, 0.0, 0.0);
-    goal_pub.publish(&PoseStamped { header: Header::new(msg.message.transforms[0].header.stamp, "map"), pose: isometry_to_pose(&ahead) })?;
+    goal_pub.publish(&PoseStamped {
+        header: Header::new(msg.message.transforms[0].header.stamp, "map"),
+        pose: isometry_to_pose(&ahead),
+    })?;
     let goal = goal_sub.recv_timeout(Duration::from_secs(5)).ok_or("no goal")?;
-    println!("4. goal received with seq {} from GID {:02x?}", goal.attachment.sequence_number, &goal.attachment.source_gid[..4]);
+    println!(
+        "4. goal received with seq {} from GID {:02x?}",
+        goal.attachment.sequence_number,
+        &goal.attachment.source_gid[..4]
+    );
     assert_eq!(goal.attachment.source_gid, goal_pub.gid());
 
     let graph = agent.graph(Duration::from_secs(1))?;

@@ -55,15 +55,8 @@ impl Attachment {
             });
         }
         let (seq, ts, gid) = zenoh_ext::z_deserialize::<(i64, i64, [u8; 16])>(&ZBytes::from(bytes))
-            .map_err(|e| AttachmentError::Malformed {
-                len: bytes.len(),
-                reason: e.to_string(),
-            })?;
-        Ok(Self {
-            sequence_number: seq,
-            source_timestamp_ns: ts,
-            source_gid: gid,
-        })
+            .map_err(|e| AttachmentError::Malformed { len: bytes.len(), reason: e.to_string() })?;
+        Ok(Self { sequence_number: seq, source_timestamp_ns: ts, source_gid: gid })
     }
 }
 
@@ -74,7 +67,11 @@ mod tests {
     #[test]
     fn layout_is_seq_ts_len_gid() {
         let gid: [u8; 16] = std::array::from_fn(|i| (i * 7) as u8);
-        let a = Attachment { sequence_number: 42, source_timestamp_ns: 1_793_854_588_123_456_789, source_gid: gid };
+        let a = Attachment {
+            sequence_number: 42,
+            source_timestamp_ns: 1_793_854_588_123_456_789,
+            source_gid: gid,
+        };
         let b = a.to_bytes();
         // the value eclipse-zenoh 1.10.2 Python's z_serialize gives (ros2-zenoh.md §1.6)
         let want = "2a0000000000000015a5cd5f3e0de5181000070e151c232a31383f464d545b6269";
@@ -85,15 +82,22 @@ mod tests {
 
     #[test]
     fn rejects_other_shapes() {
-        let a = Attachment { sequence_number: 1, source_timestamp_ns: 2, source_gid: [9; 16] }.to_bytes();
-        assert!(matches!(Attachment::from_bytes(&a[..32]), Err(AttachmentError::Malformed { len: 32, .. })));
+        let a = Attachment { sequence_number: 1, source_timestamp_ns: 2, source_gid: [9; 16] }
+            .to_bytes();
+        assert!(matches!(
+            Attachment::from_bytes(&a[..32]),
+            Err(AttachmentError::Malformed { len: 32, .. })
+        ));
         let mut long = a.clone();
         long.push(0);
         assert!(Attachment::from_bytes(&long).is_err());
         let mut bad_len = a.clone();
         bad_len[16] = 15;
         assert!(Attachment::from_bytes(&bad_len).is_err());
-        assert_eq!(Attachment::from_bytes(&[]), Err(AttachmentError::Malformed { len: 0, reason: "want 33 bytes".into() }));
+        assert_eq!(
+            Attachment::from_bytes(&[]),
+            Err(AttachmentError::Malformed { len: 0, reason: "want 33 bytes".into() })
+        );
         let mut legacy = vec![15u8];
         legacy.extend_from_slice(b"sequence_number");
         legacy.extend_from_slice(&[0; 20]);

@@ -30,12 +30,8 @@ pub fn encode<M: RosMessage>(msg: &M) -> Result<Vec<u8>, CdrError> {
     out.extend_from_slice(&CDR_LE_HEADER);
     // The serializer counts from where it starts writing, so alignment is relative to the
     // first byte after the header, as CDR wants.
-    cdr_encoding::to_writer::<M, LittleEndian, _>(&mut out, msg).map_err(|e| {
-        CdrError::Malformed {
-            type_name: M::TYPE.name,
-            reason: e.to_string(),
-        }
-    })?;
+    cdr_encoding::to_writer::<M, LittleEndian, _>(&mut out, msg)
+        .map_err(|e| CdrError::Malformed { type_name: M::TYPE.name, reason: e.to_string() })?;
     if out.len() > M::TYPE.max_bytes {
         return Err(CdrError::TooLarge {
             type_name: M::TYPE.name,
@@ -51,11 +47,7 @@ pub fn encode<M: RosMessage>(msg: &M) -> Result<Vec<u8>, CdrError> {
 pub fn decode<M: RosMessage>(payload: &[u8]) -> Result<M, CdrError> {
     let type_name = M::TYPE.name;
     if payload.len() > M::TYPE.max_bytes {
-        return Err(CdrError::TooLarge {
-            type_name,
-            len: payload.len(),
-            max: M::TYPE.max_bytes,
-        });
+        return Err(CdrError::TooLarge { type_name, len: payload.len(), max: M::TYPE.max_bytes });
     }
     let Some((header, body)) = payload.split_first_chunk::<4>() else {
         return Err(CdrError::Truncated {
@@ -72,14 +64,10 @@ pub fn decode<M: RosMessage>(payload: &[u8]) -> Result<M, CdrError> {
         id => return Err(CdrError::UnknownEncapsulation { type_name, id }),
     };
     let (msg, used) = decoded.map_err(|e| match e {
-        CdrEncodingError::Eof => CdrError::Truncated {
-            type_name,
-            reason: "data ends inside a field".into(),
-        },
-        other => CdrError::Malformed {
-            type_name,
-            reason: other.to_string(),
-        },
+        CdrEncodingError::Eof => {
+            CdrError::Truncated { type_name, reason: "data ends inside a field".into() }
+        }
+        other => CdrError::Malformed { type_name, reason: other.to_string() },
     })?;
     let extra = body.len().saturating_sub(used);
     if extra > 3 {

@@ -127,12 +127,12 @@ pub enum TfError {
         frame: String,
     },
     /// Both frames are known but lie in different trees.
-    #[error("no transform chain between {target:?} and {source:?}")]
+    #[error("no transform chain between {target:?} and {source_frame:?}")]
     NotConnected {
         /// Target frame.
         target: String,
         /// Source frame.
-        source: String,
+        source_frame: String,
     },
     /// The transform would make a frame its own ancestor.
     #[error("transform {parent:?} → {child:?} would close a loop: {chain}")]
@@ -186,7 +186,9 @@ pub enum GridError {
     },
     /// A side exceeds [`crate::grid::MAX_GRID_SIDE`] or the cell count
     /// [`crate::grid::MAX_GRID_CELLS`].
-    #[error("grid is {width} × {height}: beyond the limit of {max_side} cells a side and {max_cells} cells")]
+    #[error(
+        "grid is {width} × {height}: beyond the limit of {max_side} cells a side and {max_cells} cells"
+    )]
     TooLarge {
         /// Cells along x.
         width: u32,

@@ -14,11 +14,7 @@ pub const QUATERNION_NORM_TOLERANCE: f64 = 0.01;
 const ZERO_NORM: f64 = 1e-9;
 
 fn finite(field: &'static str, value: f64) -> Result<f64, GeometryError> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(GeometryError::NotFinite { field, value })
-    }
+    if value.is_finite() { Ok(value) } else { Err(GeometryError::NotFinite { field, value }) }
 }
 
 /// A unit quaternion from a ROS quaternion: finite components, norm within
@@ -68,10 +64,7 @@ fn quaternion(q: &UnitQuaternion<f64>) -> Quaternion {
 /// The pose of an isometry.
 pub fn isometry_to_pose(iso: &Isometry3<f64>) -> Pose {
     let v = iso.translation.vector;
-    Pose {
-        position: Point { x: v.x, y: v.y, z: v.z },
-        orientation: quaternion(&iso.rotation),
-    }
+    Pose { position: Point { x: v.x, y: v.y, z: v.z }, orientation: quaternion(&iso.rotation) }
 }
 
 /// The transform of an isometry.
@@ -121,11 +114,17 @@ mod tests {
         let long = Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 2.0 };
         assert!(matches!(unit_quaternion(&long), Err(GeometryError::NotNormalised { .. })));
         let nan = Quaternion { x: f64::NAN, ..Quaternion::default() };
-        assert!(matches!(unit_quaternion(&nan), Err(GeometryError::NotFinite { field: "rotation.x", .. })));
+        assert!(matches!(
+            unit_quaternion(&nan),
+            Err(GeometryError::NotFinite { field: "rotation.x", .. })
+        ));
         let nearly = Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.004 };
         assert!((unit_quaternion(&nearly).unwrap().w - 1.0).abs() < 1e-12);
         let mut p = Pose::default();
         p.position.y = f64::INFINITY;
-        assert!(matches!(pose_to_isometry(&p), Err(GeometryError::NotFinite { field: "translation.y", .. })));
+        assert!(matches!(
+            pose_to_isometry(&p),
+            Err(GeometryError::NotFinite { field: "translation.y", .. })
+        ));
     }
 }

@@ -52,7 +52,9 @@ pub fn validate_grid(grid: &OccupancyGrid) -> Result<GridGeometry, GridError> {
         return Err(GridError::BadResolution(res));
     }
     let origin = pose_to_isometry(&grid.info.origin).map_err(GridError::BadOrigin)?;
-    if let Some((index, &value)) = grid.data.iter().enumerate().find(|&(_, &v)| !(-1..=100).contains(&v)) {
+    if let Some((index, &value)) =
+        grid.data.iter().enumerate().find(|&(_, &v)| !(-1..=100).contains(&v))
+    {
         return Err(GridError::BadCell { index, value });
     }
     Ok(GridGeometry { width, height, resolution: res as f64, origin })
@@ -91,7 +93,10 @@ mod tests {
         assert!(matches!(validate_grid(&big), Err(GridError::TooLarge { .. })));
         big.info.width = MAX_GRID_SIDE;
         big.info.height = MAX_GRID_SIDE;
-        assert!(matches!(validate_grid(&big), Err(GridError::TooLarge { .. })), "cells over the limit");
+        assert!(
+            matches!(validate_grid(&big), Err(GridError::TooLarge { .. })),
+            "cells over the limit"
+        );
         for r in [f32::NAN, f32::INFINITY, 0.0, -0.05] {
             let mut g = grid(2, 2);
             g.info.resolution = r;
@@ -99,10 +104,16 @@ mod tests {
         }
         let mut g = grid(2, 2);
         g.info.origin.position.x = f64::NAN;
-        assert!(matches!(validate_grid(&g), Err(GridError::BadOrigin(GeometryError::NotFinite { .. }))));
+        assert!(matches!(
+            validate_grid(&g),
+            Err(GridError::BadOrigin(GeometryError::NotFinite { .. }))
+        ));
         let mut g = grid(2, 2);
         g.info.origin.orientation = Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 0.0 };
-        assert!(matches!(validate_grid(&g), Err(GridError::BadOrigin(GeometryError::ZeroQuaternion { .. }))));
+        assert!(matches!(
+            validate_grid(&g),
+            Err(GridError::BadOrigin(GeometryError::ZeroQuaternion { .. }))
+        ));
         let mut g = grid(2, 2);
         g.data[3] = 101;
         assert_eq!(validate_grid(&g), Err(GridError::BadCell { index: 3, value: 101 }));

@@ -133,7 +133,10 @@ mod tests {
             topic_key(0, "/chatter", StringMsg::TYPE, Distro::Jazzy),
             "0/chatter/std_msgs::msg::dds_::String_/RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18"
         );
-        assert!(topic_key(0, "/robot1/chatter", StringMsg::TYPE, Distro::Kilted).starts_with("0/robot1/chatter/"));
+        assert!(
+            topic_key(0, "/robot1/chatter", StringMsg::TYPE, Distro::Kilted)
+                .starts_with("0/robot1/chatter/")
+        );
         assert_eq!(
             topic_key(7, "/goal_pose", PoseStamped::TYPE, Distro::Jazzy),
             "7/goal_pose/geometry_msgs::msg::dds_::PoseStamped_/RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8"
@@ -144,12 +147,26 @@ mod tests {
     fn tokens_have_the_rmw_zenoh_layout() {
         assert_eq!(id("/").node_token(), "@ros2_lv/0/a1b2c3/0/0/NN/%/%/fare_agent");
         assert_eq!(id("/robot1").node_token(), "@ros2_lv/0/a1b2c3/0/0/NN/%/%robot1/fare_agent");
-        let t = id("/").endpoint_token(1, EndpointKind::Subscription, "/map", OccupancyGrid::TYPE, Distro::Jazzy, &Qos::latched(1));
+        let t = id("/").endpoint_token(
+            1,
+            EndpointKind::Subscription,
+            "/map",
+            OccupancyGrid::TYPE,
+            Distro::Jazzy,
+            &Qos::latched(1),
+        );
         assert_eq!(
             t,
             "@ros2_lv/0/a1b2c3/0/1/MS/%/%/fare_agent/%map/nav_msgs::msg::dds_::OccupancyGrid_/RIHS01_8d348150c12913a31ee0ec170fbf25089e4745d17035792a1ba94d6f0bc0cfc7/1:1:1,1:,:,:,,"
         );
-        let h = id("/").endpoint_token(2, EndpointKind::Publisher, "/goal_pose", PoseStamped::TYPE, Distro::Humble, &Qos::reliable(10));
+        let h = id("/").endpoint_token(
+            2,
+            EndpointKind::Publisher,
+            "/goal_pose",
+            PoseStamped::TYPE,
+            Distro::Humble,
+            &Qos::reliable(10),
+        );
         assert!(h.ends_with("/MP/%/%/fare_agent/%goal_pose/geometry_msgs::msg::dds_::PoseStamped_/TypeHashNotSupported/1:2:1,10:,:,:,,"), "{h}");
         // 13 fields, none empty, as rmw_zenoh's parser requires
         assert_eq!(t.split('/').count(), 13);

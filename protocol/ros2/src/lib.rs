@@ -56,7 +56,9 @@ pub mod recording;
 pub mod tf;
 
 pub use attachment::Attachment;
-pub use error::{AttachmentError, CdrError, Error, GeometryError, GridError, NameError, Result, TfError};
+pub use error::{
+    AttachmentError, CdrError, Error, GeometryError, GridError, NameError, Result, TfError,
+};
 pub use grid::{GridGeometry, validate_grid};
 pub use node::{NodeConfig, Received, RosNode, RosPublisher, RosSubscription, SubscriptionStats};
 pub use qos::Qos;

@@ -13,11 +13,7 @@ use crate::error::NameError;
 pub const MAX_DOMAIN_ID: u32 = 232;
 
 fn bad(what: &'static str, name: &str, reason: &'static str) -> NameError {
-    NameError {
-        what,
-        name: name.to_string(),
-        reason,
-    }
+    NameError { what, name: name.to_string(), reason }
 }
 
 fn check_token(what: &'static str, full: &str, token: &str) -> Result<(), NameError> {
@@ -93,9 +89,7 @@ pub fn resolve_topic(ns: &str, node: &str, topic: &str) -> Result<String, NameEr
     if full == "/" {
         return Err(bad("topic", topic, "a topic needs a name"));
     }
-    full[1..]
-        .split('/')
-        .try_for_each(|t| check_token("topic", topic, t))?;
+    full[1..].split('/').try_for_each(|t| check_token("topic", topic, t))?;
     Ok(full)
 }
 

@@ -115,7 +115,8 @@ impl RosNode {
         names::check_namespace(&config.namespace)?;
         names::check_node_name(&config.name)?;
         if config.enclave != "/" {
-            names::check_namespace(&config.enclave).map_err(|e| NameError { what: "enclave", ..e })?;
+            names::check_namespace(&config.enclave)
+                .map_err(|e| NameError { what: "enclave", ..e })?;
         }
         let identity = NodeIdentity {
             domain_id: config.domain_id,
@@ -148,11 +149,17 @@ impl RosNode {
         &self.session
     }
 
-    fn endpoint<M: RosMessage>(&self, kind: EndpointKind, topic: &str, qos: &Qos) -> Result<Endpoint> {
+    fn endpoint<M: RosMessage>(
+        &self,
+        kind: EndpointKind,
+        topic: &str,
+        qos: &Qos,
+    ) -> Result<Endpoint> {
         let fqn = names::resolve_topic(&self.config.namespace, &self.config.name, topic)?;
         let key = topic_key(self.config.domain_id, &fqn, M::TYPE, self.config.distro);
         let entity_id = NEXT_ENTITY_ID.fetch_add(1, Ordering::Relaxed);
-        let token_key = self.identity.endpoint_token(entity_id, kind, &fqn, M::TYPE, self.config.distro, qos);
+        let token_key =
+            self.identity.endpoint_token(entity_id, kind, &fqn, M::TYPE, self.config.distro, qos);
         Ok(Endpoint { fqn, key, entity_id, token_key })
     }
 
@@ -187,7 +194,9 @@ impl RosNode {
                     .cache(CacheConfig::default().max_samples(qos.depth()))
                     .publisher_detection();
                 if qos.reliability == Reliability::Reliable {
-                    b.sample_miss_detection(MissDetectionConfig::default().sporadic_heartbeat(HEARTBEAT))
+                    b.sample_miss_detection(
+                        MissDetectionConfig::default().sporadic_heartbeat(HEARTBEAT),
+                    )
                 } else {
                     b
                 }
@@ -209,14 +218,14 @@ impl RosNode {
     /// A subscription to `M` on `topic` (resolved against the node's namespace).
     pub fn subscription<M: RosMessage>(&self, topic: &str, qos: Qos) -> Result<RosSubscription<M>> {
         let ep = self.endpoint::<M>(EndpointKind::Subscription, topic, &qos)?;
-        let builder = self
-            .session
-            .declare_subscriber(ep.key.clone())
-            .with(RingChannel::new(qos.depth()));
+        let builder =
+            self.session.declare_subscriber(ep.key.clone()).with(RingChannel::new(qos.depth()));
         let builder = match qos.durability {
             Durability::TransientLocal => {
                 let b = builder
-                    .history(HistoryConfig::default().detect_late_publishers().max_samples(qos.depth()))
+                    .history(
+                        HistoryConfig::default().detect_late_publishers().max_samples(qos.depth()),
+                    )
                     .subscriber_detection()
                     .query_timeout(HISTORY_QUERY_TIMEOUT);
                 if qos.reliability == Reliability::Reliable {
@@ -227,7 +236,8 @@ impl RosNode {
             }
             Durability::Volatile => builder.advanced(),
         };
-        let subscriber = builder.wait().map_err(zerr(format!("declaring subscription {}", ep.key)))?;
+        let subscriber =
+            builder.wait().map_err(zerr(format!("declaring subscription {}", ep.key)))?;
         let token = self.token(&ep.token_key)?;
         Ok(RosSubscription {
             subscriber,
@@ -396,7 +406,10 @@ pub enum Rejected {
 
 /// The checks a subscription runs on every sample: an attachment of rmw_zenoh's form, then a
 /// payload that decodes as `M`.
-pub fn check_sample<M: RosMessage>(payload: &[u8], attachment: Option<&[u8]>) -> Result<Received<M>, Rejected> {
+pub fn check_sample<M: RosMessage>(
+    payload: &[u8],
+    attachment: Option<&[u8]>,
+) -> Result<Received<M>, Rejected> {
     let attachment = Attachment::from_bytes(attachment.ok_or(AttachmentError::Missing)?)?;
     let message = cdr::decode::<M>(payload)?;
     Ok(Received { message, attachment })

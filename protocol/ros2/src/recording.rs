@@ -40,7 +40,8 @@ impl<W: Write + Seek> std::fmt::Debug for McapRecorder<W> {
 impl McapRecorder<BufWriter<File>> {
     /// Creates (or truncates) the file at `path`.
     pub fn create(path: &Path) -> Result<Self> {
-        let file = File::create(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+        let file =
+            File::create(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
         Self::new(BufWriter::new(file))
     }
 }
@@ -71,7 +72,10 @@ impl<W: Write + Seek> McapRecorder<W> {
         let schema = match self.schemas.get(ty.name) {
             Some(&id) => id,
             None => {
-                let id = self.writer.add_schema(ty.name, "ros2msg", ty.msgdef().as_bytes()).map_err(merr)?;
+                let id = self
+                    .writer
+                    .add_schema(ty.name, "ros2msg", ty.msgdef().as_bytes())
+                    .map_err(merr)?;
                 self.schemas.insert(ty.name, id);
                 id
             }
@@ -90,7 +94,13 @@ impl<W: Write + Seek> McapRecorder<W> {
 
     /// Records an already encoded CDR payload (header included) of type `ty`, e.g. a sample as
     /// it came off the wire.
-    pub fn write_cdr(&mut self, topic: &str, ty: &'static RosType, log_time_ns: u64, payload: &[u8]) -> Result<()> {
+    pub fn write_cdr(
+        &mut self,
+        topic: &str,
+        ty: &'static RosType,
+        log_time_ns: u64,
+        payload: &[u8],
+    ) -> Result<()> {
         let channel_id = self.channel(topic, ty)?;
         let header = mcap::records::MessageHeader {
             channel_id,
@@ -113,7 +123,6 @@ impl<W: Write + Seek> McapRecorder<W> {
     /// readers still read it, but slowly).
     pub fn finish(mut self) -> Result<()> {
         self.writer.finish().map_err(merr)?;
-        self.writer.flush().map_err(merr)?;
-        Ok(())
+        self.writer.into_inner().flush().map_err(|e| Error::Mcap(format!("flushing: {e}")))
     }
 }

@@ -28,11 +28,7 @@ pub struct TfFrames {
 
 impl Default for TfFrames {
     fn default() -> Self {
-        Self {
-            map: "map".into(),
-            odom: "odom".into(),
-            base: "base_link".into(),
-        }
+        Self { map: "map".into(), odom: "odom".into(), base: "base_link".into() }
     }
 }
 
@@ -43,6 +39,17 @@ struct Edge {
     iso: Isometry3<f64>,
     stamp: Time,
     is_static: bool,
+}
+
+/// One step of a walk to the root.
+#[derive(Debug, Clone)]
+struct Hop {
+    /// The frame reached.
+    frame: String,
+    /// frame ← the frame the walk started from.
+    from_start: Isometry3<f64>,
+    /// Oldest stamp of the dynamic transforms walked so far.
+    oldest: Option<Time>,
 }
 
 /// A transform found by [`TfBuffer::lookup`].
@@ -122,12 +129,7 @@ impl TfBuffer {
         }
         self.edges.insert(
             child.to_string(),
-            Edge {
-                parent: parent.to_string(),
-                iso,
-                stamp: t.header.stamp,
-                is_static,
-            },
+            Edge { parent: parent.to_string(), iso, stamp: t.header.stamp, is_static },
         );
         Ok(())
     }
@@ -148,20 +150,24 @@ impl TfBuffer {
         self.edges.contains_key(frame) || self.edges.values().any(|e| e.parent == frame)
     }
 
-    /// The chain from `frame` up to its root: (frame, root ← frame, oldest dynamic stamp) per
-    /// step, the first entry being `frame` itself with the identity.
-    fn to_root(&self, frame: &str) -> Result<Vec<(String, Isometry3<f64>, Option<Time>)>, TfError> {
-        let mut out = vec![(frame.to_string(), Isometry3::identity(), None)];
-        let mut at = frame;
-        while let Some(e) = self.edges.get(at) {
-            if out.len() > MAX_CHAIN {
+    /// The chain from `frame` up to its root, `frame` itself first (with the identity).
+    fn to_root(&self, frame: &str) -> Result<Vec<Hop>, TfError> {
+        let mut hop =
+            Hop { frame: frame.to_string(), from_start: Isometry3::identity(), oldest: None };
+        let mut out = Vec::new();
+        while let Some(e) = self.edges.get(&hop.frame) {
+            if out.len() >= MAX_CHAIN {
                 return Err(TfError::TooDeep { frame: frame.into(), max: MAX_CHAIN });
             }
-            let (_, acc, oldest) = out.last().cloned().unwrap_or_else(|| (String::new(), Isometry3::identity(), None));
-            let stamp = if e.is_static { oldest } else { older(oldest, e.stamp) };
-            out.push((e.parent.clone(), e.iso * acc, stamp));
-            at = &e.parent;
+            let next = Hop {
+                frame: e.parent.clone(),
+                from_start: e.iso * hop.from_start,
+                oldest: if e.is_static { hop.oldest } else { older(hop.oldest, e.stamp) },
+            };
+            out.push(hop);
+            hop = next;
         }
+        out.push(hop);
         Ok(out)
     }
 
@@ -175,19 +181,19 @@ impl TfBuffer {
         }
         let up_source = self.to_root(source)?;
         let up_target = self.to_root(target)?;
-        for (frame, anc_from_source, s_stamp) in &up_source {
-            if let Some((_, anc_from_target, t_stamp)) = up_target.iter().find(|(f, _, _)| f == frame) {
-                let stamp = match (s_stamp, t_stamp) {
-                    (Some(a), Some(b)) => Some(if a.as_nanos() <= b.as_nanos() { *a } else { *b }),
-                    (a, b) => a.or(*b),
+        for s in &up_source {
+            if let Some(t) = up_target.iter().find(|t| t.frame == s.frame) {
+                let oldest = match (s.oldest, t.oldest) {
+                    (Some(a), Some(b)) => older(Some(a), b),
+                    (a, b) => a.or(b),
                 };
                 return Ok(Lookup {
-                    iso: anc_from_target.inverse() * anc_from_source,
-                    oldest_stamp: stamp,
+                    iso: t.from_start.inverse() * s.from_start,
+                    oldest_stamp: oldest,
                 });
             }
         }
-        Err(TfError::NotConnected { target: target.into(), source: source.into() })
+        Err(TfError::NotConnected { target: target.into(), source_frame: source.into() })
     }
 
     /// The robot's pose: `frames.map` ← `frames.base`.
@@ -211,7 +217,10 @@ mod tests {
     use nalgebra::{Translation3, UnitQuaternion};
 
     fn tf(parent: &str, child: &str, x: f64, y: f64, yaw: f64, sec: i32) -> TransformStamped {
-        let iso = Isometry3::from_parts(Translation3::new(x, y, 0.0), UnitQuaternion::from_euler_angles(0.0, 0.0, yaw));
+        let iso = Isometry3::from_parts(
+            Translation3::new(x, y, 0.0),
+            UnitQuaternion::from_euler_angles(0.0, 0.0, yaw),
+        );
         TransformStamped {
             header: Header::new(Time { sec, nanosec: 0 }, parent),
             child_frame_id: child.into(),
@@ -222,12 +231,17 @@ mod tests {
     #[test]
     fn composes_map_odom_base_link() {
         let mut b = TfBuffer::new();
-        b.set_transform(&tf("map", "odom", 1.0, 0.0, std::f64::consts::FRAC_PI_2, 5), false).unwrap();
+        b.set_transform(&tf("map", "odom", 1.0, 0.0, std::f64::consts::FRAC_PI_2, 5), false)
+            .unwrap();
         b.set_transform(&tf("odom", "base_link", 2.0, 0.0, 0.0, 7), false).unwrap();
         b.set_transform(&tf("base_link", "laser", 0.1, 0.0, 0.0, 0), true).unwrap();
         let l = b.robot_pose(&TfFrames::default()).unwrap();
         let (x, y, yaw) = planar(&l.iso);
-        assert!((x - 1.0).abs() < 1e-9 && (y - 2.0).abs() < 1e-9 && (yaw - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
+        assert!(
+            (x - 1.0).abs() < 1e-9
+                && (y - 2.0).abs() < 1e-9
+                && (yaw - std::f64::consts::FRAC_PI_2).abs() < 1e-9
+        );
         assert_eq!(l.oldest_stamp, Some(Time { sec: 5, nanosec: 0 }));
         // the other way round, and across branches
         let inv = b.lookup("base_link", "map").unwrap();
@@ -245,21 +259,47 @@ mod tests {
         let mut b = TfBuffer::new();
         b.set_transform(&tf("map", "odom", 0.0, 0.0, 0.0, 1), false).unwrap();
         b.set_transform(&tf("odom", "base_link", 0.0, 0.0, 0.0, 1), false).unwrap();
-        assert!(matches!(b.set_transform(&tf("base_link", "map", 0.0, 0.0, 0.0, 1), false), Err(TfError::Loop { .. })));
-        assert!(matches!(b.set_transform(&tf("odom", "odom", 0.0, 0.0, 0.0, 1), false), Err(TfError::BadFrameIds { .. })));
-        assert!(matches!(b.set_transform(&tf("", "x", 0.0, 0.0, 0.0, 1), false), Err(TfError::BadFrameIds { .. })));
+        assert!(matches!(
+            b.set_transform(&tf("base_link", "map", 0.0, 0.0, 0.0, 1), false),
+            Err(TfError::Loop { .. })
+        ));
+        assert!(matches!(
+            b.set_transform(&tf("odom", "odom", 0.0, 0.0, 0.0, 1), false),
+            Err(TfError::BadFrameIds { .. })
+        ));
+        assert!(matches!(
+            b.set_transform(&tf("", "x", 0.0, 0.0, 0.0, 1), false),
+            Err(TfError::BadFrameIds { .. })
+        ));
         let mut zero = tf("odom", "wheel", 0.0, 0.0, 0.0, 1);
         zero.transform.rotation = Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 0.0 };
         assert!(matches!(b.set_transform(&zero, false), Err(TfError::BadTransform { .. })));
         let nan = TransformStamped {
             header: Header::new(Time::default(), "odom"),
             child_frame_id: "wheel".into(),
-            transform: Transform { translation: Vector3 { x: f64::NAN, y: 0.0, z: 0.0 }, rotation: Quaternion::default() },
+            transform: Transform {
+                translation: Vector3 { x: f64::NAN, y: 0.0, z: 0.0 },
+                rotation: Quaternion::default(),
+            },
         };
         assert!(matches!(b.set_transform(&nan, false), Err(TfError::BadTransform { .. })));
         assert_eq!(b.len(), 2, "refusals change nothing");
         assert!(matches!(b.lookup("map", "camera"), Err(TfError::UnknownFrame { .. })));
         b.set_transform(&tf("world", "other", 0.0, 0.0, 0.0, 1), false).unwrap();
         assert!(matches!(b.lookup("map", "other"), Err(TfError::NotConnected { .. })));
+    }
+
+    #[test]
+    fn chains_longer_than_the_limit_are_refused() {
+        let mut b = TfBuffer::new();
+        for i in 0..MAX_CHAIN + 2 {
+            b.set_transform(&tf(&format!("f{i}"), &format!("f{}", i + 1), 0.1, 0.0, 0.0, 1), false)
+                .unwrap();
+        }
+        assert!(matches!(
+            b.lookup("f0", &format!("f{}", MAX_CHAIN + 2)),
+            Err(TfError::TooDeep { .. })
+        ));
+        assert!(b.lookup("f0", "f10").is_ok());
     }
 }

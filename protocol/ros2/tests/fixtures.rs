@@ -7,6 +7,9 @@ use fare_ros2::error::CdrError;
 use fare_ros2::geometry::planar_pose;
 use fare_ros2::msg::*;
 
+/// Decodes bytes as a fixture's type; true when they give its value.
+pub type SameAs = Box<dyn Fn(&[u8]) -> Result<bool, CdrError>>;
+
 /// A message with its JSON value and our CDR bytes.
 pub struct Fixture {
     /// ROS type name.
@@ -16,7 +19,7 @@ pub struct Fixture {
     /// Our encoding.
     pub cdr: Vec<u8>,
     /// Decodes bytes as this type; true when they give the original value.
-    pub same: Box<dyn Fn(&[u8]) -> Result<bool, CdrError>>,
+    pub same: SameAs,
 }
 
 pub fn fixture<M: RosMessage>(m: M) -> Fixture {
@@ -103,7 +106,10 @@ pub fn all() -> Vec<Fixture> {
     let pwc = PoseWithCovariance { pose: planar_pose(1.0, 1.0, 0.1), covariance: cov(0.01) };
     out.push(fixture(pwc));
     out.push(fixture(PoseWithCovarianceStamped { header: header(4, "map"), pose: pwc }));
-    let tw = Twist { linear: Vector3 { x: 0.5, y: 0.0, z: 0.0 }, angular: Vector3 { x: 0.0, y: 0.0, z: -0.2 } };
+    let tw = Twist {
+        linear: Vector3 { x: 0.5, y: 0.0, z: 0.0 },
+        angular: Vector3 { x: 0.0, y: 0.0, z: -0.2 },
+    };
     out.push(fixture(tw));
     out.push(fixture(TwistWithCovariance { twist: tw, covariance: cov(-0.5) }));
     out.push(fixture(transform("map", "odom", 1.0).transform));
@@ -126,13 +132,23 @@ pub fn all() -> Vec<Fixture> {
             .collect(),
     }));
     out.push(fixture(TFMessage { transforms: vec![] }));
-    out.push(fixture(TFMessage { transforms: vec![transform("map", "odom", 1.0), transform("odom", "base", 2.0)] }));
+    out.push(fixture(TFMessage {
+        transforms: vec![transform("map", "odom", 1.0), transform("odom", "base", 2.0)],
+    }));
     out.push(fixture(UVCoordinate { u: 0.5, v: 0.75 }));
     out.push(fixture(MeshFile { filename: "m.stl".into(), data: vec![0, 255, 3] }));
-    out.push(fixture(CompressedImage { header: header(1, "cam"), format: "png".into(), data: vec![137, 80, 78] }));
+    out.push(fixture(CompressedImage {
+        header: header(1, "cam"),
+        format: "png".into(),
+        data: vec![137, 80, 78],
+    }));
     out.push(fixture(Marker::default()));
     let mut textured = marker(3, "map");
-    textured.texture = CompressedImage { header: header(2, "t"), format: "jpeg".into(), data: vec![1, 2, 3, 4, 5] };
+    textured.texture = CompressedImage {
+        header: header(2, "t"),
+        format: "jpeg".into(),
+        data: vec![1, 2, 3, 4, 5],
+    };
     textured.uv_coordinates = vec![UVCoordinate { u: 0.0, v: 1.0 }];
     textured.mesh_file = MeshFile { filename: "x.dae".into(), data: vec![9; 6] };
     textured.mesh_use_embedded_materials = true;

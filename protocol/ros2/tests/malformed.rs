@@ -2,11 +2,11 @@
 //! panic.
 
 use crate::fixtures;
+use fare_ros2::Attachment;
 use fare_ros2::cdr::{decode, encode};
 use fare_ros2::error::{AttachmentError, CdrError};
 use fare_ros2::msg::*;
 use fare_ros2::node::{Rejected, check_sample};
-use fare_ros2::Attachment;
 use proptest::prelude::*;
 
 fn goal() -> PoseStamped {
@@ -16,16 +16,30 @@ fn goal() -> PoseStamped {
 #[test]
 fn decode_rejects_payloads_shorter_than_the_header() {
     for n in 0..4 {
-        assert!(matches!(decode::<PoseStamped>(&[0, 1, 0][..n.min(3)]), Err(CdrError::Truncated { .. })));
+        assert!(matches!(
+            decode::<PoseStamped>(&[0, 1, 0][..n.min(3)]),
+            Err(CdrError::Truncated { .. })
+        ));
     }
 }
 
 #[test]
 fn decode_rejects_unknown_encapsulations() {
     let mut b = encode(&goal()).unwrap();
-    for id in [[0x00, 0x02], [0x00, 0x03], [0x00, 0x06], [0x00, 0x07], [0x00, 0x0a], [0x01, 0x01], [0xff, 0xff]] {
+    for id in [
+        [0x00, 0x02],
+        [0x00, 0x03],
+        [0x00, 0x06],
+        [0x00, 0x07],
+        [0x00, 0x0a],
+        [0x01, 0x01],
+        [0xff, 0xff],
+    ] {
         b[..2].copy_from_slice(&id);
-        assert_eq!(decode::<PoseStamped>(&b), Err(CdrError::UnknownEncapsulation { type_name: "geometry_msgs/msg/PoseStamped", id }));
+        assert_eq!(
+            decode::<PoseStamped>(&b),
+            Err(CdrError::UnknownEncapsulation { type_name: "geometry_msgs/msg/PoseStamped", id })
+        );
     }
 }
 
@@ -42,7 +56,12 @@ fn decode_rejects_every_truncation_of_every_fixture() {
         for n in 0..f.cdr.len() {
             // A prefix may only decode if what is cut is end padding (≤ 3 bytes, zero).
             if let Ok(same) = (f.same)(&f.cdr[..n]) {
-                assert!(same && f.cdr.len() - n <= 3, "{}: prefix of {n}/{} bytes decoded", f.type_name, f.cdr.len());
+                assert!(
+                    same && f.cdr.len() - n <= 3,
+                    "{}: prefix of {n}/{} bytes decoded",
+                    f.type_name,
+                    f.cdr.len()
+                );
             }
         }
     }
@@ -110,15 +129,25 @@ fn decode_rejects_strings_that_are_not_utf8() {
 #[test]
 fn samples_need_an_attachment_and_a_payload_that_decodes() {
     let payload = encode(&goal()).unwrap();
-    let att = Attachment { sequence_number: 1, source_timestamp_ns: 5, source_gid: [3; 16] }.to_bytes();
+    let att =
+        Attachment { sequence_number: 1, source_timestamp_ns: 5, source_gid: [3; 16] }.to_bytes();
     let ok = check_sample::<PoseStamped>(&payload, Some(&att)).unwrap();
     assert_eq!(ok.message, goal());
     assert_eq!(ok.attachment.sequence_number, 1);
-    assert_eq!(check_sample::<PoseStamped>(&payload, None), Err(Rejected::Attachment(AttachmentError::Missing)));
-    assert!(matches!(check_sample::<PoseStamped>(&payload, Some(&att[..20])), Err(Rejected::Attachment(_))));
+    assert_eq!(
+        check_sample::<PoseStamped>(&payload, None),
+        Err(Rejected::Attachment(AttachmentError::Missing))
+    );
+    assert!(matches!(
+        check_sample::<PoseStamped>(&payload, Some(&att[..20])),
+        Err(Rejected::Attachment(_))
+    ));
     let mut bad = payload.clone();
     bad[1] = 0x07;
-    assert!(matches!(check_sample::<PoseStamped>(&bad, Some(&att)), Err(Rejected::Payload(CdrError::UnknownEncapsulation { .. }))));
+    assert!(matches!(
+        check_sample::<PoseStamped>(&bad, Some(&att)),
+        Err(Rejected::Payload(CdrError::UnknownEncapsulation { .. }))
+    ));
     // the wrong type on a topic: a map payload read as a goal
     let grid = encode(&fixtures::grid(4, 4, "map")).unwrap();
     assert!(check_sample::<PoseStamped>(&grid, Some(&att)).is_err());
@@ -129,10 +158,34 @@ fn decode_all(bytes: &[u8]) {
     macro_rules! each {
         ($($t:ty),*) => { $( let _ = decode::<$t>(bytes); )* };
     }
-    each!(Time, Duration, Header, ColorRGBA, StringMsg, Point, Quaternion, Pose, PoseStamped, Vector3,
-        Transform, TransformStamped, PoseWithCovariance, PoseWithCovarianceStamped, Twist, TwistWithCovariance,
-        MapMetaData, OccupancyGrid, Odometry, Path, TFMessage, UVCoordinate, MeshFile, CompressedImage, Marker,
-        MarkerArray);
+    each!(
+        Time,
+        Duration,
+        Header,
+        ColorRGBA,
+        StringMsg,
+        Point,
+        Quaternion,
+        Pose,
+        PoseStamped,
+        Vector3,
+        Transform,
+        TransformStamped,
+        PoseWithCovariance,
+        PoseWithCovarianceStamped,
+        Twist,
+        TwistWithCovariance,
+        MapMetaData,
+        OccupancyGrid,
+        Odometry,
+        Path,
+        TFMessage,
+        UVCoordinate,
+        MeshFile,
+        CompressedImage,
+        Marker,
+        MarkerArray
+    );
     let _ = Attachment::from_bytes(bytes);
 }
 

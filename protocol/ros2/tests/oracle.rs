@@ -20,13 +20,17 @@ fn cdr_equals_rosbags_and_decodes_with_rclpy_and_back() {
     // bytes differ from ours only in padding
     oracle(&["cdr".as_ref(), inp.as_path(), out.as_path()]);
 
-    let results: Vec<Value> = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let results: Vec<Value> =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(results.len(), fx.len());
     let (mut rclpy_checked, mut padded, mut garbage_in_rclpy) = (0, 0, 0);
     for (f, r) in fx.iter().zip(&results) {
         let tag = f.type_name;
         // bytes with 0xA5 in every padding byte, Fast-CDR's bytes, big-endian bytes
-        assert!((f.same)(&unhex(r["garbage"].as_str().unwrap())).unwrap(), "{tag}: garbage padding");
+        assert!(
+            (f.same)(&unhex(r["garbage"].as_str().unwrap())).unwrap(),
+            "{tag}: garbage padding"
+        );
         assert!((f.same)(&unhex(r["big_endian"].as_str().unwrap())).unwrap(), "{tag}: big-endian");
         if let Some(rb) = r["rclpy"].as_str() {
             assert!((f.same)(&unhex(rb)).unwrap(), "{tag}: rclpy bytes decode to another value");
@@ -59,8 +63,12 @@ fn type_hashes_equal_the_wheels_type_descriptions_and_rosbags() {
 
 #[test]
 fn attachment_equals_eclipse_zenoh_z_serialize() {
-    let cases: Vec<Value> = [(1i64, 0i64, [0u8; 16]), (42, 1_793_854_588_123_456_789, std::array::from_fn(|i| i as u8 * 7)),
-        (i64::MAX, -1, [0xff; 16]), (300, 1_700_000_000_000_000_000, std::array::from_fn(|i| 255 - i as u8))]
+    let cases: Vec<Value> = [
+        (1i64, 0i64, [0u8; 16]),
+        (42, 1_793_854_588_123_456_789, std::array::from_fn(|i| i as u8 * 7)),
+        (i64::MAX, -1, [0xff; 16]),
+        (300, 1_700_000_000_000_000_000, std::array::from_fn(|i| 255 - i as u8)),
+    ]
     .iter()
     .map(|&(seq, ts, gid)| {
         let a = Attachment { sequence_number: seq, source_timestamp_ns: ts, source_gid: gid };

@@ -53,7 +53,8 @@ fn late_joining_node_gets_the_latched_map_resolves_tf_and_its_goals_check_out() 
         }
     });
     let ready = lines.recv_timeout(Duration::from_secs(60)).expect("stand-in READY within 60 s");
-    let info: serde_json::Value = serde_json::from_str(ready.strip_prefix("READY ").expect("READY line")).unwrap();
+    let info: serde_json::Value =
+        serde_json::from_str(ready.strip_prefix("READY ").expect("READY line")).unwrap();
     // The map was published before this session existed.
     std::thread::sleep(Duration::from_millis(300));
 
@@ -69,12 +70,19 @@ fn late_joining_node_gets_the_latched_map_resolves_tf_and_its_goals_check_out() 
     let mut map_sub = node.subscription::<OccupancyGrid>("map", Qos::latched(1)).unwrap();
     let map = map_sub.recv_timeout(Duration::from_secs(30)).expect("the latched map arrives");
     let geo = validate_grid(&map.message).unwrap();
-    assert_eq!((geo.width, geo.height), (info["width"].as_u64().unwrap() as u32, info["height"].as_u64().unwrap() as u32));
+    assert_eq!(
+        (geo.width, geo.height),
+        (info["width"].as_u64().unwrap() as u32, info["height"].as_u64().unwrap() as u32)
+    );
     assert!((geo.resolution - 0.05).abs() < 1e-6);
     assert_eq!(map.message.header.frame_id, "map");
     let (ox, oy, _) = planar(&geo.origin);
     assert_eq!((ox, oy), (-12.5, -12.5));
-    let cells: Vec<i8> = std::fs::read(dir.path().join("map_cells.bin")).unwrap().into_iter().map(|b| b as i8).collect();
+    let cells: Vec<i8> = std::fs::read(dir.path().join("map_cells.bin"))
+        .unwrap()
+        .into_iter()
+        .map(|b| b as i8)
+        .collect();
     assert!(map.message.data == cells, "cells differ from the published map");
     assert_eq!(map.attachment.sequence_number, 1);
 
@@ -96,7 +104,12 @@ fn late_joining_node_gets_the_latched_map_resolves_tf_and_its_goals_check_out() 
         }
     };
     let (bx, by, byaw) = planar(&pose.iso);
-    assert!((bx - 0.5).abs() < 1e-9 && (by - 5.0).abs() < 1e-9 && (byaw - std::f64::consts::FRAC_PI_2).abs() < 1e-9, "{bx} {by} {byaw}");
+    assert!(
+        (bx - 0.5).abs() < 1e-9
+            && (by - 5.0).abs() < 1e-9
+            && (byaw - std::f64::consts::FRAC_PI_2).abs() < 1e-9,
+        "{bx} {by} {byaw}"
+    );
     assert_eq!(pose.oldest_stamp, Some(Time { sec: 101, nanosec: 0 }));
 
     // 3. goals: robot pose + k metres along map x, frame map
@@ -108,7 +121,10 @@ fn late_joining_node_gets_the_latched_map_resolves_tf_and_its_goals_check_out() 
     }
     for k in 0..GOALS {
         let goal = Translation3::new(k as f64, 0.0, 0.0) * pose.iso;
-        let msg = PoseStamped { header: Header::new(Time::from_nanos(0), "map"), pose: isometry_to_pose(&Isometry3::from(goal)) };
+        let msg = PoseStamped {
+            header: Header::new(Time::from_nanos(0), "map"),
+            pose: isometry_to_pose(&Isometry3::from(goal)),
+        };
         let a = goals.publish(&msg).unwrap();
         assert_eq!(a.sequence_number, k as i64 + 1);
         std::thread::sleep(Duration::from_millis(100));
@@ -126,13 +142,19 @@ fn late_joining_node_gets_the_latched_map_resolves_tf_and_its_goals_check_out() 
         assert!(Instant::now() < deadline, "stand-in still running after 60 s");
         std::thread::sleep(Duration::from_millis(50));
     };
-    let report: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.path().join("standin_report.json")).unwrap()).unwrap();
+    let report: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("standin_report.json")).unwrap(),
+    )
+    .unwrap();
     assert!(status.success(), "stand-in found problems: {:#}", report["failures"]);
     assert_eq!(report["goals"], GOALS);
     assert_eq!(report["sequence_numbers"], serde_json::json!([1, 2, 3, 4, 5]));
     let s = tf_sub.stats();
-    eprintln!("tf stats {s:?}, map stats {:?}, {} tf batches", map_sub.stats(), report["tf_batches"]);
+    eprintln!(
+        "tf stats {s:?}, map stats {:?}, {} tf batches",
+        map_sub.stats(),
+        report["tf_batches"]
+    );
     assert!(s.accepted >= 1 && s.no_attachment >= 1 && s.bad_payload >= 1);
     session.close().wait().unwrap();
 }

@@ -25,7 +25,6 @@ macro_rules! ros_message {
         }
     };
 }
-pub(crate) use ros_message;
 
 mod builtin_interfaces;
 mod geometry_msgs;
@@ -37,8 +36,8 @@ mod visualization_msgs;
 
 pub use builtin_interfaces::{Duration, Time};
 pub use geometry_msgs::{
-    Point, Pose, PoseStamped, PoseWithCovariance, PoseWithCovarianceStamped, Quaternion,
-    Transform, TransformStamped, Twist, TwistWithCovariance, Vector3,
+    Point, Pose, PoseStamped, PoseWithCovariance, PoseWithCovarianceStamped, Quaternion, Transform,
+    TransformStamped, Twist, TwistWithCovariance, Vector3,
 };
 pub use nav_msgs::{MapMetaData, OccupancyGrid, Odometry, Path};
 pub use sensor_msgs::CompressedImage;
@@ -62,7 +61,9 @@ pub const TYPE_HASH_NOT_SUPPORTED: &str = "TypeHashNotSupported";
 ///
 /// Humble's rmw_zenoh puts [`TYPE_HASH_NOT_SUPPORTED`] where Jazzy and Kilted put the RIHS01
 /// hash, so the two cannot see each other's topics; pick the robot's distro.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum Distro {
     /// Humble Hawksbill (rmw_zenoh 0.1.x): no type hashes.
@@ -127,11 +128,7 @@ impl RosType {
 
     /// The hash field of keys and tokens for `distro`.
     pub fn hash_for(&self, distro: Distro) -> &'static str {
-        if distro.has_type_hashes() {
-            self.hash
-        } else {
-            TYPE_HASH_NOT_SUPPORTED
-        }
+        if distro.has_type_hashes() { self.hash } else { TYPE_HASH_NOT_SUPPORTED }
     }
 
     /// The `ros2msg` schema text an MCAP channel needs: the type's fields, then one
@@ -193,7 +190,6 @@ pub const ALL_TYPES: &[&RosType] = &[
     MarkerArray::TYPE,
 ];
 
-
 /// `int8[]` / `uint8[]` as one CDR byte sequence (u32 length + raw bytes) instead of one serde
 /// call per element.
 pub(crate) mod int8_seq {
@@ -235,9 +231,8 @@ pub(crate) mod covariance {
             fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<[f64; 36], A::Error> {
                 let mut out = [0.0; 36];
                 for (i, slot) in out.iter_mut().enumerate() {
-                    *slot = seq
-                        .next_element()?
-                        .ok_or_else(|| A::Error::invalid_length(i, &self))?;
+                    *slot =
+                        seq.next_element()?.ok_or_else(|| A::Error::invalid_length(i, &self))?;
                 }
                 Ok(out)
             }

@@ -2,7 +2,7 @@
 
 use super::{
     Header, LARGE_MAX_BYTES, Pose, PoseStamped, PoseWithCovariance, SMALL_MAX_BYTES, Time,
-    TwistWithCovariance, int8_seq, ros_message,
+    TwistWithCovariance, int8_seq,
 };
 use crate::grid::MAX_GRID_CELLS;
 use serde::{Deserialize, Serialize};
@@ -22,10 +22,14 @@ pub struct MapMetaData {
     pub origin: Pose,
 }
 
-ros_message!(MapMetaData, "nav_msgs/msg/MapMetaData",
+ros_message!(
+    MapMetaData,
+    "nav_msgs/msg/MapMetaData",
     "RIHS01_2772d4b2000ef2b35dbaeb80fd3946c1369f817fb4f75677d916d27c17d763c8",
-    max = SMALL_MAX_BYTES, deps = [Time, Pose],
-    fields = "builtin_interfaces/Time map_load_time\nfloat32 resolution\nuint32 width\nuint32 height\ngeometry_msgs/Pose origin\n");
+    max = SMALL_MAX_BYTES,
+    deps = [Time, Pose],
+    fields = "builtin_interfaces/Time map_load_time\nfloat32 resolution\nuint32 width\nuint32 height\ngeometry_msgs/Pose origin\n"
+);
 
 /// `nav_msgs/msg/OccupancyGrid`: the map on `/map`, row-major from cell (0, 0), each cell an
 /// occupancy probability in percent (0–100) or −1 for unknown. Check it with
@@ -43,10 +47,14 @@ pub struct OccupancyGrid {
     pub data: Vec<i8>,
 }
 
-ros_message!(OccupancyGrid, "nav_msgs/msg/OccupancyGrid",
+ros_message!(
+    OccupancyGrid,
+    "nav_msgs/msg/OccupancyGrid",
     "RIHS01_8d348150c12913a31ee0ec170fbf25089e4745d17035792a1ba94d6f0bc0cfc7",
-    max = MAX_GRID_CELLS + 64 * 1024, deps = [Header, MapMetaData],
-    fields = "std_msgs/Header header\nnav_msgs/MapMetaData info\nint8[] data\n");
+    max = MAX_GRID_CELLS + 64 * 1024,
+    deps = [Header, MapMetaData],
+    fields = "std_msgs/Header header\nnav_msgs/MapMetaData info\nint8[] data\n"
+);
 
 /// `nav_msgs/msg/Odometry`: the robot's pose (in `header.frame_id`, usually `odom`) and
 /// velocity (in `child_frame_id`).
@@ -62,10 +70,14 @@ pub struct Odometry {
     pub twist: TwistWithCovariance,
 }
 
-ros_message!(Odometry, "nav_msgs/msg/Odometry",
+ros_message!(
+    Odometry,
+    "nav_msgs/msg/Odometry",
     "RIHS01_3cc97dc7fb7502f8714462c526d369e35b603cfc34d946e3f2eda2766dfec6e0",
-    max = SMALL_MAX_BYTES, deps = [Header, PoseWithCovariance, TwistWithCovariance],
-    fields = "std_msgs/Header header\nstring child_frame_id\ngeometry_msgs/PoseWithCovariance pose\ngeometry_msgs/TwistWithCovariance twist\n");
+    max = SMALL_MAX_BYTES,
+    deps = [Header, PoseWithCovariance, TwistWithCovariance],
+    fields = "std_msgs/Header header\nstring child_frame_id\ngeometry_msgs/PoseWithCovariance pose\ngeometry_msgs/TwistWithCovariance twist\n"
+);
 
 /// `nav_msgs/msg/Path`: a planned path as a sequence of poses.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -76,7 +88,11 @@ pub struct Path {
     pub poses: Vec<PoseStamped>,
 }
 
-ros_message!(Path, "nav_msgs/msg/Path",
+ros_message!(
+    Path,
+    "nav_msgs/msg/Path",
     "RIHS01_1957a5bb3cee5da65c4e52e52b65a93df227efce4c20f8458b36e73066ca334b",
-    max = LARGE_MAX_BYTES, deps = [Header, PoseStamped],
-    fields = "std_msgs/Header header\ngeometry_msgs/PoseStamped[] poses\n");
+    max = LARGE_MAX_BYTES,
+    deps = [Header, PoseStamped],
+    fields = "std_msgs/Header header\ngeometry_msgs/PoseStamped[] poses\n"
+);

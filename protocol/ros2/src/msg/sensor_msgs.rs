@@ -1,6 +1,6 @@
 //! `sensor_msgs`: only what a [`Marker`](super::Marker) embeds.
 
-use super::{Header, LARGE_MAX_BYTES, ros_message};
+use super::{Header, LARGE_MAX_BYTES};
 use serde::{Deserialize, Serialize};
 
 /// `sensor_msgs/msg/CompressedImage`: part of every [`Marker`](super::Marker) (its texture);
@@ -16,7 +16,11 @@ pub struct CompressedImage {
     pub data: Vec<u8>,
 }
 
-ros_message!(CompressedImage, "sensor_msgs/msg/CompressedImage",
+ros_message!(
+    CompressedImage,
+    "sensor_msgs/msg/CompressedImage",
     "RIHS01_15640771531571185e2efc8a100baf923961a4d15d5569652e6cb6691e8e371a",
-    max = LARGE_MAX_BYTES, deps = [Header],
-    fields = "std_msgs/Header header\nstring format\nuint8[] data\n");
+    max = LARGE_MAX_BYTES,
+    deps = [Header],
+    fields = "std_msgs/Header header\nstring format\nuint8[] data\n"
+);

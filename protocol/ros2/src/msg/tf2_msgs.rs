@@ -1,6 +1,6 @@
 //! `tf2_msgs`: the message on `/tf` and `/tf_static`.
 
-use super::{LARGE_MAX_BYTES, TransformStamped, ros_message};
+use super::{LARGE_MAX_BYTES, TransformStamped};
 use serde::{Deserialize, Serialize};
 
 /// `tf2_msgs/msg/TFMessage`: a batch of parent → child transforms.
@@ -10,7 +10,11 @@ pub struct TFMessage {
     pub transforms: Vec<TransformStamped>,
 }
 
-ros_message!(TFMessage, "tf2_msgs/msg/TFMessage",
+ros_message!(
+    TFMessage,
+    "tf2_msgs/msg/TFMessage",
     "RIHS01_e369d0f05a23ae52508854b66f6aa0437f3449d652e8cbf22d5abe85d020f087",
-    max = LARGE_MAX_BYTES, deps = [TransformStamped],
-    fields = "geometry_msgs/TransformStamped[] transforms\n");
+    max = LARGE_MAX_BYTES,
+    deps = [TransformStamped],
+    fields = "geometry_msgs/TransformStamped[] transforms\n"
+);

@@ -3,7 +3,7 @@
 
 use super::{
     ColorRGBA, CompressedImage, Duration, Header, LARGE_MAX_BYTES, Point, Pose, SMALL_MAX_BYTES,
-    Vector3, ros_message,
+    Vector3,
 };
 use serde::{Deserialize, Serialize};
 
@@ -16,9 +16,14 @@ pub struct UVCoordinate {
     pub v: f32,
 }
 
-ros_message!(UVCoordinate, "visualization_msgs/msg/UVCoordinate",
+ros_message!(
+    UVCoordinate,
+    "visualization_msgs/msg/UVCoordinate",
     "RIHS01_f27f7ed21fe360c6066944f856b801a0c0d1e94e815b6886444b42d90b196a26",
-    max = SMALL_MAX_BYTES, deps = [], fields = "float32 u\nfloat32 v\n");
+    max = SMALL_MAX_BYTES,
+    deps = [],
+    fields = "float32 u\nfloat32 v\n"
+);
 
 /// `visualization_msgs/msg/MeshFile`: an embedded mesh (part of [`Marker`]).
 #[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -30,9 +35,14 @@ pub struct MeshFile {
     pub data: Vec<u8>,
 }
 
-ros_message!(MeshFile, "visualization_msgs/msg/MeshFile",
+ros_message!(
+    MeshFile,
+    "visualization_msgs/msg/MeshFile",
     "RIHS01_7710ece15a148fb7c9b546364cfb215bb06098087bd6394fe5b73a493508f8c4",
-    max = LARGE_MAX_BYTES, deps = [], fields = "string filename\nuint8[] data\n");
+    max = LARGE_MAX_BYTES,
+    deps = [],
+    fields = "string filename\nuint8[] data\n"
+);
 
 /// `visualization_msgs/msg/Marker`: one shape in RViz; `ns` + `id` name it, so a later
 /// marker with the same pair replaces it.
@@ -112,11 +122,24 @@ impl Marker {
     pub const DELETEALL: i32 = 3;
 }
 
-ros_message!(Marker, "visualization_msgs/msg/Marker",
+ros_message!(
+    Marker,
+    "visualization_msgs/msg/Marker",
     "RIHS01_45b13ccf791f225962bf74e746f9644518855d783a6f42ba0cc14fde2b4f3ce0",
     max = LARGE_MAX_BYTES,
-    deps = [Header, Pose, Vector3, ColorRGBA, Duration, Point, CompressedImage, UVCoordinate, MeshFile],
-    fields = "std_msgs/Header header\nstring ns\nint32 id\nint32 type\nint32 action\ngeometry_msgs/Pose pose\ngeometry_msgs/Vector3 scale\nstd_msgs/ColorRGBA color\nbuiltin_interfaces/Duration lifetime\nbool frame_locked\ngeometry_msgs/Point[] points\nstd_msgs/ColorRGBA[] colors\nstring texture_resource\nsensor_msgs/CompressedImage texture\nvisualization_msgs/UVCoordinate[] uv_coordinates\nstring text\nstring mesh_resource\nvisualization_msgs/MeshFile mesh_file\nbool mesh_use_embedded_materials\n");
+    deps = [
+        Header,
+        Pose,
+        Vector3,
+        ColorRGBA,
+        Duration,
+        Point,
+        CompressedImage,
+        UVCoordinate,
+        MeshFile
+    ],
+    fields = "std_msgs/Header header\nstring ns\nint32 id\nint32 type\nint32 action\ngeometry_msgs/Pose pose\ngeometry_msgs/Vector3 scale\nstd_msgs/ColorRGBA color\nbuiltin_interfaces/Duration lifetime\nbool frame_locked\ngeometry_msgs/Point[] points\nstd_msgs/ColorRGBA[] colors\nstring texture_resource\nsensor_msgs/CompressedImage texture\nvisualization_msgs/UVCoordinate[] uv_coordinates\nstring text\nstring mesh_resource\nvisualization_msgs/MeshFile mesh_file\nbool mesh_use_embedded_materials\n"
+);
 
 /// `visualization_msgs/msg/MarkerArray`: markers published together.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -125,7 +148,11 @@ pub struct MarkerArray {
     pub markers: Vec<Marker>,
 }
 
-ros_message!(MarkerArray, "visualization_msgs/msg/MarkerArray",
+ros_message!(
+    MarkerArray,
+    "visualization_msgs/msg/MarkerArray",
     "RIHS01_86cb8800b6fb05b5eff1abd7a56f62a5641d3ae9a1c29e78e67e704f1d067dcf",
-    max = LARGE_MAX_BYTES, deps = [Marker],
-    fields = "visualization_msgs/Marker[] markers\n");
+    max = LARGE_MAX_BYTES,
+    deps = [Marker],
+    fields = "visualization_msgs/Marker[] markers\n"
+);
