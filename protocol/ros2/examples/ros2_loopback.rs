@@ -28,7 +28,7 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     map.info.origin = planar_pose(-0.1, -0.1, 0.0);
     map.data = vec![0, 0, 100, -1, 0, 0, 100, -1, 0, 0, 0, -1];
     map_pub.publish(&map)?;
-    println!("1. map published on {} before any subscriber", map_pub.key_expr());
+    println!("1. map published on {} before any subscriber", map_pub.endpoint().key);
 
     // The agent joins late and still gets the map.
     let agent = RosNode::declare(&session, NodeConfig::default())?;

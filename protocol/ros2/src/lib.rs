@@ -60,7 +60,9 @@ pub use error::{
     AttachmentError, CdrError, Error, GeometryError, GridError, NameError, Result, TfError,
 };
 pub use grid::{GridGeometry, validate_grid};
-pub use node::{NodeConfig, Received, RosNode, RosPublisher, RosSubscription, SubscriptionStats};
+pub use node::{
+    Endpoint, NodeConfig, Received, RosNode, RosPublisher, RosSubscription, SubscriptionStats,
+};
 pub use qos::Qos;
 pub use recording::McapRecorder;
 pub use tf::{TfBuffer, TfFrames};

@@ -277,12 +277,17 @@ fn gid(zid: &[u8; 16], entity_id: u32) -> [u8; 16] {
     g
 }
 
-#[derive(Debug, Clone)]
-struct Endpoint {
-    fqn: String,
-    key: String,
-    entity_id: u32,
-    token_key: String,
+/// Where a publisher or subscription lives.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Endpoint {
+    /// The fully qualified topic, e.g. `/robot1/map`.
+    pub fqn: String,
+    /// The data key expression.
+    pub key: String,
+    /// The entity id in its tokens.
+    pub entity_id: u32,
+    /// The endpoint's graph token.
+    pub token_key: String,
 }
 
 /// Publishes `M` samples with rmw_zenoh attachments.
@@ -343,19 +348,9 @@ impl<M: RosMessage> RosPublisher<M> {
             .map_err(zerr(format!("matching status of {}", self.endpoint.key)))
     }
 
-    /// The fully qualified topic.
-    pub fn topic(&self) -> &str {
-        &self.endpoint.fqn
-    }
-
-    /// The data key expression.
-    pub fn key_expr(&self) -> &str {
-        &self.endpoint.key
-    }
-
-    /// The endpoint's graph token.
-    pub fn token_key(&self) -> &str {
-        &self.endpoint.token_key
+    /// Topic, key expression and graph token.
+    pub fn endpoint(&self) -> &Endpoint {
+        &self.endpoint
     }
 
     /// The GID carried in every attachment.
@@ -499,18 +494,8 @@ impl<M: RosMessage> RosSubscription<M> {
         self.stats
     }
 
-    /// The fully qualified topic.
-    pub fn topic(&self) -> &str {
-        &self.endpoint.fqn
-    }
-
-    /// The data key expression.
-    pub fn key_expr(&self) -> &str {
-        &self.endpoint.key
-    }
-
-    /// The endpoint's graph token.
-    pub fn token_key(&self) -> &str {
-        &self.endpoint.token_key
+    /// Topic, key expression and graph token.
+    pub fn endpoint(&self) -> &Endpoint {
+        &self.endpoint
     }
 }

@@ -23,16 +23,7 @@ import os
 import sys
 import time
 
-
-def reexec_with_ros_env():
-    if os.environ.get("FARE_ROS2_ORACLE_ENV") == "1":
-        return
-    lib = os.path.join(sys.prefix, "lib")
-    old = os.environ.get("LD_LIBRARY_PATH")
-    env = dict(os.environ, FARE_ROS2_ORACLE_ENV="1", LD_LIBRARY_PATH=lib + (":" + old if old else ""))
-    env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
-    os.execve(sys.executable, [sys.executable] + sys.argv, env)
-
+from ros_env import reexec_with_ros_env
 
 reexec_with_ros_env()
 

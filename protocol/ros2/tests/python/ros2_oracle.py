@@ -24,20 +24,7 @@ import json
 import os
 import sys
 
-
-def reexec_with_ros_env():
-    # rclpy's C extensions find the ROS libraries through LD_LIBRARY_PATH, which must be set
-    # before the process starts.
-    if os.environ.get("FARE_ROS2_ORACLE_ENV") == "1":
-        return
-    lib = os.path.join(sys.prefix, "lib")
-    old = os.environ.get("LD_LIBRARY_PATH")
-    env = dict(os.environ)
-    env["FARE_ROS2_ORACLE_ENV"] = "1"
-    env["LD_LIBRARY_PATH"] = lib + (":" + old if old else "")
-    env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
-    os.execve(sys.executable, [sys.executable] + sys.argv, env)
-
+from ros_env import reexec_with_ros_env
 
 reexec_with_ros_env()
 
