@@ -5,3 +5,4 @@ mod communities;
 mod explore;
 mod link;
 mod llm;
+mod secure;

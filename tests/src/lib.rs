@@ -175,16 +175,28 @@ pub fn zenohd_path() -> PathBuf {
 pub fn start_zenohd(port: u16, log_dir: &Path, name: &str) -> Proc {
     let listen = format!("tcp/127.0.0.1:{port}");
     let p = Proc::start(name, &zenohd_path(), &["--no-multicast-scouting", "-l", &listen], log_dir);
-    // Wait until it accepts connections.
+    wait_for_port(port, "zenohd");
+    p
+}
+
+/// Starts zenohd with the config file `config`, which listens on `port` of 127.0.0.1 (over
+/// tcp/ or tls/: the wait is for the TCP socket).
+pub fn start_zenohd_config(config: &Path, port: u16, log_dir: &Path, name: &str) -> Proc {
+    let p = Proc::start(name, &zenohd_path(), &["-c", &config.to_string_lossy()], log_dir);
+    wait_for_port(port, "zenohd");
+    p
+}
+
+/// Waits until something accepts TCP connections on `port` of 127.0.0.1.
+fn wait_for_port(port: u16, what: &str) {
     let t0 = std::time::Instant::now();
     while std::net::TcpStream::connect(("127.0.0.1", port)).is_err() {
         assert!(
             t0.elapsed().as_secs() < 20,
-            "zenohd did not start on {port} (is it installed? run ./scripts/test.sh)"
+            "{what} did not start on {port} (is it installed? run ./scripts/test.sh)"
         );
         std::thread::sleep(std::time::Duration::from_millis(50));
     }
-    p
 }
 
 /// Writes a client-mode zenoh config connecting to `port` on loopback; returns its path.
