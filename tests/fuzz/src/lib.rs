@@ -1,0 +1,216 @@
+//! Fuzz targets for every decoder of untrusted bytes in FARE, as plain functions of `&[u8]`.
+//!
+//! Each target hands the bytes to one decoder and whatever the decoder accepts on to the code
+//! that consumes it next in the product (a decoded graph to the reasoner's heuristic and
+//! prompt, a decoded path to the robot's check against its graph, an LLM answer's path to the
+//! graph check), so a panic anywhere on the way is a crash. The map targets stay thin — bytes
+//! to files to `fare_sim::mapfile::load` — so they survive changes inside the loader.
+//!
+//! The AFL++ binary (`src/bin/fare-fuzz.rs`, `--features afl`) runs one target named on its
+//! command line; `tests/smoke.rs` replays the seed corpus (`corpus/<target>/`) and a few
+//! thousand mutations of it through every target in `cargo test`. See `scripts/fuzz.sh`.
+#![deny(missing_docs)]
+
+use fare_protocol::{
+    EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, GraphEdge, GraphNode, Header, MapUpdateMsg,
+    Message, PoseMsg, ReasonerStatusMsg, StatusMsg, WaypointMsg, check_path_against_graph, decode,
+};
+use fare_reasoner::heuristic::{HeuristicWeights, Memory, plan};
+use fare_reasoner::llm::Dialect;
+use fare_reasoner::llm::answer::{check_path, extract_json, path_ids};
+use fare_reasoner::llm::prompt::{Prompt, characterisation_prompt, path_prompt};
+use fare_reasoner::strategy::{Characterisation, GeneratedStrategy, Strategy};
+use std::path::{Path, PathBuf};
+use std::sync::LazyLock;
+
+/// One fuzz target.
+#[derive(Debug, Clone, Copy)]
+pub struct Target {
+    /// Name on the command line and of the corpus folder.
+    pub name: &'static str,
+    /// What it feeds, for `fare-fuzz --list`.
+    pub about: &'static str,
+    /// The harness: must not panic, whatever the bytes.
+    pub run: fn(&[u8]),
+}
+
+/// Every target.
+pub const TARGETS: &[Target] = &[
+    Target {
+        name: "protocol-graph",
+        about: "GlobalGraphMsg decode, then the heuristic plan and the LLM path prompt on it",
+        run: graph,
+    },
+    Target {
+        name: "protocol-path",
+        about: "GlobalPathMsg decode, then the robot's check of it against a graph",
+        run: path,
+    },
+    Target {
+        name: "protocol-env",
+        about: "EnvironmentMsg decode, then rule-based strategy and the characterisation prompt",
+        run: env,
+    },
+    Target { name: "protocol-status", about: "StatusMsg decode", run: decode_only::<StatusMsg> },
+    Target {
+        name: "protocol-reasoner-status",
+        about: "ReasonerStatusMsg decode",
+        run: decode_only::<ReasonerStatusMsg>,
+    },
+    Target { name: "protocol-map", about: "MapUpdateMsg decode", run: decode_only::<MapUpdateMsg> },
+    Target { name: "protocol-pose", about: "PoseMsg decode", run: decode_only::<PoseMsg> },
+    Target {
+        name: "protocol-waypoint",
+        about: "WaypointMsg decode",
+        run: decode_only::<WaypointMsg>,
+    },
+    Target {
+        name: "llm-answer",
+        about: "an LLM answer's content: JSON extraction, path ids, path check, strategy and \
+                characterisation schemas, the retry prompt",
+        run: llm_answer,
+    },
+    Target {
+        name: "llm-response",
+        about: "an LLM server's HTTP body in every dialect, then its content as llm-answer",
+        run: llm_response,
+    },
+    Target {
+        name: "map-ros",
+        about: "a ROS map_server YAML, NUL, then its image (written as map.pgm and map.png)",
+        run: map_ros,
+    },
+    Target { name: "map-dungeon", about: "a DungeonMaps PNG", run: map_dungeon },
+];
+
+/// The target called `name`.
+pub fn target(name: &str) -> Option<&'static Target> {
+    TARGETS.iter().find(|t| t.name == name)
+}
+
+fn decode_only<M: Message>(data: &[u8]) {
+    let _ = decode::<M>(data);
+}
+
+fn graph(data: &[u8]) {
+    let Ok(g) = decode::<GlobalGraphMsg>(data) else { return };
+    let memory = Memory::default();
+    if let Some(p) = plan(&g, &memory, &HeuristicWeights::default()) {
+        let ids: Vec<i64> = p.iter().map(|&n| i64::from(n)).collect();
+        let _ = check_path(&ids, &g, true);
+    }
+    let _ = path_prompt(&g, &memory, None);
+}
+
+fn path(data: &[u8]) {
+    if let Ok(p) = decode::<GlobalPathMsg>(data) {
+        let _ = check_path_against_graph(&p, &GRAPH);
+    }
+}
+
+fn env(data: &[u8]) {
+    if let Ok(e) = decode::<EnvironmentMsg>(data) {
+        let _ = GeneratedStrategy::from_rules(&e.description);
+        let _ = characterisation_prompt(&e.description);
+    }
+}
+
+/// A graph answers are checked against: a 4 × 3 lattice (ids 0–11, 2 m apart, bottom row
+/// explored, the robot at 0) and an unexplored node 99 with no edge (unreachable).
+pub fn graph_fixture() -> GlobalGraphMsg {
+    let mut nodes: Vec<GraphNode> = (0..12u32)
+        .map(|i| GraphNode {
+            id: i,
+            x: f64::from(i % 4) * 2.0,
+            y: f64::from(i / 4) * 2.0,
+            utility: if i < 4 { 0 } else { 3 + i },
+            explored: i < 4,
+            members: 1,
+        })
+        .collect();
+    nodes.push(GraphNode { id: 99, x: 20.0, y: 20.0, utility: 7, explored: false, members: 2 });
+    let mut edges = Vec::new();
+    for i in 0..12u32 {
+        if i % 4 < 3 {
+            edges.push(GraphEdge { a: i, b: i + 1, cost_m: 2.0 });
+        }
+        if i < 8 {
+            edges.push(GraphEdge { a: i, b: i + 4, cost_m: 2.0 });
+        }
+    }
+    GlobalGraphMsg { header: Header::new("r1", 7, 1_767_225_600_000), robot_node: 0, nodes, edges }
+}
+
+static GRAPH: LazyLock<GlobalGraphMsg> = LazyLock::new(graph_fixture);
+static PROMPT: LazyLock<Prompt> = LazyLock::new(|| path_prompt(&GRAPH, &Memory::default(), None));
+
+/// What the reasoner does with an LLM answer's content (`reason.rs`, `generate.rs`).
+fn answer(content: &str) {
+    if let Ok(v) = extract_json(content) {
+        if let Ok(ids) = path_ids(&v) {
+            for join_hops in [false, true] {
+                let _ = check_path(&ids, &GRAPH, join_hops);
+            }
+        }
+        let _ = serde_json::from_value::<Characterisation>(v.clone());
+        let _ = serde_json::from_value::<Strategy>(v);
+    }
+    let _ = PROMPT.with_correction(content, "the answer was rejected");
+}
+
+fn llm_answer(data: &[u8]) {
+    answer(&String::from_utf8_lossy(data));
+}
+
+fn llm_response(data: &[u8]) {
+    // As the client reads a body: text (invalid UTF-8 replaced), then JSON.
+    let Ok(body) = serde_json::from_str(&String::from_utf8_lossy(data)) else { return };
+    for dialect in [Dialect::OpenAi, Dialect::LlamaCppPython, Dialect::Ollama] {
+        if let Ok(raw) = dialect.parse(&body) {
+            answer(&raw.content);
+        }
+    }
+}
+
+thread_local! {
+    /// Where map bytes become files: one folder per thread (the smoke test runs targets in
+    /// parallel), under `$FARE_FUZZ_SCRATCH` when set.
+    static SCRATCH: tempfile::TempDir = {
+        let base = std::env::var_os("FARE_FUZZ_SCRATCH").map_or_else(std::env::temp_dir, PathBuf::from);
+        // An environment failure, not an input: the harness cannot run without the folder.
+        tempfile::tempdir_in(&base).unwrap_or_else(|e| panic!("scratch folder in {}: {e}", base.display()))
+    };
+}
+
+/// Creates this thread's scratch folder now (call before AFL's fork server starts, so that the
+/// forked children share it instead of each making one).
+pub fn prepare() {
+    SCRATCH.with(|_| ());
+}
+
+fn with_files(files: &[(&str, &[u8])], load: impl FnOnce(&Path)) {
+    SCRATCH.with(|dir| {
+        for (name, bytes) in files {
+            if std::fs::write(dir.path().join(name), bytes).is_err() {
+                return;
+            }
+        }
+        load(dir.path());
+    });
+}
+
+fn map_ros(data: &[u8]) {
+    let (yaml, image) = match data.iter().position(|&b| b == 0) {
+        Some(i) => (&data[..i], &data[i + 1..]),
+        None => (data, &[][..]),
+    };
+    with_files(&[("map.yaml", yaml), ("map.pgm", image), ("map.png", image)], |dir| {
+        let _ = fare_sim::mapfile::load(&dir.join("map.yaml"));
+    });
+}
+
+fn map_dungeon(data: &[u8]) {
+    with_files(&[("dungeon.png", data)], |dir| {
+        let _ = fare_sim::mapfile::load(&dir.join("dungeon.png"));
+    });
+}
