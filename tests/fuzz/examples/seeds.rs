@@ -165,7 +165,7 @@ fn main() {
             "image: {image}\nmode: trinary\nresolution: 0.4\norigin: [-1.0, -2.0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n{start}"
         )
     };
-    let mut ros = yaml("map.pgm", "start: [1.0, 0.0]\n").into_bytes();
+    let mut ros = yaml("map.pgm", "start: [0.0, 0.0]\n").into_bytes();
     ros.push(0);
     ros.extend_from_slice(&pgm_bytes);
     write(&root, "map-ros", "pgm", &ros);
