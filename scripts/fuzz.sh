@@ -27,7 +27,8 @@ if ! cargo afl --version 2>/dev/null | grep -q "$AFL_VERSION"; then
   cargo install cargo-afl --version "$AFL_VERSION" --locked
 fi
 # Installing cargo-afl builds its AFL++ for the current rustc; after a toolchain change, rebuild.
-if ! cargo afl fuzz -h 2>&1 | grep -q "afl-fuzz.*options"; then
+# (`afl-fuzz -h` exits 1: read its text, not its status.)
+if ! { cargo afl fuzz -h 2>&1 || true; } | grep -q "afl-fuzz.*options"; then
   echo "== building AFL++ for cargo-afl"
   cargo afl config --build --force
 fi
