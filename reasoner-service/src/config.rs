@@ -16,6 +16,8 @@ use std::time::Duration;
 struct File {
     strategy: Option<String>,
     status_period_s: Option<f64>,
+    max_robots: Option<usize>,
+    robot_idle_s: Option<f64>,
     #[serde(default)]
     weights: Weights,
     #[serde(default)]
@@ -207,6 +209,18 @@ fn read(path: Option<&Path>) -> Result<(ServiceConfig, File)> {
         }
         cfg.status_period = Duration::from_secs_f64(p);
     }
+    if let Some(n) = f.max_robots {
+        if !(1..=4096).contains(&n) {
+            return Err(bad("max_robots", format!("must be in 1..=4096, got {n}")));
+        }
+        cfg.max_robots = n;
+    }
+    if let Some(s) = f.robot_idle_s {
+        if !(s.is_finite() && (1.0..=3600.0).contains(&s)) {
+            return Err(bad("robot_idle_s", format!("must be in 1..=3600, got {s}")));
+        }
+        cfg.robot_idle = Duration::from_secs_f64(s);
+    }
     Ok((cfg, f))
 }
 
@@ -264,6 +278,8 @@ mod tests {
             ("[weights]\nspeed = 1.0\n", "unknown field `speed`"),
             ("strategy = 3\n", "invalid type"),
             ("[weights]\ndead_end = -2.0\n", "weights.dead_end must be"),
+            ("max_robots = 0\n", "max_robots must be in 1..=4096"),
+            ("robot_idle_s = 0.5\n", "robot_idle_s must be in 1..=3600"),
             ("[guideposts]\nutility_exponent = 9.0\n", "guideposts.utility_exponent is 9"),
             ("[guideposts]\ntarget_bonus = -1.0\n", "guideposts.target_bonus is -1"),
             ("[guideposts]\nmin_utility = -1\n", "invalid value"),

@@ -17,6 +17,8 @@
 //!
 //! - [`service`]: the Zenoh loop serving many robots (`fare/*/graph` in, `fare/<robot>/path`
 //!   out, liveliness `fare/<robot>/alive/reasoner`);
+//! - [`fleet`]: the robots served, bounded, forgotten when their liveliness token goes or
+//!   they go idle without one;
 //! - [`llm`]: the OpenAI-compatible LLM client, its server dialects, prompts, answer checks,
 //!   graph reasoning with retry, and strategy generation;
 //! - [`telemetry`]: LLM calls, refusals by reason, latencies, path sources;
@@ -43,6 +45,8 @@
 #[cfg(feature = "service")]
 pub mod config;
 pub mod error;
+#[cfg(feature = "service")]
+pub mod fleet;
 pub mod heuristic;
 #[cfg(feature = "service")]
 pub mod llm;

@@ -132,8 +132,23 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         let stats = fare_reasoner::service::serve(session.clone(), cfg, rx).await?;
         session.close().await.map_err(|e| anyhow::anyhow!("closing zenoh session: {e}"))?;
         println!(
-            "reasoner-service: {} graphs, {} paths, {} rejected, {} robots",
-            stats.graphs, stats.paths, stats.rejected, stats.robots
+            "reasoner-service: {} graphs, {} paths, {} rejected, {} robots, {} dropped, {} refused, {} at most at once, {} answers dropped",
+            stats.graphs,
+            stats.paths,
+            stats.rejected,
+            stats.robots,
+            stats.robots_dropped,
+            stats.robots_refused,
+            stats.robots_peak,
+            stats.answers_dropped
+        );
+        let l = &stats.heuristic_latency;
+        println!(
+            "reasoner-service heuristic latency: {} answers, p50 {:.2} ms, p95 {:.2} ms, max {:.2} ms",
+            l.count,
+            l.percentile_ms(50.0),
+            l.percentile_ms(95.0),
+            l.percentile_ms(100.0)
         );
         println!("reasoner-service telemetry: {}", serde_json::to_string(&stats.llm)?);
         anyhow::Ok(())

@@ -7,6 +7,16 @@
 //! `fare/<robot>/alive/reasoner` for every robot it serves. A payload that does not decode,
 //! or whose robot id disagrees with its key, is logged, counted and dropped.
 //!
+//! The robots served are a bounded [`Fleet`]: at most [`ServiceConfig::max_robots`] at once
+//! (one more is refused, logged and counted), each forgotten when its liveliness token
+//! `fare/<robot>/alive/agent` goes (watched with history, so robots alive before the service
+//! started are known) or, without a token, after [`ServiceConfig::robot_idle`] without a
+//! message. Forgetting a robot undeclares its reasoner token, cancels its LLM request (an
+//! answer that still arrives is dropped) and folds its telemetry into the service's; a robot
+//! that comes back starts afresh (its agent re-sends its description every 10 decisions).
+//! All robots share one [`LlmClient`], so `max_concurrent` bounds LLM requests over all of
+//! them.
+//!
 //! Every graph is answered at once by the heuristic reasoner (weighted by the robot's
 //! strategy). With an LLM configured, a graph also starts an LLM request for that robot in a
 //! spawned task when none is pending, so the Zenoh loop never waits on the LLM: the robot
@@ -21,13 +31,14 @@
 //! the rule table, then — with an LLM — by the LLM's answer when it comes.
 
 use crate::error::{Error, Result};
+use crate::fleet::{Fleet, Room};
 use crate::heuristic::{DEFAULT_STRATEGY, HeuristicWeights, Memory, plan, shortest_paths};
 use crate::llm::answer::check_path;
 use crate::llm::{LlmClient, LlmConfig, PathAnswer, ask_path, generate};
 use crate::reply::{Signature, path_msg};
 use crate::strategy::weights::weights_for;
 use crate::strategy::{GeneratedStrategy, Origin, StrategyCache};
-use crate::telemetry::Telemetry;
+use crate::telemetry::{AnswerLatency, Telemetry};
 use fare_protocol::codec::{Message, decode, encode};
 use fare_protocol::{
     EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, Header, PathSource, keys, now_ms,
@@ -37,6 +48,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 use tokio::sync::{mpsc, watch};
 use zenoh::liveliness::LivelinessToken;
+use zenoh::sample::SampleKind;
 
 /// How the service answers.
 #[derive(Debug, Clone, PartialEq)]
@@ -51,6 +63,13 @@ pub struct ServiceConfig {
     /// How often each robot's [`ReasonerStatusMsg`](fare_protocol::ReasonerStatusMsg) is
     /// published (and logged) while it changes.
     pub status_period: Duration,
+    /// Most robots served at once; a new robot beyond them is refused (logged, counted in
+    /// [`ServiceStats::robots_refused`]) unless it has a live token and a token-less robot
+    /// can make room.
+    pub max_robots: usize,
+    /// A robot without a liveliness token is forgotten after this long without a graph or
+    /// description.
+    pub robot_idle: Duration,
 }
 
 impl Default for ServiceConfig {
@@ -60,6 +79,8 @@ impl Default for ServiceConfig {
             weights: HeuristicWeights::default(),
             llm: None,
             status_period: Duration::from_secs(2),
+            max_robots: 64,
+            robot_idle: Duration::from_secs(30),
         }
     }
 }
@@ -73,8 +94,19 @@ pub struct ServiceStats {
     pub paths: u64,
     /// Payloads rejected (malformed, oversized, wrong version, key/id mismatch).
     pub rejected: u64,
-    /// Robots served.
+    /// Robots served (a robot that left and came back counts again).
     pub robots: u64,
+    /// Robots forgotten: token gone, idle without a token, or evicted for a token holder.
+    pub robots_dropped: u64,
+    /// New robots refused because [`ServiceConfig::max_robots`] were served (one count per
+    /// refused graph or description).
+    pub robots_refused: u64,
+    /// Most robots served at once.
+    pub robots_peak: u64,
+    /// LLM answers that came back for a robot forgotten meanwhile, dropped.
+    pub answers_dropped: u64,
+    /// Time from a graph's arrival to the heuristic path's publication.
+    pub heuristic_latency: AnswerLatency,
     /// Environment descriptions received and characterised (repeats not counted).
     pub descriptions: u64,
     /// LLM telemetry summed over robots.
@@ -111,11 +143,15 @@ pub fn carry_over(
 }
 
 struct RobotState {
+    /// Which arrival of this robot the state belongs to (answers of an older one are dropped).
+    epoch: u64,
     memory: Memory,
     seq: u64,
-    _token: LivelinessToken,
+    token: LivelinessToken,
     latest: Option<GlobalGraphMsg>,
     pending: bool,
+    /// The pending LLM request, aborted when the robot is forgotten.
+    ask: Option<tokio::task::AbortHandle>,
     last_ask: Option<Instant>,
     /// `header.seq` of the graph last sent to the LLM: each graph is asked about once.
     asked_seq: Option<u64>,
@@ -145,7 +181,7 @@ impl RobotState {
 
 /// What spawned LLM tasks send back to the loop.
 enum Event {
-    Path { robot: String, graph: GlobalGraphMsg, answer: PathAnswer },
+    Path { robot: String, epoch: u64, graph: GlobalGraphMsg, answer: PathAnswer },
     Strategy { generated: GeneratedStrategy, calls: u64, errors: Vec<crate::error::LlmError> },
 }
 
@@ -153,13 +189,15 @@ struct Service {
     session: zenoh::Session,
     cfg: ServiceConfig,
     client: Option<LlmClient>,
-    robots: HashMap<String, RobotState>,
+    robots: Fleet<RobotState>,
     cache: StrategyCache,
     generating: HashSet<String>,
-    /// Descriptions of robots not served yet (no graph so far), robot → description.
-    early: HashMap<String, String>,
+    /// Descriptions of robots not served yet (no graph so far), robot → (description, when);
+    /// at most `max_robots`, forgotten after `robot_idle`.
+    early: HashMap<String, (String, Instant)>,
     stats: ServiceStats,
     events: mpsc::UnboundedSender<Event>,
+    next_epoch: u64,
 }
 
 /// Serves until `shutdown` turns true (or its sender is dropped).
@@ -182,23 +220,33 @@ pub async fn serve(
         .declare_subscriber(keys::ALL_ENVS)
         .await
         .map_err(zenoh("subscribing to descriptions"))?;
+    let agents = session
+        .liveliness()
+        .declare_subscriber(keys::ALL_AGENTS_ALIVE)
+        .history(true)
+        .await
+        .map_err(zenoh("watching robots' liveliness"))?;
     if *shutdown.borrow() {
         return Ok(ServiceStats::default());
     }
     let (tx, mut rx) = mpsc::unbounded_channel();
     let mut svc = Service {
         session,
+        robots: Fleet::new(cfg.max_robots, cfg.robot_idle),
         cfg,
         client,
-        robots: HashMap::new(),
         cache: StrategyCache::default(),
         generating: HashSet::new(),
         early: HashMap::new(),
         stats: ServiceStats::default(),
         events: tx,
+        next_epoch: 0,
     };
     let mut status_tick =
         tokio::time::interval(svc.cfg.status_period.max(Duration::from_millis(50)));
+    let mut sweep_tick = tokio::time::interval(
+        (svc.cfg.robot_idle / 4).clamp(Duration::from_millis(50), Duration::from_secs(5)),
+    );
     match &svc.client {
         Some(c) => {
             tracing::info!(key = keys::ALL_GRAPHS, llm = %c.endpoint(), model = %c.config().model, dialect = ?c.config().dialect, "reasoner serving")
@@ -215,8 +263,13 @@ pub async fn serve(
                 Ok(s) => svc.on_env(&s),
                 Err(_) => break,
             },
+            s = agents.recv_async() => match s {
+                Ok(s) => svc.on_agent_liveliness(&s).await,
+                Err(_) => break,
+            },
             Some(e) = rx.recv() => svc.on_event(e).await?,
             _ = status_tick.tick() => svc.publish_statuses().await,
+            _ = sweep_tick.tick() => svc.sweep().await,
             _ = shutdown.changed() => break,
         }
         if *shutdown.borrow() {
@@ -226,6 +279,9 @@ pub async fn serve(
     svc.publish_statuses().await;
     for r in svc.robots.values() {
         svc.stats.llm.merge(&r.telemetry);
+        if let Some(a) = &r.ask {
+            a.abort();
+        }
     }
     tracing::info!(stats = ?svc.stats, "reasoner stopped");
     Ok(svc.stats)
@@ -259,26 +315,32 @@ impl Service {
     }
 
     async fn on_graph(&mut self, sample: &zenoh::sample::Sample) -> Result<()> {
+        let arrived = Instant::now();
         let Some((robot, graph)) = self.decode_sample::<GlobalGraphMsg>(sample) else {
             return Ok(());
         };
         self.stats.graphs += 1;
-        if !self.robots.contains_key(&robot) {
+        if !self.robots.contains(&robot) {
+            if !self.make_room(&robot).await {
+                return Ok(());
+            }
             let token = self
                 .session
                 .liveliness()
                 .declare_token(keys::reasoner_alive(&robot))
                 .await
                 .map_err(|source| Error::Zenoh { action: "declaring liveliness", source })?;
-            tracing::info!(%robot, "serving a new robot");
+            self.next_epoch += 1;
             self.robots.insert(
                 robot.clone(),
                 RobotState {
+                    epoch: self.next_epoch,
                     memory: Memory::default(),
                     seq: 0,
-                    _token: token,
+                    token,
                     latest: None,
                     pending: false,
+                    ask: None,
                     last_ask: None,
                     asked_seq: None,
                     backoff_until: None,
@@ -291,19 +353,92 @@ impl Service {
                     status_seq: 0,
                     status_dirty: true,
                 },
+                arrived,
             );
             self.stats.robots += 1;
+            self.stats.robots_peak = self.stats.robots_peak.max(self.robots.len() as u64);
+            tracing::info!(%robot, tracked = self.robots.len(), token = self.robots.has_token(&robot), "serving a new robot");
         }
-        let early = self.early.remove(&robot).and_then(|d| Some((self.cache.get(&d)?, d)));
+        self.robots.touch(&robot, arrived);
+        let early = self.early.remove(&robot).and_then(|(d, _)| Some((self.cache.get(&d)?, d)));
         let Some(state) = self.robots.get_mut(&robot) else { return Ok(()) };
         state.latest = Some(graph.clone());
         if let Some((g, d)) = early {
             state.description = Some(d);
             state.apply(g);
         }
-        self.publish_heuristic(&robot, PathSource::Heuristic).await?;
+        if self.publish_heuristic(&robot, PathSource::Heuristic).await? {
+            self.stats.heuristic_latency.record(arrived.elapsed());
+        }
         self.maybe_ask(&robot);
         Ok(())
+    }
+
+    /// Whether a new `robot` may be served: room, or room made by forgetting a token-less
+    /// robot for a token holder; else it is refused (counted, logged for the first refusal
+    /// and every 100th).
+    async fn make_room(&mut self, robot: &str) -> bool {
+        match self.robots.room_for(robot) {
+            Room::Free => true,
+            Room::Evict(old) => {
+                self.forget(&old, "evicted for a robot with a liveliness token").await;
+                true
+            }
+            Room::Full => {
+                self.stats.robots_refused += 1;
+                if self.stats.robots_refused % 100 == 1 {
+                    tracing::warn!(%robot, max_robots = self.cfg.max_robots, refused = self.stats.robots_refused,
+                        "serving the most robots allowed (max_robots): a new robot's messages are dropped");
+                }
+                false
+            }
+        }
+    }
+
+    /// Forgets `robot`: undeclares its reasoner token, cancels its LLM request, keeps its
+    /// telemetry in the service's.
+    async fn forget(&mut self, robot: &str, why: &str) {
+        self.early.remove(robot);
+        let Some(state) = self.robots.remove(robot) else { return };
+        if let Some(a) = &state.ask {
+            a.abort();
+        }
+        self.stats.llm.merge(&state.telemetry);
+        self.stats.robots_dropped += 1;
+        if let Err(e) = state.token.undeclare().await {
+            tracing::warn!(%robot, "could not undeclare the reasoner's liveliness token: {e}");
+        }
+        tracing::info!(%robot, tracked = self.robots.len(), "robot state dropped: {why}");
+    }
+
+    /// A robot's agent token `fare/<robot>/alive/agent` came or went.
+    async fn on_agent_liveliness(&mut self, sample: &zenoh::sample::Sample) {
+        let key = sample.key_expr().as_str();
+        let Some(robot) = keys::robot_of(key).map(str::to_string) else {
+            tracing::warn!(%key, "liveliness token without a robot id, ignored");
+            return;
+        };
+        match sample.kind() {
+            SampleKind::Put => {
+                if !self.robots.token_declared(&robot) {
+                    tracing::warn!(%robot, "too many liveliness tokens remembered: this one is ignored");
+                }
+            }
+            SampleKind::Delete => {
+                self.robots.token_undeclared(&robot);
+                self.forget(&robot, "its liveliness token went").await;
+            }
+        }
+    }
+
+    /// Forgets token-less robots and early descriptions idle longer than `robot_idle`.
+    async fn sweep(&mut self) {
+        let now = Instant::now();
+        for robot in self.robots.idle(now) {
+            self.forget(&robot, "idle without a liveliness token").await;
+        }
+        let idle = self.cfg.robot_idle;
+        self.early.retain(|_, (_, t)| now.duration_since(*t) <= idle);
     }
 
     /// Starts an LLM request for `robot` on its newest graph unless one is pending, that
@@ -326,20 +461,22 @@ impl Service {
         let memory = state.memory.clone();
         let strategy = state.strategy.as_ref().map(|g| g.strategy);
         let tx = self.events.clone();
-        let robot = robot.to_string();
-        tokio::spawn(async move {
+        let (robot, epoch) = (robot.to_string(), state.epoch);
+        let task = tokio::spawn(async move {
             let answer = ask_path(&client, &graph, &memory, strategy.as_ref()).await;
-            let _ = tx.send(Event::Path { robot, graph, answer });
+            let _ = tx.send(Event::Path { robot, epoch, graph, answer });
         });
+        state.ask = Some(task.abort_handle());
     }
 
-    /// Publishes the heuristic's answer on `robot`'s newest graph, labelled `source`.
-    async fn publish_heuristic(&mut self, robot: &str, source: PathSource) -> Result<()> {
-        let Some(state) = self.robots.get_mut(robot) else { return Ok(()) };
-        let Some(graph) = &state.latest else { return Ok(()) };
+    /// Publishes the heuristic's answer on `robot`'s newest graph, labelled `source`; whether
+    /// there was one.
+    async fn publish_heuristic(&mut self, robot: &str, source: PathSource) -> Result<bool> {
+        let Some(state) = self.robots.get_mut(robot) else { return Ok(false) };
+        let Some(graph) = &state.latest else { return Ok(false) };
         let Some(nodes) = plan(graph, &state.memory, &state.weights) else {
             tracing::debug!(%robot, "no unexplored global node reachable");
-            return Ok(());
+            return Ok(false);
         };
         state.seq += 1;
         let sig = Signature {
@@ -348,9 +485,10 @@ impl Service {
             source,
         };
         let Some(path) = path_msg(graph, nodes, sig, state.seq, now_ms()) else {
-            return Ok(());
+            return Ok(false);
         };
-        self.publish(robot, path).await
+        self.publish(robot, path).await?;
+        Ok(true)
     }
 
     async fn publish(&mut self, robot: &str, path: GlobalPathMsg) -> Result<()> {
@@ -376,7 +514,12 @@ impl Service {
 
     async fn on_event(&mut self, e: Event) -> Result<()> {
         match e {
-            Event::Path { robot, graph, answer } => {
+            Event::Path { robot, epoch, graph, answer } => {
+                if self.robots.get_mut(&robot).is_none_or(|s| s.epoch != epoch) {
+                    self.stats.answers_dropped += 1;
+                    tracing::info!(%robot, "LLM answer for a robot that left, dropped");
+                    return Ok(());
+                }
                 self.on_path_answer(&robot, &graph, answer).await
             }
             Event::Strategy { generated, calls, errors } => {
@@ -394,6 +537,7 @@ impl Service {
     ) -> Result<()> {
         let Some(state) = self.robots.get_mut(robot) else { return Ok(()) };
         state.pending = false;
+        state.ask = None;
         state.telemetry.record_answer(&answer);
         // Server-side failures back off (1 s, doubling, at most 30 s); an answer resets it.
         match &answer.result {
@@ -450,6 +594,18 @@ impl Service {
 
     fn on_env(&mut self, sample: &zenoh::sample::Sample) {
         let Some((robot, msg)) = self.decode_sample::<EnvironmentMsg>(sample) else { return };
+        let now = Instant::now();
+        self.robots.touch(&robot, now);
+        if !self.robots.contains(&robot)
+            && !self.early.contains_key(&robot)
+            && self.early.len() >= self.cfg.max_robots
+        {
+            self.stats.robots_refused += 1;
+            if self.stats.robots_refused % 100 == 1 {
+                tracing::warn!(%robot, "too many descriptions of robots not served yet: dropped");
+            }
+            return;
+        }
         // A description may come before the robot's first graph: it is kept for then.
         let d = msg.description;
         let cached = match self.cache.get(&d) {
@@ -478,7 +634,7 @@ impl Service {
             }
             Some(_) => {}
             None => {
-                self.early.insert(robot, d);
+                self.early.insert(robot, (d, now));
             }
         }
     }
@@ -496,7 +652,7 @@ impl Service {
         tracing::info!(description = %g.description, characterisation = ?g.characterisation_source, strategy = ?g.strategy_source, "strategy generated");
         let g = self.cache.put(g);
         let mut counted = false;
-        for state in self.robots.values_mut() {
+        for (_, state) in self.robots.iter_mut() {
             if state.description.as_deref() == Some(g.description.as_str()) {
                 // The calls are counted once, with the first robot that asked.
                 if !counted {
@@ -525,7 +681,7 @@ impl Service {
     }
 
     async fn publish_statuses(&mut self) {
-        for (robot, state) in &mut self.robots {
+        for (robot, state) in self.robots.iter_mut() {
             if !state.status_dirty {
                 continue;
             }

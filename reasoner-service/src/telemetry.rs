@@ -53,6 +53,34 @@ pub struct Telemetry {
     latencies_ms: VecDeque<f64>,
 }
 
+/// Answer latencies of the whole service (the most recent 65 536), for the percentiles it
+/// prints when it stops.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct AnswerLatency {
+    ms: VecDeque<f64>,
+    /// Answers timed, all of them.
+    pub count: u64,
+}
+
+impl AnswerLatency {
+    const KEPT: usize = 65_536;
+
+    /// Records one answer's latency.
+    pub fn record(&mut self, d: std::time::Duration) {
+        self.count += 1;
+        self.ms.push_back(d.as_secs_f64() * 1e3);
+        if self.ms.len() > Self::KEPT {
+            self.ms.pop_front();
+        }
+    }
+
+    /// The nearest-rank `p`-th percentile (0–100) of the latencies kept, milliseconds; 0
+    /// before any.
+    pub fn percentile_ms(&self, p: f64) -> f64 {
+        percentile(&self.ms, p)
+    }
+}
+
 /// The nearest-rank `p`-th percentile of `values` (0 when empty).
 fn percentile(values: &VecDeque<f64>, p: f64) -> f64 {
     let mut v: Vec<f64> = values.iter().copied().collect();

@@ -3,6 +3,7 @@
 mod bench;
 mod communities;
 mod explore;
+mod fleet;
 mod link;
 mod llm;
 mod secure;
