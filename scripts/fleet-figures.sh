@@ -9,6 +9,9 @@
 #    its VmRSS and the robots it still tracks read 3 s after they left, and its heuristic
 #    answer latency (graph arrival to path publication) taken from its stop summary.
 # 2. Alone: each robot again (same world, seed, pace), one at a time, with a fresh reasoner.
+# 3. Load: the example `fleet_load` declares $FARE_LOAD_ROBOTS (500) new robot ids with graphs,
+#    then drops them, $FARE_LOAD_ROUNDS (3) times, against a reasoner allowed that many; the
+#    reasoner's VmRSS when it serves them and after it forgot them, each round.
 # Writes OUT_DIR/fleet.csv (robot, world, seed, distance alone and in the fleet), OUT_DIR/table.md,
 # and every process's logs under OUT_DIR/logs.
 #
@@ -24,8 +27,10 @@ bin="${FARE_BIN:-$here/target/debug}"
 zenohd="${FARE_ZENOHD:-$HOME/.cache/fare-tools/bin/zenohd}"
 hz="${FARE_FLEET_HZ:-10}"
 port="${FARE_FLEET_PORT:-7461}"
-for b in "$bin/robot-agent" "$bin/reasoner-service" "$zenohd"; do
-  [ -x "$b" ] || { echo "$b not found (cargo build --workspace --bins; FARE_ZENOHD)" >&2; exit 1; }
+load_robots="${FARE_LOAD_ROBOTS:-500}"
+load_rounds="${FARE_LOAD_ROUNDS:-3}"
+for b in "$bin/robot-agent" "$bin/reasoner-service" "$bin/examples/fleet_load" "$zenohd"; do
+  [ -x "$b" ] || { echo "$b not found (cargo build --workspace --bins --examples; FARE_ZENOHD)" >&2; exit 1; }
 done
 logs="$out/logs"
 mkdir -p "$logs"
@@ -97,6 +102,30 @@ for r in "${fleet[@]}"; do
 done
 stop_reasoner
 
+echo "== load: $load_rounds rounds of $load_robots robots that come and go"
+many="$out/many.toml"
+printf 'max_robots = %s\n' "$load_robots" >"$many"
+FARE_LOG=warn "$bin/reasoner-service" --zenoh-config "$cfg" --config "$many" \
+  >"$logs/reasoner-load.out" 2>"$logs/reasoner-load.err" &
+reasoner=$!
+pids+=("$reasoner")
+for _ in $(seq 200); do
+  (echo >"/dev/tcp/127.0.0.1/$port") 2>/dev/null && [ -n "$(kib VmRSS)" ] && break
+  sleep 0.1
+done
+sleep 1
+"$bin/examples/fleet_load" --connect "tcp/127.0.0.1:$port" --pid "$reasoner" \
+  --robots "$load_robots" --rounds "$load_rounds" | tee "$out/load.txt"
+load_hwm=$(kib VmHWM)
+stop_reasoner
+load_summary=$(grep '^reasoner-service: ' "$logs/reasoner-load.out")
+{
+  echo
+  echo "Robots that come and go (\`fleet_load\`, $load_rounds rounds of $load_robots new robot ids, max_robots = $load_robots): reasoner VmHWM $((load_hwm / 1024)) MiB; ${load_summary#reasoner-service: }."
+  echo
+  sed 's/^/    /' "$out/load.txt"
+} >"$out/load.md"
+
 python3 - "$out" "$hz" "$rss_start" "$rss_peak_sampled" "$hwm" "$rss_after" "$tracked_after" \
   "$summary" "$latency" "${fleet[@]}" <<'EOF'
 import json, sys
@@ -126,5 +155,6 @@ with open(f"{out}/table.md", "w") as f:
             f"Reasoner memory: VmRSS {mib(rss0)} serving none, {mib(rss_peak)} at most while "
             f"serving {len(rows)} (sampled every 0.2 s), VmHWM {mib(hwm)}; 3 s after the robots left "
             f"VmRSS {mib(rss_after)}, robots tracked: {tracked.removeprefix('tracked=')}.\n")
+    f.write(open(f"{out}/load.md").read())
 print(open(f"{out}/table.md").read())
 EOF

@@ -109,6 +109,8 @@ pub struct ServiceStats {
     pub heuristic_latency: AnswerLatency,
     /// Environment descriptions received and characterised (repeats not counted).
     pub descriptions: u64,
+    /// New descriptions answered by the rule table without caching, the cache being full.
+    pub descriptions_uncached: u64,
     /// LLM telemetry summed over robots.
     pub llm: Telemetry,
 }
@@ -610,6 +612,16 @@ impl Service {
         let d = msg.description;
         let cached = match self.cache.get(&d) {
             Some(g) => g,
+            // A bounded cache: past 4 × max_robots descriptions, new ones get the rule table's
+            // strategy uncached and no LLM request (a robot sending a new description every
+            // time cannot grow memory or queue LLM requests).
+            None if self.cache.len() >= 4 * self.cfg.max_robots => {
+                self.stats.descriptions_uncached += 1;
+                if self.stats.descriptions_uncached % 100 == 1 {
+                    tracing::warn!(%robot, cached = self.cache.len(), "description cache full: rule table used, not cached");
+                }
+                Arc::new(GeneratedStrategy::from_rules(&d))
+            }
             None => {
                 self.stats.descriptions += 1;
                 tracing::info!(%robot, description = %d, "characterising a new description");

@@ -5,7 +5,7 @@
 
 use crate::util::{Reply, Server, graph};
 use fare_protocol::codec::encode;
-use fare_protocol::{GlobalGraphMsg, keys};
+use fare_protocol::{EnvironmentMsg, GlobalGraphMsg, Header, keys};
 use fare_reasoner::llm::LlmConfig;
 use fare_reasoner::service::{ServiceConfig, ServiceStats, serve};
 use std::collections::BTreeSet;
@@ -149,6 +149,21 @@ async fn at_most_max_robots_are_served_and_token_holders_take_idle_places() {
     b.wait_served(&["real", "t2", "t3"]).await;
     let stats = b.stop().await;
     assert_eq!((stats.robots_refused, stats.robots_dropped, stats.robots_peak), (2, 1, 3));
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn descriptions_are_cached_up_to_four_per_robot_allowed() {
+    let cfg = ServiceConfig { max_robots: 1, ..ServiceConfig::default() };
+    let (b, _) = Bench::start(cfg, &[]).await;
+    b.send_graph("r1", 1).await;
+    for i in 0..6 {
+        let d = format!("indoor office floor number {i}");
+        let env = EnvironmentMsg { header: Header::new("r1", i + 1, 0), description: d };
+        b.robots.put(keys::env("r1"), encode(&env).unwrap()).await.unwrap();
+    }
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    let stats = b.stop().await;
+    assert_eq!((stats.descriptions, stats.descriptions_uncached), (4, 2), "{stats:?}");
 }
 
 fn llm(url: &str, max_concurrent: usize) -> LlmConfig {
