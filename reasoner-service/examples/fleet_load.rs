@@ -3,7 +3,8 @@
 //! `fare/<id>/alive/agent`), publishes a graph of `--nodes` nodes for each, waits until the
 //! reasoner serves them all (its `fare/<id>/alive/reasoner` tokens), then drops the tokens and
 //! waits until it has forgotten them all; it prints the reasoner's VmRSS (read from
-//! `/proc/<pid>/status`) at both points of every round.
+//! `/proc/<pid>/status`) at both points of every round. With `--reuse-ids` the same ids come
+//! back every round.
 //!
 //! ```sh
 //! reasoner-service --zenoh-config client.json5 --config many.toml &   # max_robots >= --robots
@@ -15,6 +16,7 @@
 use fare_protocol::codec::encode;
 use fare_protocol::{GlobalGraphMsg, GraphEdge, GraphNode, Header, keys};
 use std::time::{Duration, Instant};
+use zenoh::qos::CongestionControl;
 
 struct Args {
     connect: String,
@@ -22,12 +24,24 @@ struct Args {
     robots: usize,
     rounds: usize,
     nodes: u32,
+    reuse_ids: bool,
 }
 
 fn args() -> Result<Args, String> {
-    let mut a = Args { connect: String::new(), pid: 0, robots: 500, rounds: 3, nodes: 200 };
+    let mut a = Args {
+        connect: String::new(),
+        pid: 0,
+        robots: 500,
+        rounds: 3,
+        nodes: 200,
+        reuse_ids: false,
+    };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
+        if flag == "--reuse-ids" {
+            a.reuse_ids = true;
+            continue;
+        }
         let v = it.next().ok_or(format!("{flag} needs a value"))?;
         let num = |v: &str| v.parse::<usize>().map_err(|e| format!("{flag} {v}: {e}"));
         match flag.as_str() {
@@ -41,7 +55,7 @@ fn args() -> Result<Args, String> {
     }
     if a.connect.is_empty() || a.pid == 0 {
         return Err(
-            "usage: fleet_load --connect ENDPOINT --pid PID [--robots N] [--rounds N] [--nodes N]"
+            "usage: fleet_load --connect ENDPOINT --pid PID [--robots N] [--rounds N] [--nodes N] [--reuse-ids]"
                 .into(),
         );
     }
@@ -112,14 +126,20 @@ async fn main() -> Result<(), String> {
     let s = zenoh::open(c).await.map_err(|e| format!("opening zenoh: {e}"))?;
     println!("reasoner VmRSS {:.1} MiB before any round", rss_mib(a.pid));
     for round in 1..=a.rounds {
-        let prefix = format!("fare/load{round}-");
+        // New ids every round, or (--reuse-ids) the same ones coming back.
+        let tag = if a.reuse_ids { 0 } else { round };
+        let prefix = format!("fare/load{tag}-");
         let mut tokens = Vec::with_capacity(a.robots);
         for i in 0..a.robots {
-            let id = format!("load{round}-{i}");
+            let id = format!("load{tag}-{i}");
             let t = s.liveliness().declare_token(keys::agent_alive(&id)).await;
             tokens.push(t.map_err(|e| format!("declaring {id}'s token: {e}"))?);
             let g = encode(&graph(&id, a.nodes)).map_err(|e| format!("encoding: {e}"))?;
-            s.put(keys::graph(&id), g).await.map_err(|e| format!("publishing: {e}"))?;
+            // Blocking, not dropping, when the link is congested: every robot's graph arrives.
+            s.put(keys::graph(&id), g)
+                .congestion_control(CongestionControl::Block)
+                .await
+                .map_err(|e| format!("publishing: {e}"))?;
         }
         wait_served(&s, &prefix, a.robots).await?;
         let served_rss = rss_mib(a.pid);
