@@ -55,7 +55,7 @@ pub struct Telemetry {
 
 /// Answer latencies of the whole service (the most recent 65 536), for the percentiles it
 /// prints when it stops.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Clone, Default, PartialEq)]
 pub struct AnswerLatency {
     ms: VecDeque<f64>,
     /// Answers timed, all of them.
@@ -78,6 +78,18 @@ impl AnswerLatency {
     /// before any.
     pub fn percentile_ms(&self, p: f64) -> f64 {
         percentile(&self.ms, p)
+    }
+}
+
+/// The summary, not the samples (the service logs its stats when it stops).
+impl std::fmt::Debug for AnswerLatency {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("AnswerLatency")
+            .field("count", &self.count)
+            .field("p50_ms", &self.percentile_ms(50.0))
+            .field("p95_ms", &self.percentile_ms(95.0))
+            .field("max_ms", &self.percentile_ms(100.0))
+            .finish()
     }
 }
 
