@@ -1,5 +1,5 @@
-//! Robots that come and go, by the hundred: shows that a reasoner's memory does not grow with
-//! robots that left. Each round declares `--robots` new robot ids (liveliness token
+//! Robots that come and go, by the hundred: measures what a reasoner keeps of robots that left.
+//! Each round declares `--robots` new robot ids (liveliness token
 //! `fare/<id>/alive/agent`), publishes a graph of `--nodes` nodes for each, waits until the
 //! reasoner serves them all (its `fare/<id>/alive/reasoner` tokens), then drops the tokens and
 //! waits until it has forgotten them all; it prints the reasoner's VmRSS (read from
