@@ -6,6 +6,7 @@
 //! `communities` are always there.
 
 use crate::error::Result;
+pub use crate::io::IoKind;
 use crate::planner::PlannerKind;
 use crate::scenario::{ScenarioSpec, WorldSource};
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -50,8 +51,9 @@ pub enum Command {
     /// Every planner on the same worlds and seeds, in parallel: results.csv and table.md.
     #[cfg(feature = "lab")]
     Bench(BenchArgs),
-    /// Run on a robot: map updates and poses in over Zenoh, waypoints out (`sim` plays the
-    /// robot for tests and demos).
+    /// Run on a robot: map and pose in over Zenoh, goals out — FARE's own messages
+    /// (`--io fare`) or a ROS 2 node over rmw_zenoh (`--io ros2`); `sim` plays the robot for
+    /// tests and demos.
     Run(RunArgs),
     /// Train the attention policy (imitation warm-up, then discrete SAC) in the simulator:
     /// train.csv, learning_curve.png, checkpoint/ and policy.fpm.
@@ -214,6 +216,10 @@ pub struct ExploreArgs {
     /// Output folder (created if missing).
     #[arg(long, default_value = "runs/explore")]
     pub out: PathBuf,
+    /// Record map, pose, goals, graph markers, path and guidance events into this MCAP file
+    /// (ROS 2 schemas, CDR, simulated time; opens in Foxglove).
+    #[arg(long)]
+    pub record: Option<PathBuf>,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -254,6 +260,17 @@ pub struct CommunitiesArgs {
 /// `robot-agent run`.
 #[derive(Debug, Clone, Args)]
 pub struct RunArgs {
+    /// The robot's face: `fare` (FARE's messages on `fare/<robot>/…`) or `ros2` (a ROS 2
+    /// node over rmw_zenoh: `/map`, TF, `/goal_pose`, RViz markers).
+    #[arg(long, value_enum, default_value_t = IoKind::Fare)]
+    pub io: IoKind,
+    /// The `[ros2]` table overriding the embedded configs/ros2.toml (with `--io ros2`).
+    #[arg(long)]
+    pub ros2_config: Option<PathBuf>,
+    /// Record map, pose, goals, graph markers, path and guidance events into this MCAP file
+    /// (ROS 2 schemas, CDR; opens in Foxglove).
+    #[arg(long)]
+    pub record: Option<PathBuf>,
     /// Zenoh session config (JSON5).
     #[arg(long)]
     pub zenoh_config: Option<PathBuf>,

@@ -186,6 +186,14 @@ pub enum Error {
         /// How long the agent waited, seconds.
         timeout_s: f64,
     },
+    /// An input file (e.g. `--ros2-config`) could not be read: missing, not a regular file,
+    /// too large or not UTF-8.
+    #[error(transparent)]
+    Input(#[from] fare_protocol::input::InputError),
+    /// The ROS 2 face (`--io ros2`) or a recording failed: names, declaring, publishing,
+    /// writing MCAP.
+    #[error("ros2: {0}")]
+    Ros2(#[from] fare_ros2::Error),
     /// The in-process reasoner could not be started (its runtime or thread).
     #[error("starting the embedded reasoner: {0}")]
     EmbeddedReasoner(#[source] std::io::Error),

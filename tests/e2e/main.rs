@@ -5,4 +5,5 @@ mod communities;
 mod explore;
 mod link;
 mod llm;
+mod ros2;
 mod secure;

@@ -1,17 +1,19 @@
-//! `sim`: plays a robot over Zenoh — the simulator publishes map updates and poses on
-//! `fare/<robot>/map` and `/pose` and drives to the waypoints received on
-//! `fare/<robot>/waypoint`, as a SLAM robot would. For tests and demos of `robot-agent run`.
+//! `sim`: plays a robot over Zenoh for tests and demos of `robot-agent run`, with either face
+//! ([`fare_agent::io::sim_body`]): `--io fare` publishes map updates and poses on
+//! `fare/<robot>/map` and `/pose` and drives to the waypoints on `fare/<robot>/waypoint`;
+//! `--io ros2` is a ROS 2 node `fare_sim` with `/map`, `/tf`, `/tf_static` and `/goal_pose`,
+//! as a SLAM + Nav2 robot on rmw_zenoh would be.
 
 use clap::Parser;
 use fare_agent::cli::WorldArgs;
+use fare_agent::io::sim_body::{FareBody, Ros2Body, SimBody};
+use fare_agent::io::{IoKind, Ros2Config};
 use fare_agent::link::{open_session, zenoh_config};
 use fare_agent::scenario::Scenario;
-use fare_protocol::{Header, MapUpdateMsg, Point, PoseMsg, WaypointMsg, decode, encode, keys};
 use fare_sim::Simulator;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
-use zenoh::Wait;
 
 /// A simulated robot on the Zenoh network.
 #[derive(Debug, Parser)]
@@ -19,6 +21,12 @@ use zenoh::Wait;
 struct Cli {
     #[command(flatten)]
     world: WorldArgs,
+    /// The face to show: `fare` (FARE's messages) or `ros2` (a ROS 2 node over rmw_zenoh).
+    #[arg(long, value_enum, default_value_t = IoKind::Fare)]
+    io: IoKind,
+    /// The `[ros2]` table overriding the embedded configs/ros2.toml (with `--io ros2`).
+    #[arg(long)]
+    ros2_config: Option<PathBuf>,
     /// Zenoh session config (JSON5).
     #[arg(long)]
     zenoh_config: Option<PathBuf>,
@@ -53,51 +61,19 @@ fn main() -> ExitCode {
 fn run(cli: &Cli) -> anyhow::Result<bool> {
     let Scenario { world, config: cfg } = cli.world.spec()?.build()?;
     let session = open_session(zenoh_config(cli.zenoh_config.as_deref())?)?;
-    let waypoints = session
-        .declare_subscriber(keys::waypoint(&cli.robot_id))
-        .wait()
-        .map_err(|e| anyhow::anyhow!("zenoh: {e}"))?;
+    let mut body: Box<dyn SimBody> = match cli.io {
+        IoKind::Fare => Box::new(FareBody::open(session.clone(), &cli.robot_id)?),
+        IoKind::Ros2 => {
+            Box::new(Ros2Body::open(&session, Ros2Config::load(cli.ros2_config.as_deref())?)?)
+        }
+    };
     let name = world.name.clone();
     let mut sim = Simulator::new(world, cfg.sim);
     sim.scan();
-    let header = |seq| Header::now(cli.robot_id.clone(), seq);
-    let (mut seq, mut blocked, mut done) = (0u64, 0u64, "agent_silent");
+    let (mut seq, mut blocked, mut done, mut yaw) = (0u64, 0u64, "agent_silent", 0.0f64);
     'episode: loop {
         seq += 1;
-        let w = sim.world();
-        let spec = w.grid.spec;
-        let cells = (0..spec.len())
-            .map(|i| {
-                if !sim.observed()[i] {
-                    -1
-                } else if w.grid.occupied[i] {
-                    100
-                } else {
-                    0
-                }
-            })
-            .collect();
-        let map = MapUpdateMsg {
-            header: header(seq),
-            resolution_m: spec.resolution_m,
-            origin: Point::new(spec.origin.x, spec.origin.y),
-            width: spec.width,
-            height: spec.height,
-            cells,
-        };
-        let pose = PoseMsg { header: header(seq), x: sim.pose().x, y: sim.pose().y, yaw: 0.0 };
-        let (map_bytes, pose_bytes) = (encode(&map)?, encode(&pose)?);
-        let publish = || -> anyhow::Result<()> {
-            session
-                .put(keys::map(&cli.robot_id), map_bytes.clone())
-                .wait()
-                .map_err(|e| anyhow::anyhow!("zenoh: {e}"))?;
-            session
-                .put(keys::pose(&cli.robot_id), pose_bytes.clone())
-                .wait()
-                .map_err(|e| anyhow::anyhow!("zenoh: {e}"))
-        };
-        publish()?;
+        body.publish(&sim, seq, yaw)?;
         if sim.coverage() >= cfg.complete_coverage {
             done = "complete";
             break;
@@ -106,32 +82,34 @@ fn run(cli: &Cli) -> anyhow::Result<bool> {
             done = "step_cap";
             break;
         }
-        // Wait for the waypoint answering this map update, republishing the update twice a
-        // second (as SLAM does), so an agent that starts or reconnects later still gets it.
+        // Wait for the goal answering this observation, publishing it again twice a second
+        // (as SLAM and TF do), so an agent that starts or reconnects later still gets it.
         let t0 = Instant::now();
-        let wp = loop {
+        let mut published = Instant::now();
+        let to = loop {
             let left = Duration::from_secs_f64(cli.timeout_s).saturating_sub(t0.elapsed());
             if left.is_zero() {
                 break 'episode;
             }
-            let Ok(Some(s)) = waypoints.recv_timeout(left.min(Duration::from_millis(500))) else {
-                publish()?;
-                continue;
-            };
-            match decode::<WaypointMsg>(&s.payload().to_bytes()) {
-                Ok(w) if w.header.seq == seq => break w,
-                Ok(_) => {}
-                Err(e) => tracing::warn!("rejected waypoint: {e}"),
+            if let Some(to) = body.goal(seq, left.min(Duration::from_millis(100))) {
+                break to;
+            }
+            if published.elapsed() >= Duration::from_millis(500) {
+                body.republish()?;
+                published = Instant::now();
             }
         };
-        let to = fare_sim::Point2::new(wp.x, wp.y);
-        if to.distance(sim.pose()) < 1e-9 {
+        let from = sim.pose();
+        if to.distance(from) < 1e-6 {
             done = "no_utility";
             break;
         }
-        if let Err(e) = sim.move_along(&[to]) {
-            blocked += 1;
-            tracing::warn!("waypoint refused: {e}");
+        match sim.move_along(&[to]) {
+            Ok(_) => yaw = (to.y - from.y).atan2(to.x - from.x),
+            Err(e) => {
+                blocked += 1;
+                tracing::warn!("waypoint refused: {e}");
+            }
         }
     }
     let m = sim.metrics();

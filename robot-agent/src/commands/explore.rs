@@ -4,6 +4,7 @@ use super::create_out_dir;
 use crate::cli::{ExploreArgs, ReasonerMode};
 use crate::episode::{DoneReason, Episode};
 use crate::error::Result;
+use crate::io::record::RunRecorder;
 use crate::link::{GuidanceSource, InlineReasoner, Link, LinkStats, open_session, zenoh_config};
 use crate::planner::PlannerKind;
 use crate::report::{RunSummary, draw_trajectory, write_coverage_csv};
@@ -39,7 +40,11 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
         );
     }
     let mut reasoner_link = ReasonerLink::open(args, description.as_deref())?;
-    let done = explore(&mut ep, reasoner_link.source(), period, args.quiet)?;
+    let mut recorder = args.record.as_deref().map(RunRecorder::create).transpose()?;
+    let done = explore(&mut ep, reasoner_link.source(), period, args.quiet, recorder.as_mut())?;
+    if let Some(r) = recorder {
+        r.finish()?;
+    }
     let link_stats = reasoner_link.link_stats();
     drop(reasoner_link);
 
@@ -112,6 +117,7 @@ fn explore(
     mut source: Option<&mut dyn GuidanceSource>,
     period: Option<Duration>,
     quiet: bool,
+    mut recorder: Option<&mut RunRecorder>,
 ) -> Result<DoneReason> {
     let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new(1000) };
     bar.set_style(
@@ -135,6 +141,9 @@ fn explore(
             m.distance_m,
             ep.agent.guidance.mode()
         ));
+        if let Some(rec) = recorder.as_deref_mut() {
+            record_step(rec, ep)?;
+        }
         if let Some(r) = r {
             break r;
         }
@@ -144,4 +153,20 @@ fn explore(
     };
     bar.finish_and_clear();
     Ok(done)
+}
+
+/// Records the episode's last decision at its simulated time (the robot heading along its
+/// last move).
+fn record_step(rec: &mut RunRecorder, ep: &Episode) -> Result<()> {
+    let t_ns = (ep.sim.metrics().time_s.max(0.0) * 1e9) as u64;
+    let pose = ep.sim.pose();
+    let goal = ep.trajectory.last().copied();
+    let yaw = match ep.trajectory.len() {
+        n if n >= 2 => {
+            let (a, b) = (ep.trajectory[n - 2], ep.trajectory[n - 1]);
+            (b.y - a.y).atan2(b.x - a.x)
+        }
+        _ => 0.0,
+    };
+    rec.decision(&ep.agent, t_ns, pose, yaw, goal)
 }

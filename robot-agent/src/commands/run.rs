@@ -1,7 +1,8 @@
-//! `robot-agent run`: the agent on a robot. Map updates and poses come in over Zenoh (from
-//! SLAM, or from the `sim` binary), waypoints go out; the reasoner link works as in
-//! `explore`. When no utility is left the robot is sent to where it stands, and the run ends.
-//! Decisions get the real time since the start ([`WallClock`]).
+//! `robot-agent run`: the agent on a robot. Map and pose come in over Zenoh (from SLAM, or
+//! from the `sim` binary) through one of the two faces of [`RobotIo`] (`--io fare` or
+//! `--io ros2`), goals go out; the reasoner link works as in `explore`. When no utility is
+//! left the robot is sent to where it stands, and the run ends. Decisions get the real time
+//! since the start ([`WallClock`]).
 
 use super::create_out_dir;
 use crate::cli::{RunArgs, RunReasoner};
@@ -9,10 +10,10 @@ use crate::clock::WallClock;
 use crate::config::{AgentConfig, ConfigBase};
 use crate::decision::{Agent, Sensing};
 use crate::error::{Error, Result};
-use crate::io::ZenohRobot;
+use crate::io::record::RunRecorder;
+use crate::io::{FareRobot, IoKind, IoReport, Observation, RobotIo, Ros2Config, Ros2Robot};
 use crate::link::{GuidanceSource, Link, open_session, zenoh_config};
 use crate::planner::PlannerKind;
-use fare_protocol::{MapUpdateMsg, PoseMsg};
 use fare_sim::{GridSpec, Point2};
 use serde::Serialize;
 use std::time::Duration;
@@ -32,8 +33,11 @@ pub struct RunReport {
     pub mode_switches: u64,
     /// Valid reasoner paths accepted.
     pub paths_received: u64,
-    /// Robot payloads that failed to decode.
+    /// Robot payloads refused (undecodable, bad attachment, bad grid or transform).
     pub robot_bad_messages: u64,
+    /// What the robot face counted (`io`: `fare` or `ros2`; the ROS 2 face's counters by
+    /// reason).
+    pub io: IoReport,
     /// Why it stopped: `no_utility` or `robot_silent`.
     pub done_reason: String,
 }
@@ -53,12 +57,19 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
         RunReasoner::None => None,
         _ => Some(Link::open(session.clone(), &args.robot_id)?),
     };
-    let mut robot = ZenohRobot::open(session, &args.robot_id)?;
+    let mut robot: Box<dyn RobotIo> = match args.io {
+        IoKind::Fare => Box::new(FareRobot::open(session, &args.robot_id)?),
+        IoKind::Ros2 => {
+            let cfg = Ros2Config::load(args.ros2_config.as_deref())?;
+            Box::new(Ros2Robot::open(&session, &args.robot_id, cfg)?)
+        }
+    };
     let timeout = Duration::from_secs_f64(args.timeout_s.max(0.1));
 
-    let Some((map, pose)) = robot.next(timeout) else {
+    let Some(first) = robot.next(timeout) else {
         return Err(Error::RobotSilent { robot: args.robot_id.clone(), timeout_s: args.timeout_s });
     };
+    let (map, pose) = (&first.map, &first.pose);
     let spec = GridSpec {
         width: map.width,
         height: map.height,
@@ -73,7 +84,13 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
     );
     tracing::info!(robot = %args.robot_id, width = map.width, height = map.height, "robot connected");
     let guidance = link.as_mut().map(|l| l as &mut dyn GuidanceSource);
-    let done_reason = drive(&mut agent, &mut robot, guidance, (map, pose), timeout)?;
+    let mut recorder = args.record.as_deref().map(RunRecorder::create).transpose()?;
+    let done_reason =
+        drive(&mut agent, robot.as_mut(), guidance, first, timeout, recorder.as_mut())?;
+    if let Some(r) = recorder {
+        tracing::info!(messages = r.messages(), "recording written");
+        r.finish()?;
+    }
     #[cfg(feature = "embedded-reasoner")]
     drop(embedded);
     let c = agent.guidance.counters;
@@ -84,7 +101,8 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
         fallback_steps: c.fallback_steps,
         mode_switches: c.mode_switches,
         paths_received: c.paths_received,
-        robot_bad_messages: robot.bad_messages,
+        robot_bad_messages: robot.report().bad_messages,
+        io: robot.report(),
         done_reason: done_reason.into(),
     };
     if let Some(out) = &args.out {
@@ -100,18 +118,19 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
 /// is left (`no_utility`) or the robot goes silent (`robot_silent`).
 fn drive(
     agent: &mut Agent,
-    robot: &mut ZenohRobot,
+    robot: &mut dyn RobotIo,
     mut guidance: Option<&mut dyn GuidanceSource>,
-    (mut map, mut pose): (MapUpdateMsg, PoseMsg),
+    mut obs: Observation,
     timeout: Duration,
+    mut recorder: Option<&mut RunRecorder>,
 ) -> Result<&'static str> {
     let clock = WallClock::start();
     loop {
         if let Some(g) = guidance.as_deref_mut() {
             g.before_decision(agent, clock.now());
         }
-        let here = Point2::new(pose.x, pose.y);
-        let d = agent.decide_on(Sensing::Map(&map), clock.now());
+        let here = Point2::new(obs.pose.x, obs.pose.y);
+        let d = agent.decide_on(Sensing::Map(&obs.map), clock.now());
         agent.relocate(here);
         if let Some(g) = guidance.as_deref_mut() {
             g.after_decision(agent, None, here, clock.now());
@@ -120,7 +139,12 @@ fn drive(
             Some(c) => (c.waypoint, agent.model.graph.node(c.waypoint).pos),
             None => (agent.robot(), here),
         };
-        robot.send_waypoint(map.header.seq, node.0, at.x, at.y)?;
+        robot.send_goal(obs.map.header.seq, node.0, at.x, at.y)?;
+        robot.show(agent)?;
+        if let Some(r) = recorder.as_deref_mut() {
+            let t_ns = fare_protocol::now_ms().saturating_mul(1_000_000);
+            r.decision(agent, t_ns, here, obs.pose.yaw, Some(at))?;
+        }
         if d.choice.is_none() {
             tracing::info!(
                 decision = agent.guidance.decision(),
@@ -130,7 +154,7 @@ fn drive(
         }
         agent.arrive(node);
         match robot.next(timeout) {
-            Some((m, p)) => (map, pose) = (m, p),
+            Some(o) => obs = o,
             None => return Ok("robot_silent"),
         }
     }

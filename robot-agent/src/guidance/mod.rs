@@ -117,6 +117,11 @@ impl Guidance {
         self.alive
     }
 
+    /// The reasoner path accepted last, if any (followed or not), for displays.
+    pub fn latest_path(&self) -> Option<&GlobalPathMsg> {
+        self.path.as_ref().map(|p| &p.msg)
+    }
+
     /// Index of the decision being made (0-based).
     pub fn decision(&self) -> u64 {
         self.decision

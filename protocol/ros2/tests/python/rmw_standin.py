@@ -15,7 +15,11 @@ using only eclipse-zenoh 1.10.2, rosbags and the rclpy wheels (for decoding goal
    attachments, sequence numbers, payloads and the agent's graph tokens, writes
    OUT/standin_report.json and exits 0 if every check passed.
 
-Usage: rmw_standin.py PORT MAP_YAML OUT GOALS TIMEOUT
+Usage: rmw_standin.py PORT MAP_YAML OUT GOALS TIMEOUT [MODE]
+
+MODE `node` (default: fare-ros2's wire test, whose node sends goal i at the robot pose + i m
+in x) or `agent` (`robot-agent run --io ros2` plans its own goals: each must lie inside the
+map, in frame `map`, with a unit quaternion; the agent's marker publisher token must exist).
 """
 import json
 import math
@@ -35,7 +39,8 @@ from rosbags.typesys import Stores, get_typestore  # noqa: E402
 TS = get_typestore(Stores.ROS2_JAZZY)
 DOMAIN = 0
 HASH = {t: TS.hash_rihs01(t) for t in
-        ["nav_msgs/msg/OccupancyGrid", "tf2_msgs/msg/TFMessage", "geometry_msgs/msg/PoseStamped"]}
+        ["nav_msgs/msg/OccupancyGrid", "tf2_msgs/msg/TFMessage", "geometry_msgs/msg/PoseStamped",
+         "visualization_msgs/msg/MarkerArray"]}
 # what the agent publishes the robot pose through (the Rust test resolves the same chain)
 MAP_ODOM = (1.0, 2.0, math.pi / 2)
 ODOM_BASE = (3.0, 0.5, 0.0)
@@ -90,7 +95,7 @@ def quat_yaw(yaw):
     return Q(x=0.0, y=0.0, z=math.sin(yaw / 2), w=math.cos(yaw / 2))
 
 
-def main(port, map_yaml, out, n_goals, timeout):
+def main(port, map_yaml, out, n_goals, timeout, mode="node"):
     n_goals, timeout = int(n_goals), float(timeout)
     t_end = time.monotonic() + timeout
     T = TS.types
@@ -153,7 +158,8 @@ def main(port, map_yaml, out, n_goals, timeout):
 
     # 2. /tf once the agent subscribes (its MS token on %tf)
     def agent(kind, topic):
-        return [k for k in graph if f"/{kind}/" in k and "/fare_agent/" in k and f"/%{topic}/" in k]
+        mangled = topic.replace("/", "%")
+        return [k for k in graph if f"/{kind}/" in k and "/fare_agent/" in k and f"/%{mangled}/" in k]
 
     while not agent("MS", "tf") and time.monotonic() < t_end:
         time.sleep(0.05)
@@ -200,7 +206,13 @@ def main(port, map_yaml, out, n_goals, timeout):
         for m, who in ((a, "rosbags"), (b, "rclpy")):
             p, q = m.pose.position, m.pose.orientation
             yaw = 2 * math.atan2(q.z, q.w)
-            if m.header.frame_id != "map" or abs(p.x - (bx + i)) > 1e-9 or abs(p.y - by) > 1e-9 or abs(yaw - byaw) > 1e-9:
+            if mode == "agent":
+                inside = origin[0] <= p.x <= origin[0] + w * res and origin[1] <= p.y <= origin[1] + h * res
+                unit = abs(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w - 1.0) < 1e-9
+                if m.header.frame_id != "map" or not inside or not unit:
+                    failures.append(f"goal {i} ({who}): frame {m.header.frame_id!r} at ({p.x}, {p.y}), "
+                                    f"quaternion {q}: want inside the map, frame map, unit quaternion")
+            elif m.header.frame_id != "map" or abs(p.x - (bx + i)) > 1e-9 or abs(p.y - by) > 1e-9 or abs(yaw - byaw) > 1e-9:
                 failures.append(f"goal {i} ({who}): frame {m.header.frame_id!r} at ({p.x}, {p.y}, yaw {yaw}), "
                                 f"want map ({bx + i}, {by}, yaw {byaw})")
     if len(goals) < n_goals:
@@ -217,6 +229,8 @@ def main(port, map_yaml, out, n_goals, timeout):
     nodes = [k for k in graph if k.endswith("/NN/%/%/fare_agent")]
     want_eps = {("MS", "map", "nav_msgs/msg/OccupancyGrid"), ("MS", "tf", "tf2_msgs/msg/TFMessage"),
                 ("MP", "goal_pose", "geometry_msgs/msg/PoseStamped")}
+    if mode == "agent":
+        want_eps.add(("MP", "fare/global_graph", "visualization_msgs/msg/MarkerArray"))
     found = {}
     for kind, topic, t in want_eps:
         ks = agent(kind, topic)
@@ -247,7 +261,7 @@ def main(port, map_yaml, out, n_goals, timeout):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 6:
+    if len(sys.argv) not in (6, 7):
         print(__doc__, file=sys.stderr)
         sys.exit(2)
     sys.exit(main(*sys.argv[1:]))

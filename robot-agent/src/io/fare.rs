@@ -1,7 +1,8 @@
-//! The Zenoh robot adapter: map updates and poses in (`fare/<robot>/map`, `/pose`), waypoints
-//! out (`fare/<robot>/waypoint`). A payload that does not decode is logged, counted and
-//! dropped.
+//! `--io fare`: FARE's own bincode messages — map updates and poses in (`fare/<robot>/map`,
+//! `/pose`), waypoints out (`fare/<robot>/waypoint`). A payload that does not decode is
+//! logged, counted and dropped.
 
+use super::{IoReport, Observation, RobotIo};
 use crate::error::{Error, Result};
 use fare_protocol::{Header, MapUpdateMsg, PoseMsg, WaypointMsg, decode, encode, keys};
 use std::time::{Duration, Instant};
@@ -11,7 +12,7 @@ use zenoh::pubsub::Subscriber;
 use zenoh::sample::Sample;
 
 /// The robot's body as seen over Zenoh.
-pub struct ZenohRobot {
+pub struct FareRobot {
     session: zenoh::Session,
     robot: String,
     maps: Subscriber<FifoChannelHandler<Sample>>,
@@ -21,16 +22,16 @@ pub struct ZenohRobot {
     pub bad_messages: u64,
 }
 
-impl std::fmt::Debug for ZenohRobot {
+impl std::fmt::Debug for FareRobot {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("ZenohRobot")
+        f.debug_struct("FareRobot")
             .field("robot", &self.robot)
             .field("bad_messages", &self.bad_messages)
             .finish()
     }
 }
 
-impl ZenohRobot {
+impl FareRobot {
     /// Subscribes to the robot's map and pose keys.
     pub fn open(session: zenoh::Session, robot: &str) -> Result<Self> {
         let sub = |k: String| {
@@ -63,7 +64,7 @@ impl ZenohRobot {
     }
 
     /// The newest map update and a pose at least as new, waiting up to `timeout`.
-    pub fn next(&mut self, timeout: Duration) -> Option<(MapUpdateMsg, PoseMsg)> {
+    fn next_pair(&mut self, timeout: Duration) -> Option<(MapUpdateMsg, PoseMsg)> {
         let t0 = Instant::now();
         let mut map: Option<MapUpdateMsg> = None;
         loop {
@@ -90,14 +91,23 @@ impl ZenohRobot {
             std::thread::sleep(Duration::from_millis(1));
         }
     }
+}
 
-    /// Sends the robot to viewpoint `node` at (x, y), answering map update `seq`.
-    pub fn send_waypoint(&mut self, seq: u64, node: u32, x: f64, y: f64) -> Result<()> {
+impl RobotIo for FareRobot {
+    fn next(&mut self, timeout: Duration) -> Option<Observation> {
+        self.next_pair(timeout).map(|(map, pose)| Observation { map, pose })
+    }
+
+    fn send_goal(&mut self, seq: u64, node: u32, x: f64, y: f64) -> Result<()> {
         let msg = WaypointMsg { header: Header::now(self.robot.clone(), seq), node, x, y };
         let payload = encode(&msg).map_err(|source| Error::Encode { what: "waypoint", source })?;
         self.session
             .put(keys::waypoint(&self.robot), payload)
             .wait()
             .map_err(|source| Error::Zenoh { action: "publishing a waypoint", source })
+    }
+
+    fn report(&self) -> IoReport {
+        IoReport { io: "fare", bad_messages: self.bad_messages, ros2: None }
     }
 }

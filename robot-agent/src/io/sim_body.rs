@@ -1,0 +1,226 @@
+//! The simulated robot's side of either face, for the `sim` binary: it publishes what the
+//! simulator's robot has seen and where it stands, and takes the goal that answers it.
+//!
+//! - [`FareBody`]: `MapUpdateMsg` + `PoseMsg` on `fare/<robot>/map` and `/pose`, a
+//!   `WaypointMsg` back whose `seq` names the update it answers.
+//! - [`Ros2Body`]: a ROS 2 node `fare_sim` like a SLAM robot: the grid on `/map`
+//!   (transient-local), `map → odom` on `/tf_static` and `odom → base_link` on `/tf`, goals
+//!   on `/goal_pose`. A goal answers the pose whose stamp it carries.
+
+use super::ros2_config::Ros2Config;
+use crate::error::{Error, Result};
+use fare_protocol::{Header, MapUpdateMsg, Point, PoseMsg, WaypointMsg, decode, encode, keys};
+use fare_ros2::geometry::isometry_to_transform;
+use fare_ros2::msg::{
+    Header as RosHeader, MapMetaData, OccupancyGrid, PoseStamped, TFMessage, Time, TransformStamped,
+};
+use fare_ros2::{Qos, RosNode, RosPublisher, RosSubscription};
+use fare_sim::{Point2, Simulator};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use std::time::Duration;
+use zenoh::Wait;
+use zenoh::handlers::FifoChannelHandler;
+use zenoh::pubsub::Subscriber;
+use zenoh::sample::Sample;
+
+/// What the simulated robot has seen: −1 unknown, 100 occupied, 0 free (row-major from the
+/// map origin, like an occupancy grid).
+pub fn observed_cells(sim: &Simulator) -> Vec<i8> {
+    let w = sim.world();
+    (0..w.grid.spec.len())
+        .map(|i| {
+            if !sim.observed()[i] {
+                -1
+            } else if w.grid.occupied[i] {
+                100
+            } else {
+                0
+            }
+        })
+        .collect()
+}
+
+/// The simulated robot's link to the agent.
+pub trait SimBody {
+    /// Publishes observation `seq`: the map as seen so far and the pose (heading `yaw`).
+    fn publish(&mut self, sim: &Simulator, seq: u64, yaw: f64) -> Result<()>;
+    /// Publishes the last observation again (for an agent that joined late).
+    fn republish(&mut self) -> Result<()>;
+    /// The goal answering observation `seq`, waiting up to `wait`; others are dropped.
+    fn goal(&mut self, seq: u64, wait: Duration) -> Option<Point2>;
+}
+
+fn zerr(action: &'static str) -> impl FnOnce(zenoh::Error) -> Error {
+    move |source| Error::Zenoh { action, source }
+}
+
+/// `--io fare`.
+pub struct FareBody {
+    session: zenoh::Session,
+    robot: String,
+    waypoints: Subscriber<FifoChannelHandler<Sample>>,
+    last: Option<(Vec<u8>, Vec<u8>)>,
+}
+
+impl FareBody {
+    /// Subscribes to `fare/<robot>/waypoint`.
+    pub fn open(session: zenoh::Session, robot: &str) -> Result<Self> {
+        let waypoints = session
+            .declare_subscriber(keys::waypoint(robot))
+            .wait()
+            .map_err(zerr("subscribing to waypoints"))?;
+        Ok(Self { session, robot: robot.into(), waypoints, last: None })
+    }
+}
+
+impl SimBody for FareBody {
+    fn publish(&mut self, sim: &Simulator, seq: u64, yaw: f64) -> Result<()> {
+        let spec = sim.world().grid.spec;
+        let map = MapUpdateMsg {
+            header: Header::now(self.robot.clone(), seq),
+            resolution_m: spec.resolution_m,
+            origin: Point::new(spec.origin.x, spec.origin.y),
+            width: spec.width,
+            height: spec.height,
+            cells: observed_cells(sim),
+        };
+        let pose = PoseMsg {
+            header: Header::now(self.robot.clone(), seq),
+            x: sim.pose().x,
+            y: sim.pose().y,
+            yaw,
+        };
+        let map = encode(&map).map_err(|source| Error::Encode { what: "map update", source })?;
+        let pose = encode(&pose).map_err(|source| Error::Encode { what: "pose", source })?;
+        self.last = Some((map, pose));
+        self.republish()
+    }
+
+    fn republish(&mut self) -> Result<()> {
+        let Some((map, pose)) = &self.last else { return Ok(()) };
+        self.session
+            .put(keys::map(&self.robot), map.clone())
+            .wait()
+            .map_err(zerr("publishing the map"))?;
+        self.session
+            .put(keys::pose(&self.robot), pose.clone())
+            .wait()
+            .map_err(zerr("publishing the pose"))
+    }
+
+    fn goal(&mut self, seq: u64, wait: Duration) -> Option<Point2> {
+        let s = self.waypoints.recv_timeout(wait).ok()??;
+        match decode::<WaypointMsg>(&s.payload().to_bytes()) {
+            Ok(w) if w.header.seq == seq => Some(Point2::new(w.x, w.y)),
+            Ok(_) => None,
+            Err(e) => {
+                tracing::warn!("rejected waypoint: {e}");
+                None
+            }
+        }
+    }
+}
+
+/// The fixed `map → odom` offset the simulated robot's TF shows (as if odometry had drifted),
+/// so the agent really composes the chain.
+fn map_to_odom() -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(0.5, -0.3, 0.0),
+        UnitQuaternion::from_euler_angles(0.0, 0.0, 0.2),
+    )
+}
+
+/// `--io ros2`.
+pub struct Ros2Body {
+    cfg: Ros2Config,
+    map_pub: RosPublisher<OccupancyGrid>,
+    tf_pub: RosPublisher<TFMessage>,
+    /// Holds the latched `map → odom`.
+    _tf_static_pub: RosPublisher<TFMessage>,
+    goals: RosSubscription<PoseStamped>,
+    stamp: Time,
+    tf: Option<TFMessage>,
+    _node: RosNode,
+}
+
+impl Ros2Body {
+    /// Declares the node `fare_sim` with its publishers and the goal subscription.
+    pub fn open(session: &zenoh::Session, cfg: Ros2Config) -> Result<Self> {
+        let node = RosNode::declare(session, cfg.node_named("fare_sim"))?;
+        let t = &cfg.topics;
+        let mut tf_static_pub = node.publisher::<TFMessage>(&t.tf_static, Qos::latched(1))?;
+        let frames = &cfg.frames;
+        tf_static_pub.publish(&TFMessage {
+            transforms: vec![TransformStamped {
+                header: RosHeader::new(Time::default(), frames.map.clone()),
+                child_frame_id: frames.odom.clone(),
+                transform: isometry_to_transform(&map_to_odom()),
+            }],
+        })?;
+        Ok(Self {
+            map_pub: node.publisher(&t.map, Qos::latched(1))?,
+            tf_pub: node.publisher(&t.tf, Qos::reliable(100))?,
+            goals: node.subscription(&t.goal, Qos::reliable(10))?,
+            _tf_static_pub: tf_static_pub,
+            stamp: Time::default(),
+            tf: None,
+            _node: node,
+            cfg,
+        })
+    }
+}
+
+impl SimBody for Ros2Body {
+    fn publish(&mut self, sim: &Simulator, seq: u64, yaw: f64) -> Result<()> {
+        // Simulated time: 0.1 s per observation, so stamps only grow.
+        self.stamp = Time::from_nanos(seq as i64 * 100_000_000);
+        let spec = sim.world().grid.spec;
+        let frames = &self.cfg.frames;
+        let mut info = MapMetaData {
+            map_load_time: self.stamp,
+            resolution: spec.resolution_m as f32,
+            width: spec.width,
+            height: spec.height,
+            ..MapMetaData::default()
+        };
+        info.origin.position.x = spec.origin.x;
+        info.origin.position.y = spec.origin.y;
+        let grid = OccupancyGrid {
+            header: RosHeader::new(self.stamp, frames.map.clone()),
+            info,
+            data: observed_cells(sim),
+        };
+        self.map_pub.publish(&grid)?;
+        let base = Isometry3::from_parts(
+            Translation3::new(sim.pose().x, sim.pose().y, 0.0),
+            UnitQuaternion::from_euler_angles(0.0, 0.0, yaw),
+        );
+        self.tf = Some(TFMessage {
+            transforms: vec![TransformStamped {
+                header: RosHeader::new(self.stamp, frames.odom.clone()),
+                child_frame_id: frames.base.clone(),
+                transform: isometry_to_transform(&(map_to_odom().inverse() * base)),
+            }],
+        });
+        self.republish()
+    }
+
+    fn republish(&mut self) -> Result<()> {
+        if let Some(tf) = &self.tf {
+            self.tf_pub.publish(tf)?;
+        }
+        Ok(())
+    }
+
+    fn goal(&mut self, _seq: u64, wait: Duration) -> Option<Point2> {
+        let g = self.goals.recv_timeout(wait)?.message;
+        if g.header.stamp != self.stamp
+            || g.header.frame_id.trim_start_matches('/') != self.cfg.frames.map
+        {
+            tracing::debug!("dropped a goal for another pose or frame");
+            return None;
+        }
+        let p = g.pose.position;
+        (p.x.is_finite() && p.y.is_finite()).then(|| Point2::new(p.x, p.y))
+    }
+}
