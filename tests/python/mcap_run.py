@@ -6,7 +6,7 @@ present with at least one message each, and values that make sense (grids of wid
 cells, goals and markers in frame `map`, JSON status lines).
 
 Optionally renders the last frame to a PNG (numpy + zlib, no plotting library): the recorded
-belief (unknown grey, free white, occupied black), the robot's track from /tf (blue), the
+belief (unknown grey, free white, occupied black), the robot's track from /tf (a dark red line), the
 global graph's viewpoints in their community colours and the last goal (red).
 
 Usage: mcap_run.py FILE.mcap [--png OUT.png]
@@ -55,7 +55,7 @@ def render(path, grid, track, markers, goal):
     img = np.full((h, w, 3), 160, dtype=np.uint8)
     img[cells == 0] = 255
     img[cells == 100] = 0
-    scale = max(1, 800 // max(w, h))
+    scale = max(2, 1000 // max(w, h))
     img = img.repeat(scale, 0).repeat(scale, 1)
 
     def dot(x, y, colour, r):
@@ -67,8 +67,10 @@ def render(path, grid, track, markers, goal):
         if m.ns == "fare/viewpoints":
             for p, c in zip(m.points, m.colors):
                 dot(p.x, p.y, (int(c.r * 255), int(c.g * 255), int(c.b * 255)), max(1, scale))
-    for x, y in track:
-        dot(x, y, (30, 60, 255), max(1, scale // 2))
+    for (xa, ya), (xb, yb) in zip(track, track[1:]):  # the track as a dark red line
+        n = max(1, int(max(abs(xb - xa), abs(yb - ya)) / res))
+        for k in range(n + 1):
+            dot(xa + (xb - xa) * k / n, ya + (yb - ya) * k / n, (110, 0, 0), 0)
     if goal is not None:
         dot(goal[0], goal[1], (255, 0, 0), 2 * scale + 1)
     write_png(path, img[::-1].copy())  # row 0 of the grid is the bottom

@@ -361,6 +361,11 @@ pub struct Ros2Robot {
     decided_on: Option<ResolvedPose>,
     /// Where the last goal went (for the planned path).
     last_goal: Option<(f64, f64)>,
+    /// When a sample last decoded: the robot is silent after `timeout` without one.
+    last_input: Instant,
+    /// Whether a sample decoded since the last observation (replanning needs a robot that
+    /// still publishes).
+    input_since_last: bool,
 }
 
 impl std::fmt::Debug for Ros2Robot {
@@ -399,36 +404,45 @@ impl Ros2Robot {
             last: None,
             decided_on: None,
             last_goal: None,
+            last_input: Instant::now(),
+            input_since_last: false,
         })
     }
 
-    /// Takes everything queued on the subscriptions.
-    fn pump(&mut self) {
+    /// Takes everything queued on the subscriptions; returns whether anything decoded came.
+    fn pump(&mut self) -> bool {
+        let mut any = false;
         if let Some(g) = self.map_sub.latest() {
+            any = true;
             let _ = self.inputs.on_grid(&g.message);
         }
         while let Some(m) = self.tf_static_sub.try_recv() {
+            any = true;
             self.inputs.on_tf(&m.message, true);
         }
         while let Some(m) = self.tf_sub.try_recv() {
+            any = true;
             self.inputs.on_tf(&m.message, false);
         }
         match &mut self.pose_sub {
             PoseSub::Tf => {}
             PoseSub::Odometry(s) => {
                 if let Some(m) = s.latest() {
+                    any = true;
                     let o = m.message;
                     self.inputs.on_pose(&o.header.frame_id, &o.pose.pose, o.header.stamp);
                 }
             }
             PoseSub::Pose(s) => {
                 if let Some(m) = s.latest() {
+                    any = true;
                     let p = m.message;
                     self.inputs.on_pose(&p.header.frame_id, &p.pose.pose, p.header.stamp);
                 }
             }
         }
         self.inputs.resolve(self.cfg.pose_source);
+        any
     }
 
     fn counters(&self) -> Ros2Counters {
@@ -451,20 +465,28 @@ impl Ros2Robot {
 
 impl RobotIo for Ros2Robot {
     /// A new observation once the map or the pose changed (a new grid, a newer pose stamp),
-    /// or `replan_period_s` after the last one when nothing changed.
+    /// or `replan_period_s` after the last one when nothing changed but the robot still
+    /// publishes; `None` once nothing usable arrived for `timeout`.
     fn next(&mut self, timeout: Duration) -> Option<Observation> {
         let t0 = Instant::now();
         let replan = Duration::from_secs_f64(self.cfg.replan_period_s);
         loop {
-            self.pump();
+            if self.pump() {
+                self.last_input = Instant::now();
+                self.input_since_last = true;
+            }
+            if self.last_input.elapsed() >= timeout {
+                return None;
+            }
             if let Some((obs, pose)) = self.inputs.observation() {
                 let key = (self.inputs.map_seq(), pose.stamp.as_nanos());
                 let due = match self.last {
                     None => true,
-                    Some((k, at)) => k != key || at.elapsed() >= replan,
+                    Some((k, at)) => k != key || (self.input_since_last && at.elapsed() >= replan),
                 };
                 if due {
                     self.last = Some((key, Instant::now()));
+                    self.input_since_last = false;
                     self.decided_on = Some(pose);
                     return Some(obs);
                 }

@@ -18,8 +18,9 @@ using only eclipse-zenoh 1.10.2, rosbags and the rclpy wheels (for decoding goal
 Usage: rmw_standin.py PORT MAP_YAML OUT GOALS TIMEOUT [MODE]
 
 MODE `node` (default: fare-ros2's wire test, whose node sends goal i at the robot pose + i m
-in x) or `agent` (`robot-agent run --io ros2` plans its own goals: each must lie inside the
-map, in frame `map`, with a unit quaternion; the agent's marker publisher token must exist).
+in x) or `agent` (`robot-agent run --io ros2` plans its own goals: the map shows only the
+cells within 3 m of the robot, as SLAM's first map does; each goal must lie inside the map,
+in frame `map`, with a unit quaternion; the agent's marker publisher token must exist).
 """
 import json
 import math
@@ -44,6 +45,13 @@ HASH = {t: TS.hash_rihs01(t) for t in
 # what the agent publishes the robot pose through (the Rust test resolves the same chain)
 MAP_ODOM = (1.0, 2.0, math.pi / 2)
 ODOM_BASE = (3.0, 0.5, 0.0)
+
+
+def robot_xy():
+    """Where map → odom → base_link puts the robot."""
+    x = MAP_ODOM[0] + math.cos(MAP_ODOM[2]) * ODOM_BASE[0] - math.sin(MAP_ODOM[2]) * ODOM_BASE[1]
+    y = MAP_ODOM[1] + math.sin(MAP_ODOM[2]) * ODOM_BASE[0] + math.cos(MAP_ODOM[2]) * ODOM_BASE[1]
+    return x, y
 
 
 def dds(t):
@@ -119,6 +127,13 @@ def main(port, map_yaml, out, n_goals, timeout, mode="node"):
 
     # 1. the map, latched, before the agent starts (rmw_zenoh's TRANSIENT_LOCAL + RELIABLE)
     w, h, res, origin, cells = load_map(map_yaml)
+    if mode == "agent":
+        # SLAM's map early on: only what the robot has seen, within 3 m of where TF puts it
+        x0, y0 = robot_xy()
+        gx = origin[0] + (np.arange(w) + 0.5) * res
+        gy = origin[1] + (np.arange(h) + 0.5) * res
+        near = (gx[None, :] - x0) ** 2 + (gy[:, None] - y0) ** 2 <= 9.0
+        cells = np.where(near.reshape(-1), cells, -1).astype(np.int8)
     open(os.path.join(out, "map_cells.bin"), "wb").write(cells.astype(np.int8).tobytes())
     grid = T["nav_msgs/msg/OccupancyGrid"](
         header=T["std_msgs/msg/Header"](stamp=T["builtin_interfaces/msg/Time"](sec=100, nanosec=0), frame_id="map"),
