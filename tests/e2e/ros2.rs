@@ -38,6 +38,16 @@ fn log(dir: &Path, name: &str) -> String {
     format!("{}{}", f("out"), f("err"))
 }
 
+/// Starts `robot-agent run --io ros2 --reasoner none` with `extra` arguments, writing
+/// metrics.json to `out`.
+fn agent(d: &Path, cfg: &Path, ros2: &Path, out: &Path, extra: &[&str]) -> Proc {
+    let mut args = vec!["run", "--io", "ros2", "--reasoner", "none"];
+    args.extend(["--ros2-config", ros2.to_str().unwrap(), "--zenoh-config", cfg.to_str().unwrap()]);
+    args.extend(["--out", out.to_str().unwrap()]);
+    args.extend_from_slice(extra);
+    Proc::start("agent", &binary("robot-agent"), &args, d)
+}
+
 fn mcap_check(file: &Path, png: Option<&Path>) -> Value {
     let mut cmd = Command::new(python_path());
     cmd.arg(repo().join("tests/python/mcap_run.py")).arg(file);
@@ -76,26 +86,7 @@ fn agent_joins_a_ros2_robot_late_takes_its_latched_map_and_sends_checked_goals()
     let cfg = client_config(d, port);
     let ros2 = ros2_config(d, "");
     let out = d.join("agent");
-    let mut agent = Proc::start(
-        "agent",
-        &binary("robot-agent"),
-        &[
-            "run",
-            "--io",
-            "ros2",
-            "--ros2-config",
-            ros2.to_str().unwrap(),
-            "--zenoh-config",
-            cfg.to_str().unwrap(),
-            "--reasoner",
-            "none",
-            "--timeout-s",
-            "3",
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        d,
-    );
+    let mut agent = agent(d, &cfg, &ros2, &out, &["--timeout-s", "3"]);
     let done = lines.find_map(|l| l.ok().filter(|l| l.starts_with("DONE "))).expect("DONE line");
     let status = standin.wait().unwrap();
     let report: Value =
@@ -147,27 +138,12 @@ fn closed_loop_sim_and_agent_over_ros2_explore_a_real_map_and_record_it() {
         ],
         d,
     );
-    let mut agent = Proc::start(
-        "agent",
-        &binary("robot-agent"),
-        &[
-            "run",
-            "--io",
-            "ros2",
-            "--ros2-config",
-            ros2.to_str().unwrap(),
-            "--zenoh-config",
-            cfg.to_str().unwrap(),
-            "--reasoner",
-            "none",
-            "--timeout-s",
-            "20",
-            "--record",
-            mcap.to_str().unwrap(),
-            "--out",
-            agent_out.to_str().unwrap(),
-        ],
+    let mut agent = agent(
         d,
+        &cfg,
+        &ros2,
+        &agent_out,
+        &["--timeout-s", "20", "--record", mcap.to_str().unwrap()],
     );
     let st = sim.wait_for(Duration::from_secs(240)).expect("sim finishes within 240 s");
     let sm = metrics(&sim_out);
@@ -214,4 +190,16 @@ fn explore_records_an_mcap_that_the_python_readers_decode() {
     let steps = m["steps"].as_u64().unwrap();
     assert!(read["messages"]["/map"].as_u64().unwrap() >= steps, "{read} vs {m}");
     assert!(read["messages"]["/fare/guidance_events"].as_u64().unwrap() >= 1, "{read}");
+}
+
+#[test]
+fn a_bad_ros2_config_is_refused_before_anything_is_declared() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "[ros2]\ndomain_id = 999\n").unwrap();
+    let args = ["run", "--io", "ros2", "--ros2-config", bad.to_str().unwrap(), "--timeout-s", "1"];
+    let run = fare_e2e::robot_agent(&args, dir.path());
+    assert!(!run.ok());
+    assert!(run.stderr().contains("ros2.domain_id"), "{}", run.stderr());
+    assert!(!run.stderr().contains("no map update"), "refused before waiting: {}", run.stderr());
 }

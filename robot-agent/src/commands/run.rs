@@ -48,6 +48,11 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
         if args.reasoner == RunReasoner::None { PlannerKind::Greedy } else { PlannerKind::Guided };
     let planner = args.planner.unwrap_or(default_planner);
     let cfg = AgentConfig::load(ConfigBase::Map, args.config.as_deref())?;
+    // Every file is checked before anything is declared on the network.
+    let ros2_cfg = (args.io == IoKind::Ros2)
+        .then(|| Ros2Config::load(args.ros2_config.as_deref()))
+        .transpose()?;
+    let mut recorder = args.record.as_deref().map(RunRecorder::create).transpose()?;
     let session = open_session(zenoh_config(args.zenoh_config.as_deref())?)?;
     #[cfg(feature = "embedded-reasoner")]
     let embedded = (args.reasoner == RunReasoner::Embedded)
@@ -57,12 +62,9 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
         RunReasoner::None => None,
         _ => Some(Link::open(session.clone(), &args.robot_id)?),
     };
-    let mut robot: Box<dyn RobotIo> = match args.io {
-        IoKind::Fare => Box::new(FareRobot::open(session, &args.robot_id)?),
-        IoKind::Ros2 => {
-            let cfg = Ros2Config::load(args.ros2_config.as_deref())?;
-            Box::new(Ros2Robot::open(&session, &args.robot_id, cfg)?)
-        }
+    let mut robot: Box<dyn RobotIo> = match ros2_cfg {
+        None => Box::new(FareRobot::open(session, &args.robot_id)?),
+        Some(c) => Box::new(Ros2Robot::open(&session, &args.robot_id, c)?),
     };
     let timeout = Duration::from_secs_f64(args.timeout_s.max(0.1));
 
@@ -84,7 +86,6 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
     );
     tracing::info!(robot = %args.robot_id, width = map.width, height = map.height, "robot connected");
     let guidance = link.as_mut().map(|l| l as &mut dyn GuidanceSource);
-    let mut recorder = args.record.as_deref().map(RunRecorder::create).transpose()?;
     let done_reason =
         drive(&mut agent, robot.as_mut(), guidance, first, timeout, recorder.as_mut())?;
     if let Some(r) = recorder {

@@ -34,3 +34,18 @@ pub use louvain::{DEFAULT_THRESHOLD, Partition, louvain, louvain_with_threshold}
 pub use modularity::{
     CommunityTerm, community_shares, community_terms, edge_count, total_modularity,
 };
+
+/// A fully saturated colour (r, g, b in 0–1) for community `k`: golden-angle steps around the
+/// hue circle, so neighbouring indices differ (the report pictures and the RViz markers).
+pub fn community_hue(k: usize) -> (f64, f64, f64) {
+    let h = (k as f64 * 0.618_033_988_75).fract() * 6.0;
+    let x = 1.0 - (h % 2.0 - 1.0).abs();
+    match h as u32 {
+        0 => (1.0, x, 0.0),
+        1 => (x, 1.0, 0.0),
+        2 => (0.0, 1.0, x),
+        3 => (0.0, x, 1.0),
+        4 => (x, 0.0, 1.0),
+        _ => (1.0, 0.0, x),
+    }
+}

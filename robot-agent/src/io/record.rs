@@ -14,7 +14,7 @@ use crate::error::Result;
 use fare_ros2::McapRecorder;
 use fare_ros2::geometry::{isometry_to_transform, planar_pose, pose_to_isometry};
 use fare_ros2::msg::{
-    Header, MapMetaData, OccupancyGrid, PoseStamped, StringMsg, TFMessage, Time, TransformStamped,
+    Header, OccupancyGrid, PoseStamped, StringMsg, TFMessage, Time, TransformStamped,
 };
 use fare_sim::Point2;
 use std::fs::File;
@@ -47,16 +47,7 @@ pub fn belief_grid(agent: &Agent, stamp: Time) -> OccupancyGrid {
             CellState::Occupied => 100,
         })
         .collect();
-    let mut info = MapMetaData {
-        map_load_time: stamp,
-        resolution: s.resolution_m as f32,
-        width: s.width,
-        height: s.height,
-        ..MapMetaData::default()
-    };
-    info.origin.position.x = s.origin.x;
-    info.origin.position.y = s.origin.y;
-    OccupancyGrid { header: Header::new(stamp, MAP), info, data }
+    visual::grid_message(&s, data, MAP, stamp)
 }
 
 impl RunRecorder {

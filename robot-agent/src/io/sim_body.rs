@@ -8,11 +8,12 @@
 //!   on `/goal_pose`. A goal answers the pose whose stamp it carries.
 
 use super::ros2_config::Ros2Config;
+use super::visual;
 use crate::error::{Error, Result};
 use fare_protocol::{Header, MapUpdateMsg, Point, PoseMsg, WaypointMsg, decode, encode, keys};
 use fare_ros2::geometry::isometry_to_transform;
 use fare_ros2::msg::{
-    Header as RosHeader, MapMetaData, OccupancyGrid, PoseStamped, TFMessage, Time, TransformStamped,
+    Header as RosHeader, OccupancyGrid, PoseStamped, TFMessage, Time, TransformStamped,
 };
 use fare_ros2::{Qos, RosNode, RosPublisher, RosSubscription};
 use fare_sim::{Point2, Simulator};
@@ -176,20 +177,7 @@ impl SimBody for Ros2Body {
         self.stamp = Time::from_nanos(seq as i64 * 100_000_000);
         let spec = sim.world().grid.spec;
         let frames = &self.cfg.frames;
-        let mut info = MapMetaData {
-            map_load_time: self.stamp,
-            resolution: spec.resolution_m as f32,
-            width: spec.width,
-            height: spec.height,
-            ..MapMetaData::default()
-        };
-        info.origin.position.x = spec.origin.x;
-        info.origin.position.y = spec.origin.y;
-        let grid = OccupancyGrid {
-            header: RosHeader::new(self.stamp, frames.map.clone()),
-            info,
-            data: observed_cells(sim),
-        };
+        let grid = visual::grid_message(&spec, observed_cells(sim), &frames.map, self.stamp);
         self.map_pub.publish(&grid)?;
         let base = Isometry3::from_parts(
             Translation3::new(sim.pose().x, sim.pose().y, 0.0),

@@ -7,23 +7,30 @@
 use crate::decision::Agent;
 use fare_ros2::geometry::planar_pose;
 use fare_ros2::msg::{
-    ColorRGBA, Header, Marker, MarkerArray, Path, Point, Pose, PoseStamped, StringMsg, Time,
-    Vector3,
+    ColorRGBA, Header, MapMetaData, Marker, MarkerArray, OccupancyGrid, Path, Point, Pose,
+    PoseStamped, StringMsg, Time, Vector3,
 };
+use fare_sim::GridSpec;
 
-/// A colour per community id: golden-angle hues, so neighbouring ids differ.
+/// A colour per community id (the hues of the report pictures), never darker than 15 %.
 pub fn community_colour(id: u32) -> ColorRGBA {
-    let h = (id as f32 * 0.618_034).fract() * 6.0;
-    let x = 1.0 - (h % 2.0 - 1.0).abs();
-    let (r, g, b) = match h as u32 {
-        0 => (1.0, x, 0.0),
-        1 => (x, 1.0, 0.0),
-        2 => (0.0, 1.0, x),
-        3 => (0.0, x, 1.0),
-        4 => (x, 0.0, 1.0),
-        _ => (1.0, 0.0, x),
+    let (r, g, b) = crate::communities::community_hue(id as usize);
+    let c = |v: f64| (0.15 + 0.85 * v) as f32;
+    ColorRGBA { r: c(r), g: c(g), b: c(b), a: 1.0 }
+}
+
+/// An occupancy grid of geometry `spec` with `cells` (−1, 0–100) in `frame`.
+pub fn grid_message(spec: &GridSpec, cells: Vec<i8>, frame: &str, stamp: Time) -> OccupancyGrid {
+    let mut info = MapMetaData {
+        map_load_time: stamp,
+        resolution: spec.resolution_m as f32,
+        width: spec.width,
+        height: spec.height,
+        ..MapMetaData::default()
     };
-    ColorRGBA { r: 0.15 + 0.85 * r, g: 0.15 + 0.85 * g, b: 0.15 + 0.85 * b, a: 1.0 }
+    info.origin.position.x = spec.origin.x;
+    info.origin.position.y = spec.origin.y;
+    OccupancyGrid { header: Header::new(stamp, frame), info, data: cells }
 }
 
 fn point(x: f64, y: f64, z: f64) -> Point {

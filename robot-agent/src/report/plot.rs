@@ -155,16 +155,7 @@ pub fn draw_trajectory(ep: &Episode, path: &Path) -> Result<()> {
 
 /// A colour per community index, well spread around the hue circle.
 fn community_color(k: usize) -> RGBColor {
-    let h = (k as f64 * 0.618_033_988_75).fract() * 6.0;
-    let x = 1.0 - (h % 2.0 - 1.0).abs();
-    let (r, g, b) = match h as u32 {
-        0 => (1.0, x, 0.0),
-        1 => (x, 1.0, 0.0),
-        2 => (0.0, 1.0, x),
-        3 => (0.0, x, 1.0),
-        4 => (x, 0.0, 1.0),
-        _ => (1.0, 0.0, x),
-    };
+    let (r, g, b) = crate::communities::community_hue(k);
     let c = |v: f64| (40.0 + v * 180.0) as u8;
     RGBColor(c(r), c(g), c(b))
 }
