@@ -194,6 +194,9 @@ pub enum Error {
     /// writing MCAP.
     #[error("ros2: {0}")]
     Ros2(#[from] fare_ros2::Error),
+    /// SIGINT or SIGTERM came before the robot sent a map and a pose (`robot-agent run`).
+    #[error("stopped by a signal before the robot sent a map and a pose")]
+    Interrupted,
     /// The in-process reasoner could not be started (its runtime or thread).
     #[error("starting the embedded reasoner: {0}")]
     EmbeddedReasoner(#[source] std::io::Error),

@@ -86,7 +86,7 @@ fn agent_joins_a_ros2_robot_late_takes_its_latched_map_and_sends_checked_goals()
     let cfg = client_config(d, port);
     let ros2 = ros2_config(d, "");
     let out = d.join("agent");
-    let mut agent = agent(d, &cfg, &ros2, &out, &["--timeout-s", "3"]);
+    let mut agent = agent(d, &cfg, &ros2, &out, &["--timeout-s", "60"]);
     let done = lines.find_map(|l| l.ok().filter(|l| l.starts_with("DONE "))).expect("DONE line");
     let status = standin.wait().unwrap();
     let report: Value =
@@ -94,10 +94,10 @@ fn agent_joins_a_ros2_robot_late_takes_its_latched_map_and_sends_checked_goals()
             .unwrap();
     assert!(status.success(), "stand-in failed: {done}\n{report:#}\n{}", log(d, "agent"));
     assert!(report["goals"].as_u64().unwrap() >= GOALS as u64);
-    // With the robot gone the agent waits --timeout-s, then reports.
-    let st = agent.wait_for(Duration::from_secs(30)).expect("agent ends once the robot is silent");
-    assert!(st.success(), "{}", log(d, "agent"));
+    // SIGTERM (as Ctrl-C) ends the run cleanly, well before --timeout-s, with metrics.json.
+    assert!(agent.terminate(), "agent did not exit cleanly on SIGTERM:\n{}", log(d, "agent"));
     let m = metrics(&out);
+    assert_eq!(m["done_reason"], "interrupted", "{m:#}");
     assert_eq!(m["io"]["io"], "ros2", "{m:#}");
     let r = &m["io"]["ros2"];
     assert!(r["maps_accepted"].as_u64().unwrap() >= 1, "{r:#}");

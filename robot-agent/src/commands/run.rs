@@ -1,7 +1,8 @@
 //! `robot-agent run`: the agent on a robot. Map and pose come in over Zenoh (from SLAM, or
 //! from the `sim` binary) through one of the two faces of [`RobotIo`] (`--io fare` or
 //! `--io ros2`), goals go out; the reasoner link works as in `explore`. When no utility is
-//! left the robot is sent to where it stands, and the run ends. Decisions get the real time
+//! left the robot is sent to where it stands, and the run ends; SIGINT (Ctrl-C) or SIGTERM
+//! end it too, with metrics.json and the recording written. Decisions get the real time
 //! since the start ([`WallClock`]).
 
 use super::create_out_dir;
@@ -16,7 +17,8 @@ use crate::link::{GuidanceSource, Link, open_session, zenoh_config};
 use crate::planner::PlannerKind;
 use fare_sim::{GridSpec, Point2};
 use serde::Serialize;
-use std::time::Duration;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
 
 /// What `run` writes to `metrics.json`.
 #[derive(Debug, Serialize)]
@@ -38,11 +40,44 @@ pub struct RunReport {
     /// What the robot face counted (`io`: `fare` or `ros2`; the ROS 2 face's counters by
     /// reason).
     pub io: IoReport,
-    /// Why it stopped: `no_utility` or `robot_silent`.
+    /// Why it stopped: `no_utility`, `robot_silent` or `interrupted` (SIGINT/SIGTERM).
     pub done_reason: String,
 }
 
-/// Runs the agent against a robot on the Zenoh network until no utility is left.
+/// Set by SIGINT or SIGTERM.
+static STOP: AtomicBool = AtomicBool::new(false);
+
+/// How often a wait for the robot looks at [`STOP`].
+const STOP_POLL: Duration = Duration::from_millis(200);
+
+/// The next observation within `timeout`, in slices so that a stop request is seen; `Err`
+/// when stopped.
+fn wait_next(
+    robot: &mut dyn RobotIo,
+    timeout: Duration,
+) -> std::result::Result<Option<Observation>, ()> {
+    let t0 = Instant::now();
+    loop {
+        if STOP.load(Ordering::Relaxed) {
+            return Err(());
+        }
+        let left = timeout.saturating_sub(t0.elapsed());
+        if left.is_zero() {
+            return Ok(None);
+        }
+        let slice = Instant::now();
+        if let Some(o) = robot.next(left.min(STOP_POLL)) {
+            return Ok(Some(o));
+        }
+        // a face that answered early (it counts silence itself) is not asked in a busy loop
+        std::thread::sleep(
+            STOP_POLL.saturating_sub(slice.elapsed()).min(Duration::from_millis(20)),
+        );
+    }
+}
+
+/// Runs the agent against a robot on the Zenoh network until no utility is left, the robot
+/// goes silent, or SIGINT/SIGTERM.
 pub fn run(args: &RunArgs) -> Result<RunReport> {
     let default_planner =
         if args.reasoner == RunReasoner::None { PlannerKind::Greedy } else { PlannerKind::Guided };
@@ -67,9 +102,19 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
         Some(c) => Box::new(Ros2Robot::open(&session, &args.robot_id, c)?),
     };
     let timeout = Duration::from_secs_f64(args.timeout_s.max(0.1));
+    if let Err(e) = ctrlc::set_handler(|| STOP.store(true, Ordering::Relaxed)) {
+        tracing::warn!("no SIGINT/SIGTERM handler: {e}");
+    }
 
-    let Some(first) = robot.next(timeout) else {
-        return Err(Error::RobotSilent { robot: args.robot_id.clone(), timeout_s: args.timeout_s });
+    let first = match wait_next(robot.as_mut(), timeout) {
+        Ok(Some(o)) => o,
+        Ok(None) => {
+            return Err(Error::RobotSilent {
+                robot: args.robot_id.clone(),
+                timeout_s: args.timeout_s,
+            });
+        }
+        Err(()) => return Err(Error::Interrupted),
     };
     let (map, pose) = (&first.map, &first.pose);
     let spec = GridSpec {
@@ -116,7 +161,8 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
 }
 
 /// Decides on each map update and pose the robot sends, on the wall clock, until no utility
-/// is left (`no_utility`) or the robot goes silent (`robot_silent`).
+/// is left (`no_utility`), the robot goes silent (`robot_silent`) or a signal asks to stop
+/// (`interrupted`).
 fn drive(
     agent: &mut Agent,
     robot: &mut dyn RobotIo,
@@ -154,9 +200,13 @@ fn drive(
             return Ok("no_utility");
         }
         agent.arrive(node);
-        match robot.next(timeout) {
-            Some(o) => obs = o,
-            None => return Ok("robot_silent"),
+        match wait_next(robot, timeout) {
+            Ok(Some(o)) => obs = o,
+            Ok(None) => return Ok("robot_silent"),
+            Err(()) => {
+                tracing::info!("stop requested: ending the run");
+                return Ok("interrupted");
+            }
         }
     }
 }
