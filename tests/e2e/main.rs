@@ -6,4 +6,5 @@ mod explore;
 mod fleet;
 mod link;
 mod llm;
+mod ros2;
 mod secure;

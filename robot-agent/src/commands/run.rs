@@ -1,7 +1,9 @@
-//! `robot-agent run`: the agent on a robot. Map updates and poses come in over Zenoh (from
-//! SLAM, or from the `sim` binary), waypoints go out; the reasoner link works as in
-//! `explore`. When no utility is left the robot is sent to where it stands, and the run ends.
-//! Decisions get the real time since the start ([`WallClock`]).
+//! `robot-agent run`: the agent on a robot. Map and pose come in over Zenoh (from SLAM, or
+//! from the `sim` binary) through one of the two faces of [`RobotIo`] (`--io fare` or
+//! `--io ros2`), goals go out; the reasoner link works as in `explore`. When no utility is
+//! left the robot is sent to where it stands, and the run ends; SIGINT (Ctrl-C) or SIGTERM
+//! end it too, with metrics.json and the recording written. Decisions get the real time
+//! since the start ([`WallClock`]).
 
 use super::create_out_dir;
 use crate::cli::{RunArgs, RunReasoner};
@@ -9,13 +11,14 @@ use crate::clock::WallClock;
 use crate::config::{AgentConfig, ConfigBase};
 use crate::decision::{Agent, Sensing};
 use crate::error::{Error, Result};
-use crate::io::ZenohRobot;
+use crate::io::record::RunRecorder;
+use crate::io::{FareRobot, IoKind, IoReport, Observation, RobotIo, Ros2Config, Ros2Robot};
 use crate::link::{GuidanceSource, Link, open_session, zenoh_config};
 use crate::planner::PlannerKind;
-use fare_protocol::{MapUpdateMsg, PoseMsg};
 use fare_sim::{GridSpec, Point2};
 use serde::Serialize;
-use std::time::Duration;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
 
 /// What `run` writes to `metrics.json`.
 #[derive(Debug, Serialize)]
@@ -32,18 +35,59 @@ pub struct RunReport {
     pub mode_switches: u64,
     /// Valid reasoner paths accepted.
     pub paths_received: u64,
-    /// Robot payloads that failed to decode.
+    /// Robot payloads refused (undecodable, bad attachment, bad grid or transform).
     pub robot_bad_messages: u64,
-    /// Why it stopped: `no_utility` or `robot_silent`.
+    /// What the robot face counted (`io`: `fare` or `ros2`; the ROS 2 face's counters by
+    /// reason).
+    pub io: IoReport,
+    /// Why it stopped: `no_utility`, `robot_silent` or `interrupted` (SIGINT/SIGTERM).
     pub done_reason: String,
 }
 
-/// Runs the agent against a robot on the Zenoh network until no utility is left.
+/// Set by SIGINT or SIGTERM.
+static STOP: AtomicBool = AtomicBool::new(false);
+
+/// How often a wait for the robot looks at [`STOP`].
+const STOP_POLL: Duration = Duration::from_millis(200);
+
+/// The next observation within `timeout`, in slices so that a stop request is seen; `Err`
+/// when stopped.
+fn wait_next(
+    robot: &mut dyn RobotIo,
+    timeout: Duration,
+) -> std::result::Result<Option<Observation>, ()> {
+    let t0 = Instant::now();
+    loop {
+        if STOP.load(Ordering::Relaxed) {
+            return Err(());
+        }
+        let left = timeout.saturating_sub(t0.elapsed());
+        if left.is_zero() {
+            return Ok(None);
+        }
+        let slice = Instant::now();
+        if let Some(o) = robot.next(left.min(STOP_POLL)) {
+            return Ok(Some(o));
+        }
+        // a face that answered early (it counts silence itself) is not asked in a busy loop
+        std::thread::sleep(
+            STOP_POLL.saturating_sub(slice.elapsed()).min(Duration::from_millis(20)),
+        );
+    }
+}
+
+/// Runs the agent against a robot on the Zenoh network until no utility is left, the robot
+/// goes silent, or SIGINT/SIGTERM.
 pub fn run(args: &RunArgs) -> Result<RunReport> {
     let default_planner =
         if args.reasoner == RunReasoner::None { PlannerKind::Greedy } else { PlannerKind::Guided };
     let planner = args.planner.unwrap_or(default_planner);
     let cfg = AgentConfig::load(ConfigBase::Map, args.config.as_deref())?;
+    // Every file is checked before anything is declared on the network.
+    let ros2_cfg = (args.io == IoKind::Ros2)
+        .then(|| Ros2Config::load(args.ros2_config.as_deref()))
+        .transpose()?;
+    let mut recorder = args.record.as_deref().map(RunRecorder::create).transpose()?;
     let session = open_session(zenoh_config(args.zenoh_config.as_deref())?)?;
     #[cfg(feature = "embedded-reasoner")]
     let embedded = (args.reasoner == RunReasoner::Embedded)
@@ -53,12 +97,26 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
         RunReasoner::None => None,
         _ => Some(Link::open(session.clone(), &args.robot_id)?),
     };
-    let mut robot = ZenohRobot::open(session, &args.robot_id)?;
-    let timeout = Duration::from_secs_f64(args.timeout_s.max(0.1));
-
-    let Some((map, pose)) = robot.next(timeout) else {
-        return Err(Error::RobotSilent { robot: args.robot_id.clone(), timeout_s: args.timeout_s });
+    let mut robot: Box<dyn RobotIo> = match ros2_cfg {
+        None => Box::new(FareRobot::open(session, &args.robot_id)?),
+        Some(c) => Box::new(Ros2Robot::open(&session, &args.robot_id, c)?),
     };
+    let timeout = Duration::from_secs_f64(args.timeout_s.max(0.1));
+    if let Err(e) = ctrlc::set_handler(|| STOP.store(true, Ordering::Relaxed)) {
+        tracing::warn!("no SIGINT/SIGTERM handler: {e}");
+    }
+
+    let first = match wait_next(robot.as_mut(), timeout) {
+        Ok(Some(o)) => o,
+        Ok(None) => {
+            return Err(Error::RobotSilent {
+                robot: args.robot_id.clone(),
+                timeout_s: args.timeout_s,
+            });
+        }
+        Err(()) => return Err(Error::Interrupted),
+    };
+    let (map, pose) = (&first.map, &first.pose);
     let spec = GridSpec {
         width: map.width,
         height: map.height,
@@ -73,7 +131,12 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
     );
     tracing::info!(robot = %args.robot_id, width = map.width, height = map.height, "robot connected");
     let guidance = link.as_mut().map(|l| l as &mut dyn GuidanceSource);
-    let done_reason = drive(&mut agent, &mut robot, guidance, (map, pose), timeout)?;
+    let done_reason =
+        drive(&mut agent, robot.as_mut(), guidance, first, timeout, recorder.as_mut())?;
+    if let Some(r) = recorder {
+        tracing::info!(messages = r.messages(), "recording written");
+        r.finish()?;
+    }
     #[cfg(feature = "embedded-reasoner")]
     drop(embedded);
     let c = agent.guidance.counters;
@@ -84,7 +147,8 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
         fallback_steps: c.fallback_steps,
         mode_switches: c.mode_switches,
         paths_received: c.paths_received,
-        robot_bad_messages: robot.bad_messages,
+        robot_bad_messages: robot.report().bad_messages,
+        io: robot.report(),
         done_reason: done_reason.into(),
     };
     if let Some(out) = &args.out {
@@ -97,21 +161,23 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
 }
 
 /// Decides on each map update and pose the robot sends, on the wall clock, until no utility
-/// is left (`no_utility`) or the robot goes silent (`robot_silent`).
+/// is left (`no_utility`), the robot goes silent (`robot_silent`) or a signal asks to stop
+/// (`interrupted`).
 fn drive(
     agent: &mut Agent,
-    robot: &mut ZenohRobot,
+    robot: &mut dyn RobotIo,
     mut guidance: Option<&mut dyn GuidanceSource>,
-    (mut map, mut pose): (MapUpdateMsg, PoseMsg),
+    mut obs: Observation,
     timeout: Duration,
+    mut recorder: Option<&mut RunRecorder>,
 ) -> Result<&'static str> {
     let clock = WallClock::start();
     loop {
         if let Some(g) = guidance.as_deref_mut() {
             g.before_decision(agent, clock.now());
         }
-        let here = Point2::new(pose.x, pose.y);
-        let d = agent.decide_on(Sensing::Map(&map), clock.now());
+        let here = Point2::new(obs.pose.x, obs.pose.y);
+        let d = agent.decide_on(Sensing::Map(&obs.map), clock.now());
         agent.relocate(here);
         if let Some(g) = guidance.as_deref_mut() {
             g.after_decision(agent, None, here, clock.now());
@@ -120,7 +186,12 @@ fn drive(
             Some(c) => (c.waypoint, agent.model.graph.node(c.waypoint).pos),
             None => (agent.robot(), here),
         };
-        robot.send_waypoint(map.header.seq, node.0, at.x, at.y)?;
+        robot.send_goal(obs.map.header.seq, node.0, at.x, at.y)?;
+        robot.show(agent)?;
+        if let Some(r) = recorder.as_deref_mut() {
+            let t_ns = fare_protocol::now_ms().saturating_mul(1_000_000);
+            r.decision(agent, t_ns, here, obs.pose.yaw, Some(at))?;
+        }
         if d.choice.is_none() {
             tracing::info!(
                 decision = agent.guidance.decision(),
@@ -129,9 +200,13 @@ fn drive(
             return Ok("no_utility");
         }
         agent.arrive(node);
-        match robot.next(timeout) {
-            Some((m, p)) => (map, pose) = (m, p),
-            None => return Ok("robot_silent"),
+        match wait_next(robot, timeout) {
+            Ok(Some(o)) => obs = o,
+            Ok(None) => return Ok("robot_silent"),
+            Err(()) => {
+                tracing::info!("stop requested: ending the run");
+                return Ok("interrupted");
+            }
         }
     }
 }

@@ -15,7 +15,12 @@ using only eclipse-zenoh 1.10.2, rosbags and the rclpy wheels (for decoding goal
    attachments, sequence numbers, payloads and the agent's graph tokens, writes
    OUT/standin_report.json and exits 0 if every check passed.
 
-Usage: rmw_standin.py PORT MAP_YAML OUT GOALS TIMEOUT
+Usage: rmw_standin.py PORT MAP_YAML OUT GOALS TIMEOUT [MODE]
+
+MODE `node` (default: fare-ros2's wire test, whose node sends goal i at the robot pose + i m
+in x) or `agent` (`robot-agent run --io ros2` plans its own goals: the map shows only the
+cells within 3 m of the robot, as SLAM's first map does; each goal must lie inside the map,
+in frame `map`, with a unit quaternion; the agent's marker publisher token must exist).
 """
 import json
 import math
@@ -35,10 +40,18 @@ from rosbags.typesys import Stores, get_typestore  # noqa: E402
 TS = get_typestore(Stores.ROS2_JAZZY)
 DOMAIN = 0
 HASH = {t: TS.hash_rihs01(t) for t in
-        ["nav_msgs/msg/OccupancyGrid", "tf2_msgs/msg/TFMessage", "geometry_msgs/msg/PoseStamped"]}
+        ["nav_msgs/msg/OccupancyGrid", "tf2_msgs/msg/TFMessage", "geometry_msgs/msg/PoseStamped",
+         "visualization_msgs/msg/MarkerArray"]}
 # what the agent publishes the robot pose through (the Rust test resolves the same chain)
 MAP_ODOM = (1.0, 2.0, math.pi / 2)
 ODOM_BASE = (3.0, 0.5, 0.0)
+
+
+def robot_xy():
+    """Where map → odom → base_link puts the robot."""
+    x = MAP_ODOM[0] + math.cos(MAP_ODOM[2]) * ODOM_BASE[0] - math.sin(MAP_ODOM[2]) * ODOM_BASE[1]
+    y = MAP_ODOM[1] + math.sin(MAP_ODOM[2]) * ODOM_BASE[0] + math.cos(MAP_ODOM[2]) * ODOM_BASE[1]
+    return x, y
 
 
 def dds(t):
@@ -90,7 +103,7 @@ def quat_yaw(yaw):
     return Q(x=0.0, y=0.0, z=math.sin(yaw / 2), w=math.cos(yaw / 2))
 
 
-def main(port, map_yaml, out, n_goals, timeout):
+def main(port, map_yaml, out, n_goals, timeout, mode="node"):
     n_goals, timeout = int(n_goals), float(timeout)
     t_end = time.monotonic() + timeout
     T = TS.types
@@ -114,6 +127,13 @@ def main(port, map_yaml, out, n_goals, timeout):
 
     # 1. the map, latched, before the agent starts (rmw_zenoh's TRANSIENT_LOCAL + RELIABLE)
     w, h, res, origin, cells = load_map(map_yaml)
+    if mode == "agent":
+        # SLAM's map early on: only what the robot has seen, within 3 m of where TF puts it
+        x0, y0 = robot_xy()
+        gx = origin[0] + (np.arange(w) + 0.5) * res
+        gy = origin[1] + (np.arange(h) + 0.5) * res
+        near = (gx[None, :] - x0) ** 2 + (gy[:, None] - y0) ** 2 <= 9.0
+        cells = np.where(near.reshape(-1), cells, -1).astype(np.int8)
     open(os.path.join(out, "map_cells.bin"), "wb").write(cells.astype(np.int8).tobytes())
     grid = T["nav_msgs/msg/OccupancyGrid"](
         header=T["std_msgs/msg/Header"](stamp=T["builtin_interfaces/msg/Time"](sec=100, nanosec=0), frame_id="map"),
@@ -153,7 +173,8 @@ def main(port, map_yaml, out, n_goals, timeout):
 
     # 2. /tf once the agent subscribes (its MS token on %tf)
     def agent(kind, topic):
-        return [k for k in graph if f"/{kind}/" in k and "/fare_agent/" in k and f"/%{topic}/" in k]
+        mangled = topic.replace("/", "%")
+        return [k for k in graph if f"/{kind}/" in k and "/fare_agent/" in k and f"/%{mangled}/" in k]
 
     while not agent("MS", "tf") and time.monotonic() < t_end:
         time.sleep(0.05)
@@ -200,7 +221,13 @@ def main(port, map_yaml, out, n_goals, timeout):
         for m, who in ((a, "rosbags"), (b, "rclpy")):
             p, q = m.pose.position, m.pose.orientation
             yaw = 2 * math.atan2(q.z, q.w)
-            if m.header.frame_id != "map" or abs(p.x - (bx + i)) > 1e-9 or abs(p.y - by) > 1e-9 or abs(yaw - byaw) > 1e-9:
+            if mode == "agent":
+                inside = origin[0] <= p.x <= origin[0] + w * res and origin[1] <= p.y <= origin[1] + h * res
+                unit = abs(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w - 1.0) < 1e-9
+                if m.header.frame_id != "map" or not inside or not unit:
+                    failures.append(f"goal {i} ({who}): frame {m.header.frame_id!r} at ({p.x}, {p.y}), "
+                                    f"quaternion {q}: want inside the map, frame map, unit quaternion")
+            elif m.header.frame_id != "map" or abs(p.x - (bx + i)) > 1e-9 or abs(p.y - by) > 1e-9 or abs(yaw - byaw) > 1e-9:
                 failures.append(f"goal {i} ({who}): frame {m.header.frame_id!r} at ({p.x}, {p.y}, yaw {yaw}), "
                                 f"want map ({bx + i}, {by}, yaw {byaw})")
     if len(goals) < n_goals:
@@ -217,6 +244,8 @@ def main(port, map_yaml, out, n_goals, timeout):
     nodes = [k for k in graph if k.endswith("/NN/%/%/fare_agent")]
     want_eps = {("MS", "map", "nav_msgs/msg/OccupancyGrid"), ("MS", "tf", "tf2_msgs/msg/TFMessage"),
                 ("MP", "goal_pose", "geometry_msgs/msg/PoseStamped")}
+    if mode == "agent":
+        want_eps.add(("MP", "fare/global_graph", "visualization_msgs/msg/MarkerArray"))
     found = {}
     for kind, topic, t in want_eps:
         ks = agent(kind, topic)
@@ -247,7 +276,7 @@ def main(port, map_yaml, out, n_goals, timeout):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 6:
+    if len(sys.argv) not in (6, 7):
         print(__doc__, file=sys.stderr)
         sys.exit(2)
     sys.exit(main(*sys.argv[1:]))
