@@ -75,7 +75,7 @@ fn masked_neighbours_never_get_probability() {
     for o in &mut obs {
         // Padding slots are masked; additionally mask every other real slot.
         let real = o.slot_count();
-        assert!(real >= 1 && real <= MAX_SLOTS);
+        assert!((1..=MAX_SLOTS).contains(&real));
         let p = policy.probabilities(o);
         assert_eq!(p.len(), real);
         assert!((p.iter().sum::<f32>() - 1.0).abs() < 1e-4, "{p:?}");
@@ -85,10 +85,8 @@ fn masked_neighbours_never_get_probability() {
             }
             // `probabilities` reports the real slots; masked ones must be exactly 0.
             let p = policy.probabilities(o);
-            for k in 0..real {
-                if k % 2 == 0 {
-                    assert_eq!(p[k], 0.0, "masked slot {k} got {}", p[k]);
-                }
+            for (k, &pk) in p.iter().enumerate().step_by(2) {
+                assert_eq!(pk, 0.0, "masked slot {k} got {pk}");
             }
             assert!((p.iter().sum::<f32>() - 1.0).abs() < 1e-4);
         }

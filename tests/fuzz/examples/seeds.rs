@@ -12,6 +12,12 @@ use fare_protocol::{
     PathSource, Point, PoseMsg, ReasonerStatusMsg, RejectCount, StatusMsg, WaypointMsg, encode,
 };
 use fare_reasoner::strategy::{keywords, rules};
+use fare_ros2::msg::{
+    Header as RosHeader, MapMetaData, OccupancyGrid, Odometry, PoseStamped,
+    PoseWithCovarianceStamped, Quaternion, RosMessage, TFMessage, Time, Transform,
+    TransformStamped, Vector3,
+};
+use fare_ros2::{Attachment, cdr, geometry::planar_pose};
 use std::path::{Path, PathBuf};
 
 fn header(seq: u64) -> Header {
@@ -188,5 +194,62 @@ fn main() {
         })
     });
     write(&root, "map-dungeon", "marker", &png(image::DynamicImage::ImageRgb8(dungeon)));
+
+    ros2_seeds(&root);
     println!("seeds written under {}", root.display());
+}
+
+fn cdr_seed<M: RosMessage>(root: &Path, target: &str, name: &str, prefix: &[u8], m: &M) {
+    let mut bytes = prefix.to_vec();
+    bytes.extend_from_slice(&cdr::encode(m).expect("a valid seed message"));
+    write(root, target, name, &bytes);
+}
+
+/// ROS 2 messages as rmw_zenoh carries them (CDR, little endian), and an attachment.
+fn ros2_seeds(root: &Path) {
+    let stamp = Time { sec: 1_767_225_600, nanosec: 500 };
+    let grid = OccupancyGrid {
+        header: RosHeader::new(stamp, "map"),
+        info: MapMetaData {
+            map_load_time: stamp,
+            resolution: 0.05,
+            width: 4,
+            height: 3,
+            origin: planar_pose(-1.0, -2.0, 0.0),
+        },
+        data: vec![-1, 0, 0, 100, 0, 0, 50, 100, -1, -1, 0, 0],
+    };
+    cdr_seed(root, "ros2-grid", "small", &[], &grid);
+    let tf = |parent: &str, child: &str, x: f64| TransformStamped {
+        header: RosHeader::new(stamp, parent),
+        child_frame_id: child.into(),
+        transform: Transform {
+            translation: Vector3 { x, y: 0.25, z: 0.0 },
+            rotation: Quaternion { x: 0.0, y: 0.0, z: 0.38268343236, w: 0.92387953251 },
+        },
+    };
+    let odom = TFMessage { transforms: vec![tf("odom", "base_link", 2.0)] };
+    cdr_seed(root, "ros2-tf", "odom-base", &[0], &odom);
+    let chain =
+        TFMessage { transforms: vec![tf("map", "odom", 1.0), tf("odom", "base_link", 2.0)] };
+    cdr_seed(root, "ros2-tf", "static-chain", &[1], &chain);
+    let mut odometry = Odometry { header: RosHeader::new(stamp, "odom"), ..Odometry::default() };
+    odometry.child_frame_id = "base_link".into();
+    odometry.pose.pose = planar_pose(1.0, 2.0, 0.5);
+    cdr_seed(root, "ros2-pose", "odometry", &[0], &odometry);
+    let mut amcl =
+        PoseWithCovarianceStamped { header: RosHeader::new(stamp, "map"), ..Default::default() };
+    amcl.pose.pose = planar_pose(-3.0, 0.5, 1.0);
+    cdr_seed(root, "ros2-pose", "amcl", &[1], &amcl);
+    let goal =
+        PoseStamped { header: RosHeader::new(stamp, "map"), pose: planar_pose(4.0, 4.0, 0.0) };
+    cdr_seed(root, "ros2-pose", "goal", &[2], &goal);
+    let att = Attachment {
+        sequence_number: 7,
+        source_timestamp_ns: 1_767_225_600_000_000_500,
+        source_gid: [3; 16],
+    };
+    let mut bytes = vec![3];
+    bytes.extend_from_slice(&att.to_bytes());
+    write(root, "ros2-pose", "attachment", &bytes);
 }

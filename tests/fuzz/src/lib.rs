@@ -20,6 +20,11 @@ use fare_reasoner::llm::Dialect;
 use fare_reasoner::llm::answer::{check_path, extract_json, path_ids};
 use fare_reasoner::llm::prompt::{Prompt, characterisation_prompt, path_prompt};
 use fare_reasoner::strategy::{Characterisation, GeneratedStrategy, Strategy};
+use fare_ros2::msg::{
+    Header as RosHeader, OccupancyGrid, Odometry, PoseStamped, PoseWithCovarianceStamped,
+    Quaternion, TFMessage, Time, Transform, TransformStamped, Vector3,
+};
+use fare_ros2::{Attachment, TfBuffer, TfFrames, cdr, geometry, validate_grid};
 use std::path::{Path, PathBuf};
 use std::sync::LazyLock;
 
@@ -81,6 +86,23 @@ pub const TARGETS: &[Target] = &[
         run: map_ros,
     },
     Target { name: "map-dungeon", about: "a DungeonMaps PNG", run: map_dungeon },
+    Target {
+        name: "ros2-grid",
+        about: "nav_msgs/OccupancyGrid CDR decode, then the grid checks (validate_grid)",
+        run: ros2_grid,
+    },
+    Target {
+        name: "ros2-tf",
+        about: "tf2_msgs/TFMessage CDR decode (first byte odd: tf_static) into a TF buffer \
+                holding map → odom, then the robot's pose lookup",
+        run: ros2_tf,
+    },
+    Target {
+        name: "ros2-pose",
+        about: "first byte picks nav_msgs/Odometry, PoseWithCovarianceStamped or PoseStamped \
+                (CDR decode, then the pose as an isometry) or an rmw_zenoh attachment",
+        run: ros2_pose,
+    },
 ];
 
 /// The target called `name`.
@@ -213,4 +235,51 @@ fn map_dungeon(data: &[u8]) {
     with_files(&[("dungeon.png", data)], |dir| {
         let _ = fare_sim::mapfile::load(&dir.join("dungeon.png"));
     });
+}
+
+fn ros2_grid(data: &[u8]) {
+    if let Ok(grid) = cdr::decode::<OccupancyGrid>(data) {
+        let _ = validate_grid(&grid);
+    }
+}
+
+/// The static `map → odom` transform a TF input lands on (a fresh buffer per input, so a
+/// finding replays alone).
+pub fn map_to_odom() -> TransformStamped {
+    TransformStamped {
+        header: RosHeader::new(Time { sec: 1, nanosec: 0 }, "map"),
+        child_frame_id: "odom".into(),
+        transform: Transform {
+            translation: Vector3 { x: 1.5, y: -0.5, z: 0.0 },
+            rotation: Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 },
+        },
+    }
+}
+
+fn ros2_tf(data: &[u8]) {
+    let Some((&flag, payload)) = data.split_first() else { return };
+    let Ok(msg) = cdr::decode::<TFMessage>(payload) else { return };
+    let mut tf = TfBuffer::new();
+    let _ = tf.set_transform(&map_to_odom(), true);
+    let _ = tf.apply(&msg, flag & 1 == 1);
+    let _ = tf.robot_pose(&TfFrames::default());
+    for t in &msg.transforms {
+        let _ = tf.lookup("map", &t.child_frame_id);
+    }
+}
+
+fn ros2_pose(data: &[u8]) {
+    let Some((&pick, payload)) = data.split_first() else { return };
+    let pose = match pick % 4 {
+        0 => cdr::decode::<Odometry>(payload).map(|m| m.pose.pose).ok(),
+        1 => cdr::decode::<PoseWithCovarianceStamped>(payload).map(|m| m.pose.pose).ok(),
+        2 => cdr::decode::<PoseStamped>(payload).map(|m| m.pose).ok(),
+        _ => {
+            let _ = Attachment::from_bytes(payload);
+            None
+        }
+    };
+    if let Some(p) = pose {
+        let _ = geometry::pose_to_isometry(&p);
+    }
 }

@@ -121,4 +121,35 @@ fn seeds_are_accepted_by_their_decoders() {
         std::fs::write(dir.path().join("d.png"), &s).unwrap();
         fare_sim::mapfile::load(&dir.path().join("d.png")).unwrap();
     }
+    ros2_seeds_are_accepted();
+}
+
+/// The ROS 2 seeds decode, the grid passes its checks, the TF seeds resolve the robot's pose
+/// (on top of the harness's `map → odom`), and the attachment reads back.
+fn ros2_seeds_are_accepted() {
+    use fare_ros2::msg::{Odometry, PoseStamped, PoseWithCovarianceStamped, TFMessage};
+    use fare_ros2::{Attachment, TfBuffer, TfFrames, cdr, geometry, validate_grid};
+    for s in corpus(fare_fuzz::target("ros2-grid").unwrap()) {
+        validate_grid(&cdr::decode(&s).unwrap()).unwrap();
+    }
+    for s in corpus(fare_fuzz::target("ros2-tf").unwrap()) {
+        let msg: TFMessage = cdr::decode(&s[1..]).unwrap();
+        let mut tf = TfBuffer::new();
+        tf.set_transform(&fare_fuzz::map_to_odom(), true).unwrap();
+        let update = tf.apply(&msg, s[0] & 1 == 1);
+        assert!(update.rejected.is_empty(), "{update:?}");
+        tf.robot_pose(&TfFrames::default()).unwrap();
+    }
+    for s in corpus(fare_fuzz::target("ros2-pose").unwrap()) {
+        let pose = match s[0] % 4 {
+            0 => cdr::decode::<Odometry>(&s[1..]).unwrap().pose.pose,
+            1 => cdr::decode::<PoseWithCovarianceStamped>(&s[1..]).unwrap().pose.pose,
+            2 => cdr::decode::<PoseStamped>(&s[1..]).unwrap().pose,
+            _ => {
+                Attachment::from_bytes(&s[1..]).unwrap();
+                continue;
+            }
+        };
+        geometry::pose_to_isometry(&pose).unwrap();
+    }
 }
