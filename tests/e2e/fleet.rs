@@ -4,7 +4,7 @@
 //! robot falls back each time, resumes guided exploration, and completes; the reasoner that
 //! served them to the end forgets every robot once it has left.
 
-use fare_e2e::{Proc, binary, client_config, free_port, metrics, start_zenohd};
+use fare_e2e::{Proc, binary, client_config, free_port, metrics, remote_explorer, start_zenohd};
 use serde_json::Value;
 use std::path::Path;
 use std::time::Duration;
@@ -34,28 +34,7 @@ const FLEET: [(&str, &str, &str, &str); 8] = [
 ];
 
 fn robot(dir: &Path, cfg: &Path, (id, world, seed, hz): (&str, &str, &str, &str)) -> Proc {
-    let out = dir.join(id);
-    let args = [
-        "explore",
-        "--quiet",
-        "--world",
-        world,
-        "--size",
-        "small",
-        "--seed",
-        seed,
-        "--reasoner",
-        "remote",
-        "--zenoh-config",
-        cfg.to_str().unwrap(),
-        "--robot-id",
-        id,
-        "--decision-hz",
-        hz,
-        "--out",
-        out.to_str().unwrap(),
-    ];
-    Proc::start(id, &binary("robot-agent"), &args, dir)
+    remote_explorer(dir, cfg, id, world, hz, &["--size", "small", "--seed", seed])
 }
 
 fn events(m: &Value, kind: &str) -> Vec<u64> {

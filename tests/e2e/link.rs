@@ -2,7 +2,7 @@
 //! robot-agent. Exploration completes whatever happens to the reasoner, the router or the
 //! traffic, and guidance resumes when the reasoner comes back.
 
-use fare_e2e::{Proc, binary, client_config, free_port, metrics, start_zenohd};
+use fare_e2e::{Proc, binary, client_config, free_port, metrics, remote_explorer, start_zenohd};
 use serde_json::Value;
 use std::path::Path;
 use std::time::Duration;
@@ -20,24 +20,7 @@ fn reasoner(dir: &Path, cfg: &Path, name: &str) -> Proc {
 }
 
 fn robot(dir: &Path, cfg: &Path, id: &str, world: &str, hz: &str) -> Proc {
-    let out = dir.join(id);
-    let args = [
-        "explore",
-        "--quiet",
-        "--world",
-        world,
-        "--reasoner",
-        "remote",
-        "--zenoh-config",
-        cfg.to_str().unwrap(),
-        "--robot-id",
-        id,
-        "--decision-hz",
-        hz,
-        "--out",
-        out.to_str().unwrap(),
-    ];
-    Proc::start(id, &binary("robot-agent"), &args, dir)
+    remote_explorer(dir, cfg, id, world, hz, &[])
 }
 
 fn finish(mut p: Proc, dir: &Path, limit_s: u64) -> Value {

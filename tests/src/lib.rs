@@ -208,3 +208,35 @@ pub fn client_config(dir: &Path, port: u16) -> PathBuf {
     std::fs::write(&path, text).expect("write zenoh config");
     path
 }
+
+/// Starts `robot-agent explore --reasoner remote` as robot `id` on the generated `world`,
+/// paced at `hz` decisions per second, through the zenoh client config `cfg`; `extra` adds
+/// arguments (e.g. `--size small --seed 2`). Its results go to `dir/<id>/`.
+pub fn remote_explorer(
+    dir: &Path,
+    cfg: &Path,
+    id: &str,
+    world: &str,
+    hz: &str,
+    extra: &[&str],
+) -> Proc {
+    let out = dir.join(id);
+    let mut args = vec![
+        "explore",
+        "--quiet",
+        "--world",
+        world,
+        "--reasoner",
+        "remote",
+        "--zenoh-config",
+        cfg.to_str().expect("a UTF-8 path"),
+        "--robot-id",
+        id,
+        "--decision-hz",
+        hz,
+        "--out",
+        out.to_str().expect("a UTF-8 path"),
+    ];
+    args.extend_from_slice(extra);
+    Proc::start(id, &binary("robot-agent"), &args, dir)
+}
