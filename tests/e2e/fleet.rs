@@ -4,20 +4,15 @@
 //! robot falls back each time, resumes guided exploration, and completes; the reasoner that
 //! served them to the end forgets every robot once it has left.
 
-use fare_e2e::{Proc, binary, client_config, free_port, metrics, remote_explorer, start_zenohd};
+use fare_e2e::{
+    Proc, client_config, free_port, metrics, remote_explorer, start_reasoner, start_zenohd,
+};
 use serde_json::Value;
 use std::path::Path;
 use std::time::Duration;
 
 fn reasoner(dir: &Path, cfg: &Path, name: &str) -> Proc {
-    let p = Proc::start(
-        name,
-        &binary("reasoner-service"),
-        &["--zenoh-config", cfg.to_str().unwrap()],
-        dir,
-    );
-    p.wait_for_log(dir, "reasoner serving", Duration::from_secs(20));
-    p
+    start_reasoner(dir, cfg, name)
 }
 
 /// (robot id, world, seed, decisions per second): small worlds, paced so that every run

@@ -2,21 +2,16 @@
 //! robot-agent. Exploration completes whatever happens to the reasoner, the router or the
 //! traffic, and guidance resumes when the reasoner comes back.
 
-use fare_e2e::{Proc, binary, client_config, free_port, metrics, remote_explorer, start_zenohd};
+use fare_e2e::{
+    Proc, binary, client_config, free_port, metrics, remote_explorer, start_reasoner, start_zenohd,
+};
 use serde_json::Value;
 use std::path::Path;
 use std::time::Duration;
 
 /// Starts a reasoner service and waits until it serves.
 fn reasoner(dir: &Path, cfg: &Path, name: &str) -> Proc {
-    let p = Proc::start(
-        name,
-        &binary("reasoner-service"),
-        &["--zenoh-config", cfg.to_str().unwrap()],
-        dir,
-    );
-    p.wait_for_log(dir, "reasoner serving", Duration::from_secs(20));
-    p
+    start_reasoner(dir, cfg, name)
 }
 
 fn robot(dir: &Path, cfg: &Path, id: &str, world: &str, hz: &str) -> Proc {

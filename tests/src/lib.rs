@@ -240,3 +240,16 @@ pub fn remote_explorer(
     args.extend_from_slice(extra);
     Proc::start(id, &binary("robot-agent"), &args, dir)
 }
+
+/// Starts `reasoner-service` through the zenoh config `cfg` (logs in `dir/<name>.*`) and waits
+/// until it serves.
+pub fn start_reasoner(dir: &Path, cfg: &Path, name: &str) -> Proc {
+    let p = Proc::start(
+        name,
+        &binary("reasoner-service"),
+        &["--zenoh-config", cfg.to_str().expect("a UTF-8 path")],
+        dir,
+    );
+    p.wait_for_log(dir, "reasoner serving", std::time::Duration::from_secs(20));
+    p
+}

@@ -54,7 +54,7 @@ pub fn draw(csv: &Path, png: &Path) -> Result<()> {
             let (lo, hi) = if lo.is_finite() && hi > lo {
                 (lo, hi)
             } else {
-                (lo.min(0.0).max(-1.0), lo.max(0.0) + 1.0)
+                (lo.clamp(-1.0, 0.0), lo.max(0.0) + 1.0)
             };
             let px = |i: usize, v: f64| {
                 (
