@@ -5,7 +5,8 @@
 //! served them to the end forgets every robot once it has left.
 
 use fare_e2e::{
-    Proc, client_config, free_port, metrics, remote_explorer, start_reasoner, start_zenohd,
+    Proc, client_config, free_port, guidance_events, metrics, remote_explorer, start_reasoner,
+    start_zenohd,
 };
 use serde_json::Value;
 use std::path::Path;
@@ -33,13 +34,7 @@ fn robot(dir: &Path, cfg: &Path, (id, world, seed, hz): (&str, &str, &str, &str)
 }
 
 fn events(m: &Value, kind: &str) -> Vec<u64> {
-    m["guidance_events"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter(|e| e["event"] == kind)
-        .map(|e| e["decision"].as_u64().unwrap())
-        .collect()
+    guidance_events(m, kind)
 }
 
 /// Reads `name.out`'s stop summary: "N graphs, N paths, N rejected, N robots, N dropped, …".

@@ -3,7 +3,8 @@
 //! traffic, and guidance resumes when the reasoner comes back.
 
 use fare_e2e::{
-    Proc, binary, client_config, free_port, metrics, remote_explorer, start_reasoner, start_zenohd,
+    Proc, binary, client_config, free_port, guidance_events, metrics, remote_explorer,
+    start_reasoner, start_zenohd,
 };
 use serde_json::Value;
 use std::path::Path;
@@ -28,13 +29,7 @@ fn finish(mut p: Proc, dir: &Path, limit_s: u64) -> Value {
 }
 
 fn events(m: &Value, kind: &str) -> Vec<u64> {
-    m["guidance_events"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter(|e| e["event"] == kind)
-        .map(|e| e["decision"].as_u64().unwrap())
-        .collect()
+    guidance_events(m, kind)
 }
 
 /// A temp dir with a loopback zenohd, a client config for it and a serving reasoner.

@@ -253,3 +253,15 @@ pub fn start_reasoner(dir: &Path, cfg: &Path, name: &str) -> Proc {
     p.wait_for_log(dir, "reasoner serving", std::time::Duration::from_secs(20));
     p
 }
+
+/// The decisions at which `metrics.json`'s `guidance_events` of kind `kind` happened
+/// (`switch_to_fallback`, `switch_to_guided`, `reasoner_lost`, …), in order.
+pub fn guidance_events(metrics: &serde_json::Value, kind: &str) -> Vec<u64> {
+    metrics["guidance_events"]
+        .as_array()
+        .expect("guidance_events in metrics.json")
+        .iter()
+        .filter(|e| e["event"] == kind)
+        .map(|e| e["decision"].as_u64().expect("an event's decision"))
+        .collect()
+}
