@@ -8,13 +8,8 @@ use fare_e2e::{
     Proc, client_config, free_port, guidance_events, metrics, remote_explorer, start_reasoner,
     start_zenohd,
 };
-use serde_json::Value;
 use std::path::Path;
 use std::time::Duration;
-
-fn reasoner(dir: &Path, cfg: &Path, name: &str) -> Proc {
-    start_reasoner(dir, cfg, name)
-}
 
 /// (robot id, world, seed, decisions per second): small worlds, paced so that every run
 /// lasts ~30 s and the restarts below happen while all eight explore.
@@ -31,10 +26,6 @@ const FLEET: [(&str, &str, &str, &str); 8] = [
 
 fn robot(dir: &Path, cfg: &Path, (id, world, seed, hz): (&str, &str, &str, &str)) -> Proc {
     remote_explorer(dir, cfg, id, world, hz, &["--size", "small", "--seed", seed])
-}
-
-fn events(m: &Value, kind: &str) -> Vec<u64> {
-    guidance_events(m, kind)
 }
 
 /// Reads `name.out`'s stop summary: "N graphs, N paths, N rejected, N robots, N dropped, …".
@@ -54,7 +45,7 @@ fn eight_robots_share_one_reasoner_through_router_and_reasoner_restarts() {
     let port = free_port();
     let mut router = start_zenohd(port, d, "zenohd");
     let cfg = client_config(d, port);
-    let mut first = reasoner(d, &cfg, "reasoner");
+    let mut first = start_reasoner(d, &cfg, "reasoner");
     let mut bots: Vec<Proc> = FLEET.iter().map(|&r| robot(d, &cfg, r)).collect();
     std::thread::sleep(Duration::from_secs(5));
     router.kill();
@@ -63,7 +54,7 @@ fn eight_robots_share_one_reasoner_through_router_and_reasoner_restarts() {
     std::thread::sleep(Duration::from_secs(7));
     first.kill();
     std::thread::sleep(Duration::from_secs(2));
-    let mut second = reasoner(d, &cfg, "reasoner2");
+    let mut second = start_reasoner(d, &cfg, "reasoner2");
     for p in &mut bots {
         let status = p
             .wait_for(Duration::from_secs(180))
@@ -87,11 +78,11 @@ fn eight_robots_share_one_reasoner_through_router_and_reasoner_restarts() {
         assert_eq!(m["paths_rejected"], 0, "{id}: {m}");
         // Lost at the router restart and at the reasoner's kill, each followed by fallback;
         // guided again after the reasoner came back.
-        let lost = events(&m, "reasoner_lost");
+        let lost = guidance_events(&m, "reasoner_lost");
         let ev = &m["guidance_events"];
         assert!(lost.len() >= 2, "{id}: {ev}");
         let last = *lost.last().unwrap();
-        assert!(events(&m, "switch_to_fallback").iter().any(|&k| k >= last), "{id}: {ev}");
-        assert!(events(&m, "switch_to_guided").iter().any(|&k| k > last), "{id}: {ev}");
+        assert!(guidance_events(&m, "switch_to_fallback").iter().any(|&k| k >= last), "{id}: {ev}");
+        assert!(guidance_events(&m, "switch_to_guided").iter().any(|&k| k > last), "{id}: {ev}");
     }
 }

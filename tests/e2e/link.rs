@@ -10,11 +10,6 @@ use serde_json::Value;
 use std::path::Path;
 use std::time::Duration;
 
-/// Starts a reasoner service and waits until it serves.
-fn reasoner(dir: &Path, cfg: &Path, name: &str) -> Proc {
-    start_reasoner(dir, cfg, name)
-}
-
 fn robot(dir: &Path, cfg: &Path, id: &str, world: &str, hz: &str) -> Proc {
     remote_explorer(dir, cfg, id, world, hz, &[])
 }
@@ -26,10 +21,6 @@ fn finish(mut p: Proc, dir: &Path, limit_s: u64) -> Value {
     let err = std::fs::read_to_string(dir.join(format!("{}.err", p.name))).unwrap_or_default();
     assert!(status.success(), "{} failed:\n{err}", p.name);
     metrics(&dir.join(&p.name))
-}
-
-fn events(m: &Value, kind: &str) -> Vec<u64> {
-    guidance_events(m, kind)
 }
 
 /// A temp dir with a loopback zenohd, a client config for it and a serving reasoner.
@@ -47,7 +38,7 @@ impl Net {
         let port = free_port();
         let router = start_zenohd(port, dir.path(), "zenohd");
         let cfg = client_config(dir.path(), port);
-        let reasoner = reasoner(dir.path(), &cfg, "reasoner");
+        let reasoner = start_reasoner(dir.path(), &cfg, "reasoner");
         Net { port, cfg, router, reasoner, dir }
     }
 }
@@ -94,7 +85,7 @@ fn reasoner_killed_and_restarted_mid_run() {
     std::thread::sleep(Duration::from_secs(4));
     net.reasoner.kill();
     std::thread::sleep(Duration::from_secs(3));
-    let mut r2 = reasoner(d, &cfg, "reasoner2");
+    let mut r2 = start_reasoner(d, &cfg, "reasoner2");
     let m = finish(bot, d, 240);
     assert!(
         r2.terminate(),
@@ -102,7 +93,8 @@ fn reasoner_killed_and_restarted_mid_run() {
         log(d, "reasoner2")
     );
     assert_complete(&m);
-    let (alive, lost) = (events(&m, "reasoner_alive"), events(&m, "reasoner_lost"));
+    let (alive, lost) =
+        (guidance_events(&m, "reasoner_alive"), guidance_events(&m, "reasoner_lost"));
     assert!(
         alive.len() >= 2 && !lost.is_empty(),
         "expected alive, lost, alive again: {}",
@@ -110,7 +102,7 @@ fn reasoner_killed_and_restarted_mid_run() {
     );
     assert!(lost[0] > alive[0] && alive[1] > lost[0]);
     // Guidance resumed: a path received after the restart switched the robot back to guided.
-    let guided_again = events(&m, "switch_to_guided").into_iter().any(|k| k >= alive[1]);
+    let guided_again = guidance_events(&m, "switch_to_guided").into_iter().any(|k| k >= alive[1]);
     assert!(guided_again, "no guided decision after the restart: {}", m["guidance_events"]);
     assert!(m["guided_steps"].as_u64().unwrap() > 0 && m["fallback_steps"].as_u64().unwrap() > 0);
     assert_fallback_within_one_decision(&m);
@@ -128,10 +120,11 @@ fn router_restarted_mid_run() {
     let m = finish(bot, d, 240);
     assert!(net.reasoner.terminate());
     assert_complete(&m);
-    let (alive, lost) = (events(&m, "reasoner_alive"), events(&m, "reasoner_lost"));
+    let (alive, lost) =
+        (guidance_events(&m, "reasoner_alive"), guidance_events(&m, "reasoner_lost"));
     assert!(!lost.is_empty() && alive.len() >= 2, "{}", m["guidance_events"]);
     assert!(
-        events(&m, "switch_to_guided").into_iter().any(|k| k >= alive[1]),
+        guidance_events(&m, "switch_to_guided").into_iter().any(|k| k >= alive[1]),
         "{}",
         m["guidance_events"]
     );
