@@ -8,8 +8,17 @@ use fare_e2e::{binary, python, robot_agent};
 fn louvain_and_modularity_agree_with_networkx() {
     let dir = tempfile::tempdir().unwrap();
     let mut files = Vec::new();
-    for world in ["indoor", "forest", "warehouse"] {
-        let out = dir.path().join(world);
+    // Early graphs (a few hundred viewpoints) are where a single Louvain run falls short of
+    // networkx's best; late ones are large.
+    for (world, steps) in [
+        ("indoor", "250"),
+        ("forest", "250"),
+        ("warehouse", "250"),
+        ("indoor", "30"),
+        ("forest", "30"),
+        ("warehouse", "40"),
+    ] {
+        let out = dir.path().join(format!("{world}-{steps}"));
         let run = robot_agent(
             &[
                 "graph",
@@ -18,7 +27,7 @@ fn louvain_and_modularity_agree_with_networkx() {
                 "--seed",
                 "2",
                 "--steps",
-                "250",
+                steps,
                 "--out",
                 out.to_str().unwrap(),
             ],

@@ -8,7 +8,7 @@
                                            times our Louvain and networkx's on one graph
 
 For every graph: networkx's modularity of our communities equals ours to 1e-9; the
-per-community shares sum to the total; our Q is at least 0.98 x the best of five networkx
+per-community shares sum to the total; our Q is at least 0.99 x the best of five networkx
 louvain_communities seeds; the communities partition the nodes. Exits 1 on any failure.
 """
 import json
@@ -40,7 +40,7 @@ def check(name, nodes, edges, communities, modularity, community_q):
         want = inner / m - (deg / (2 * m)) ** 2
         assert abs(want - q) <= TOL, f"{name}: community share {q!r} != {want!r}"
     best = max(nx.community.modularity(g, nx.community.louvain_communities(g, seed=s)) for s in SEEDS)
-    assert modularity >= 0.98 * best, f"{name}: our Q {modularity:.6f} < 0.98 x networkx best {best:.6f}"
+    assert modularity >= 0.99 * best, f"{name}: our Q {modularity:.6f} < 0.99 x networkx best {best:.6f}"
     print(f"{name}: {g.number_of_nodes()} nodes, {m} edges, {len(sets)} communities, "
           f"Q {modularity:.6f} (networkx of ours {q_nx:.6f}, networkx Louvain best {best:.6f})")
 

@@ -12,16 +12,37 @@
 //!
 //! The levels stop when a local-moving phase moves nothing, or when one level improves
 //! modularity by no more than the threshold ([`DEFAULT_THRESHOLD`], like networkx's
-//! `threshold`); the partition of the last level is kept, as in networkx's
-//! `louvain_communities`.
+//! `threshold`).
+//!
+//! Plain Louvain locks every node into its level-0 community once the graph is aggregated, so
+//! a node moved early into the wrong community stays there; on small graphs (a few hundred
+//! viewpoints) that costs a few percent of modularity against the best of several networkx
+//! runs. Two standard remedies are applied, both cheap next to one run:
+//!
+//! - **refinement by iteration** (iterated Louvain): the levels are run again starting from
+//!   the last partition instead of singletons, so single nodes can move between the found
+//!   communities and the coarse graph can merge further; repeated while modularity improves
+//!   (at most [`LouvainOptions::iterations`] rounds);
+//! - **restarts**: [`LouvainOptions::restarts`] runs with node orders drawn from the seed's
+//!   random stream; the partition of highest modularity is kept (the first on a tie). Small
+//!   graphs get more restarts than large ones ([`LouvainOptions::for_graph`]).
+//!
+//! Measured on 27 viewpoint graphs (three worlds; two seeds after 20–200 greedy decisions at
+//! 80 × 60 m, 280–1750 nodes, and whole 130 × 100 m explorations, 4700–7700 nodes) against the
+//! best of five networkx 3.6.1 `louvain_communities` seeds: one plain run reaches 97.1 %
+//! (worst) / 99.5 % (mean) of that modularity, [`louvain`] 99.7 % / 100.5 %, in 1.9× the total
+//! time of plain runs (still 10–30× faster than one networkx run). In a whole `fare`
+//! exploration (indoor 80 × 60 m, seed 1) the communities stage went from 0.34 to 0.45 ms per
+//! decision, the decision from 2.15 to 2.19 ms.
 //!
 //! Aggregated graphs follow networkx's convention for self-loops: a self-loop of weight `w`
 //! adds `w` to the internal weight of its node and `2w` to its degree.
 //!
 //! Because the input is unweighted, every weight, degree and community total stays an integer
 //! through the levels, so gains are compared exactly in integer arithmetic (`2m·k_{u,c} −
-//! k_u·Σ_tot(c)`, in `i128`). The result therefore depends only on the graph and the seed, never
-//! on rounding; each move strictly increases modularity, which also guarantees termination.
+//! k_u·Σ_tot(c)`, in `i128`), and partitions are ranked by their exact modularity numerator.
+//! The result therefore depends only on the graph and the seed, never on rounding; each move
+//! strictly increases modularity, which also guarantees termination.
 
 use rand::{SeedableRng, seq::SliceRandom};
 use rand_chacha::ChaCha8Rng;
@@ -74,7 +95,49 @@ impl Partition {
     }
 }
 
-/// Louvain communities of `adjacency` with the default threshold ([`DEFAULT_THRESHOLD`]).
+/// How much work [`louvain_with`] spends on one graph.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LouvainOptions {
+    /// Another pass of local moving, or another level, is tried only while the last one
+    /// improved modularity by more than this.
+    pub threshold: f64,
+    /// Independent runs (different node orders from the seed's stream); the best is kept.
+    pub restarts: u32,
+    /// Rounds of each run: the first starts from singletons, each further one from the last
+    /// partition; rounds stop early once one does not improve modularity.
+    pub iterations: u32,
+}
+
+impl Default for LouvainOptions {
+    /// Three restarts of up to four rounds each (what [`louvain`] uses on small graphs).
+    fn default() -> Self {
+        Self { threshold: DEFAULT_THRESHOLD, restarts: 3, iterations: 4 }
+    }
+}
+
+impl LouvainOptions {
+    /// What [`louvain`] spends on a graph of `nodes` nodes. Single runs fall short of
+    /// networkx's best on small graphs (down to 97 % on viewpoint graphs of 300–600 nodes) but
+    /// match it on large ones (≥ 99.7 % above 4000 nodes), where every extra run costs the most
+    /// and the decision loop pays for it: three restarts of up to four rounds up to 1000 nodes,
+    /// two of up to two rounds up to 2500, one plain run above.
+    pub fn for_graph(nodes: usize) -> Self {
+        let (restarts, iterations) = match nodes {
+            0..=1000 => (3, 4),
+            1001..=2500 => (2, 2),
+            _ => (1, 1),
+        };
+        Self { threshold: DEFAULT_THRESHOLD, restarts, iterations }
+    }
+
+    /// One plain Louvain run (Blondel et al.): a single restart of a single round.
+    pub fn plain(threshold: f64) -> Self {
+        Self { threshold, restarts: 1, iterations: 1 }
+    }
+}
+
+/// Louvain communities of `adjacency` with the options for its size
+/// ([`LouvainOptions::for_graph`]).
 ///
 /// `adjacency[u]` lists the neighbours of node `u`; the graph must be simple and undirected
 /// (each edge listed from both ends, no duplicates; self-loops are ignored). Nodes without
@@ -85,38 +148,86 @@ impl Partition {
 ///
 /// If a neighbour id is not below `adjacency.len()`.
 pub fn louvain(adjacency: &[Vec<u32>], seed: u64) -> Partition {
-    louvain_with_threshold(adjacency, seed, DEFAULT_THRESHOLD)
+    louvain_with(adjacency, seed, &LouvainOptions::for_graph(adjacency.len()))
 }
 
-/// [`louvain`] with an explicit threshold: another pass of local moving, or another level, is
-/// tried only while the last one improved modularity by more than `threshold`.
+/// One plain Louvain run with an explicit threshold ([`LouvainOptions::plain`]).
 ///
 /// # Panics
 ///
 /// If a neighbour id is not below `adjacency.len()`.
 pub fn louvain_with_threshold(adjacency: &[Vec<u32>], seed: u64, threshold: f64) -> Partition {
-    let mut graph = WeightedGraph::from_adjacency(adjacency);
-    // `assignment[u]`: the node of the current level graph that holds original node `u`.
-    let mut assignment: Vec<u32> = (0..adjacency.len() as u32).collect();
+    louvain_with(adjacency, seed, &LouvainOptions::plain(threshold))
+}
+
+/// Louvain communities of `adjacency` with explicit options (see the module documentation).
+///
+/// # Panics
+///
+/// If a neighbour id is not below `adjacency.len()`.
+pub fn louvain_with(adjacency: &[Vec<u32>], seed: u64, opts: &LouvainOptions) -> Partition {
+    let graph = WeightedGraph::from_adjacency(adjacency);
     if graph.two_m == 0 {
-        return Partition { community: assignment };
+        return Partition::singletons(adjacency.len());
     }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut modularity = graph.singleton_modularity();
     let mut scratch = Scratch::default();
-    while let Some(community) = local_moving(&graph, threshold, &mut rng, &mut scratch) {
-        let (next, dense) = aggregate(&graph, &community, &mut scratch);
+    let mut best: Option<(i128, Vec<u32>)> = None;
+    for _ in 0..opts.restarts.max(1) {
+        let mut labels: Option<Vec<u32>> = None;
+        let mut score = i128::MIN;
+        for _ in 0..opts.iterations.max(1) {
+            let next =
+                run_levels(&graph, labels.as_deref(), opts.threshold, &mut rng, &mut scratch);
+            let next_score = graph.partition_score(&next, &mut scratch);
+            if next_score <= score {
+                break;
+            }
+            (labels, score) = (Some(next), next_score);
+        }
+        let labels = labels.expect("at least one round ran");
+        if best.as_ref().is_none_or(|(s, _)| score > *s) {
+            best = Some((score, labels));
+        }
+    }
+    Partition::from_labels(&best.expect("at least one restart ran").1)
+}
+
+/// The Louvain levels on `graph`, from singletons or from the partition `start` (labels per
+/// node): local moving, aggregation, again on the aggregated graph, until a level moves nothing
+/// or gains no more than `threshold`. Returns each node's community label.
+fn run_levels(
+    graph: &WeightedGraph,
+    start: Option<&[u32]>,
+    threshold: f64,
+    rng: &mut ChaCha8Rng,
+    scratch: &mut Scratch,
+) -> Vec<u32> {
+    // `assignment[u]`: the node of the current level graph that holds original node `u`.
+    let mut assignment: Vec<u32> = (0..graph.len() as u32).collect();
+    let mut level = std::borrow::Cow::Borrowed(graph);
+    let mut modularity = graph.singleton_modularity();
+    let mut initial = start.map(<[u32]>::to_vec);
+    loop {
+        let from_start = initial.is_some();
+        let community = match local_moving(&level, initial.take(), threshold, rng, scratch) {
+            Some(c) => c,
+            None => break,
+        };
+        let (next, dense) = aggregate(&level, &community, scratch);
         for a in &mut assignment {
             *a = dense[community[*a as usize] as usize];
         }
         let next_modularity = next.singleton_modularity();
-        graph = next;
-        if next_modularity - modularity <= threshold {
+        level = std::borrow::Cow::Owned(next);
+        // A round that starts from a partition may gain little on its first level and still
+        // merge on the next: only levels from singletons stop on a small gain.
+        if !from_start && next_modularity - modularity <= threshold {
             break;
         }
         modularity = next_modularity;
     }
-    Partition::from_labels(&assignment)
+    assignment
 }
 
 /// An undirected graph with integer weights, in compressed rows: each edge between distinct
@@ -180,6 +291,27 @@ impl WeightedGraph {
     }
 }
 
+impl WeightedGraph {
+    /// Modularity of the partition `labels` (a community id below `len()` per node) times
+    /// `(2m)²`, exactly: `Σ_c (2m·2·in_c − tot_c²)`, so partitions compare without rounding.
+    fn partition_score(&self, labels: &[u32], scratch: &mut Scratch) -> i128 {
+        scratch.reset(self.len());
+        let mut twice_inner: u64 = 0;
+        for (u, &c) in labels.iter().enumerate() {
+            twice_inner += 2 * self.self_loops[u];
+            twice_inner +=
+                self.arcs(u).filter(|&(v, _)| labels[v] == c).map(|(_, w)| w).sum::<u64>();
+            if self.degrees[u] > 0 {
+                scratch.add(c as usize, self.degrees[u]);
+            }
+        }
+        let tot_sq: i128 =
+            scratch.touched.iter().map(|&c| i128::from(scratch.acc[c as usize]).pow(2)).sum();
+        scratch.clear_touched();
+        i128::from(self.two_m) * i128::from(twice_inner) - tot_sq
+    }
+}
+
 /// Buffers reused across phases and levels.
 #[derive(Debug, Default)]
 struct Scratch {
@@ -211,18 +343,24 @@ impl Scratch {
     }
 }
 
-/// The local-moving phase on `graph`, starting from singletons, visiting nodes in one seeded
-/// shuffled order. Passes repeat while nodes move and a pass gains more than `threshold`.
-/// Returns each node's community (ids are node ids of `graph`), or `None` when no node moved.
+/// The local-moving phase on `graph`, starting from singletons or from `initial` (a community
+/// id below `graph.len()` per node), visiting nodes in one seeded shuffled order. Passes repeat
+/// while nodes move and a pass gains more than `threshold`. Returns each node's community (ids
+/// are node ids of `graph`), or `None` when it started from singletons and no node moved.
 fn local_moving(
     graph: &WeightedGraph,
+    initial: Option<Vec<u32>>,
     threshold: f64,
     rng: &mut ChaCha8Rng,
     scratch: &mut Scratch,
 ) -> Option<Vec<u32>> {
     let n = graph.len();
-    let mut community: Vec<u32> = (0..n as u32).collect();
-    let mut tot: Vec<u64> = graph.degrees.clone();
+    let from_partition = initial.is_some();
+    let mut community: Vec<u32> = initial.unwrap_or_else(|| (0..n as u32).collect());
+    let mut tot = vec![0u64; n];
+    for (u, &c) in community.iter().enumerate() {
+        tot[c as usize] += graph.degrees[u];
+    }
     let mut order: Vec<u32> = (0..n as u32).collect();
     order.shuffle(rng);
     scratch.reset(n);
@@ -284,7 +422,7 @@ fn local_moving(
             break;
         }
     }
-    moved.then_some(community)
+    (moved || from_partition).then_some(community)
 }
 
 /// The aggregation phase: one node per community of `community`. Returns the new graph and, per
@@ -499,11 +637,83 @@ mod tests {
         let one_level = louvain_with_threshold(&adjacency, 4, 1.0);
         let graph = WeightedGraph::from_adjacency(&adjacency);
         let mut rng = ChaCha8Rng::seed_from_u64(4);
-        let first = local_moving(&graph, 1.0, &mut rng, &mut Scratch::default());
+        let first = local_moving(&graph, None, 1.0, &mut rng, &mut Scratch::default());
         let first = first.expect("the first level moves nodes");
         assert_eq!(one_level, Partition::from_labels(&first));
         let q = total_modularity(&adjacency, &one_level);
         assert!(q > total_modularity(&adjacency, &Partition::singletons(32)));
+    }
+
+    /// A random geometric graph: `n` points in the unit square, joined when closer than
+    /// `radius` (the shape of a viewpoint lattice, where plain Louvain is weakest).
+    fn geometric(n: u32, radius: f64, seed: u64) -> Vec<Vec<u32>> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let pts: Vec<(f64, f64)> = (0..n).map(|_| (rng.random(), rng.random())).collect();
+        let mut edges = Vec::new();
+        for u in 0..n {
+            for v in u + 1..n {
+                let (a, b) = (pts[u as usize], pts[v as usize]);
+                if (a.0 - b.0).hypot(a.1 - b.1) < radius {
+                    edges.push((u, v));
+                }
+            }
+        }
+        adjacency_from_edges(n as usize, &edges)
+    }
+
+    #[test]
+    fn restarts_and_rounds_never_do_worse_than_one_plain_run() {
+        // The first round of the first restart is the plain run on the same random stream, so
+        // the kept partition can only be as good or better; on lattice-like graphs it is better.
+        let mut improved = 0;
+        for seed in 0..12 {
+            let adjacency = if seed % 2 == 0 {
+                geometric(300, 0.09, seed)
+            } else {
+                planted(6, 25, 0.2, 0.03, seed)
+            };
+            let plain = total_modularity(
+                &adjacency,
+                &louvain_with_threshold(&adjacency, seed, DEFAULT_THRESHOLD),
+            );
+            let full = total_modularity(&adjacency, &louvain(&adjacency, seed));
+            assert!(full >= plain - 1e-12, "seed {seed}: {full} < plain {plain}");
+            improved += usize::from(full > plain + 1e-9);
+        }
+        assert!(improved >= 3, "only {improved} of 12 graphs improved on the plain run");
+    }
+
+    #[test]
+    fn a_round_from_a_partition_repairs_misplaced_nodes() {
+        // Two 6-cliques joined by one edge, with node 0 put in the wrong clique's community:
+        // one round from that partition moves it back.
+        let mut edges = clique_edges(0..6);
+        edges.extend(clique_edges(6..12));
+        edges.push((5, 6));
+        let adjacency = adjacency_from_edges(12, &edges);
+        let graph = WeightedGraph::from_adjacency(&adjacency);
+        let mut bad: Vec<u32> = (0..12).map(|u| if u < 6 { 1 } else { 6 }).collect();
+        bad[0] = 6;
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let mut scratch = Scratch::default();
+        let fixed = run_levels(&graph, Some(&bad), DEFAULT_THRESHOLD, &mut rng, &mut scratch);
+        let fixed = Partition::from_labels(&fixed);
+        assert_eq!(fixed.members(), vec![(0..6).collect::<Vec<u32>>(), (6..12).collect()]);
+        assert!(
+            graph.partition_score(&fixed.community, &mut scratch)
+                > graph.partition_score(&bad, &mut scratch)
+        );
+    }
+
+    #[test]
+    fn partition_score_is_modularity_times_four_m_squared() {
+        let adjacency = geometric(120, 0.15, 4);
+        let graph = WeightedGraph::from_adjacency(&adjacency);
+        let partition = louvain(&adjacency, 1);
+        let score = graph.partition_score(&partition.community, &mut Scratch::default());
+        let two_m = graph.two_m as f64;
+        let q = total_modularity(&adjacency, &partition);
+        assert!((score as f64 / (two_m * two_m) - q).abs() < 1e-12);
     }
 
     #[test]
