@@ -17,6 +17,7 @@ use crate::link::{GuidanceSource, InlineReasoner};
 use crate::planner::Planner;
 use fare_sim::{Point2, Scan, Simulator, World};
 use serde::Serialize;
+use std::collections::HashSet;
 use std::time::Duration;
 
 /// Why an episode ended.
@@ -53,6 +54,10 @@ pub struct Episode {
     pub trajectory: Vec<Point2>,
     /// Timings of every decision made.
     pub decisions: Vec<StageTimings>,
+    /// Backtracking: distance travelled along edges (either way) that the robot had already
+    /// travelled, metres — the quantity the global path is meant to cut.
+    pub retraced_m: f64,
+    travelled: HashSet<(EdgeEnd, EdgeEnd)>,
     pending: Vec<Scan>,
     tick: Duration,
     max_steps: u32,
@@ -72,6 +77,8 @@ impl Episode {
             agent: Agent::new(spec, start, cfg, planner),
             trajectory: vec![start],
             decisions: Vec::new(),
+            retraced_m: 0.0,
+            travelled: HashSet::new(),
             pending,
             tick: SIM_DECISION_TICK,
             max_steps: cfg.max_steps,
@@ -118,13 +125,33 @@ impl Episode {
                 None => self.done = Some(DoneReason::NoUtility),
                 Some(c) => {
                     let to = self.agent.model.graph.node(c.waypoint).pos;
+                    let from = self.sim.pose();
                     self.pending = self.sim.move_along(&[to])?;
                     self.agent.arrive(c.waypoint);
                     self.trajectory.push(to);
+                    self.record_move(from, to);
                 }
             }
         }
         Ok(self.done)
+    }
+
+    /// Adds the move `from → to` to the travelled edges, counting it as retraced when the
+    /// same edge was travelled before in either direction.
+    fn record_move(&mut self, from: Point2, to: Point2) {
+        let (a, b) = (EdgeEnd::of(from), EdgeEnd::of(to));
+        if a == b {
+            return;
+        }
+        if !self.travelled.insert((a.min(b), a.max(b))) {
+            self.retraced_m += from.distance(to);
+        }
+    }
+
+    /// The share of the distance travelled that was retraced, 0–1 (0 before any motion).
+    pub fn retraced_share(&self) -> f64 {
+        let d = self.sim.metrics().distance_m;
+        if d > 0.0 { self.retraced_m / d } else { 0.0 }
     }
 
     /// One step with a source of reasoner paths around the decision (see
@@ -173,5 +200,48 @@ impl Episode {
                 return Ok(r);
             }
         }
+    }
+}
+
+/// An end of a travelled edge: a position rounded to the millimetre, so that the same viewpoint
+/// reached twice gives the same key (moves go between viewpoints, never to arbitrary points).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+struct EdgeEnd(i64, i64);
+
+impl EdgeEnd {
+    fn of(p: Point2) -> Self {
+        Self((p.x * 1e3).round() as i64, (p.y * 1e3).round() as i64)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testutil::explored_episode;
+
+    #[test]
+    fn an_edge_travelled_again_either_way_counts_as_retraced() {
+        let mut ep = explored_episode("indoor", 0).ep;
+        let (a, b, c) = (Point2::new(1.0, 1.0), Point2::new(1.8, 1.0), Point2::new(1.8, 1.8));
+        ep.record_move(a, b);
+        ep.record_move(b, c);
+        assert_eq!(ep.retraced_m, 0.0);
+        ep.record_move(c, b);
+        assert!((ep.retraced_m - 0.8).abs() < 1e-12);
+        ep.record_move(b, a);
+        ep.record_move(a, b);
+        assert!((ep.retraced_m - 2.4).abs() < 1e-12);
+        ep.record_move(b, b);
+        assert!((ep.retraced_m - 2.4).abs() < 1e-12);
+    }
+
+    #[test]
+    fn retraced_distance_is_part_of_the_distance_travelled() {
+        let mut ep = explored_episode("indoor", 0).ep;
+        let done = ep.run(|_| {}).unwrap();
+        assert_eq!(done, DoneReason::Complete);
+        let d = ep.sim.metrics().distance_m;
+        assert!(ep.retraced_m > 0.0 && ep.retraced_m < d, "{} of {d}", ep.retraced_m);
+        assert!((ep.retraced_share() - ep.retraced_m / d).abs() < 1e-12);
     }
 }

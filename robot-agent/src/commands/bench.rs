@@ -230,7 +230,7 @@ fn results_csv(
     let mut summaries = Vec::new();
     let mut curves = Vec::new();
     let mut csv = String::from(
-        "world,seed,planner,distance_m,distance_px,time_s,steps,coverage,done_reason,decision_ms_mean,fallback_share,error\n",
+        "world,seed,planner,distance_m,distance_px,retraced_m,retraced_share,time_s,steps,coverage,done_reason,decision_ms_mean,fallback_share,error\n",
     );
     for (job, r) in jobs.iter().zip(results) {
         match r {
@@ -241,12 +241,14 @@ fn results_csv(
                     .map_or(String::new(), |d| format!("{d:.1}"));
                 let _ = writeln!(
                     csv,
-                    "{},{},{},{:.3},{},{:.3},{},{:.6},{},{:.4},{:.4},",
+                    "{},{},{},{:.3},{},{:.3},{:.4},{:.3},{},{:.6},{},{:.4},{:.4},",
                     job.world,
                     job.seed,
                     s.planner,
                     s.distance_m,
                     px,
+                    s.retraced_m,
+                    s.retraced_share,
                     s.time_s,
                     s.steps,
                     s.coverage,
@@ -260,7 +262,7 @@ fn results_csv(
                 curves.push(None);
                 let _ = writeln!(
                     csv,
-                    "{},{},{},,,,,,error,,,\"{}\"",
+                    "{},{},{},,,,,,,,error,,,\"{}\"",
                     job.world,
                     job.seed,
                     job.planner,
@@ -271,7 +273,7 @@ fn results_csv(
                 curves.push(None);
                 let _ = writeln!(
                     csv,
-                    "{},{},{},,,,,,error,,,\"not run\"",
+                    "{},{},{},,,,,,,,error,,,\"not run\"",
                     job.world, job.seed, job.planner
                 );
             }
@@ -423,16 +425,16 @@ fn table(
     };
     let _ = writeln!(
         t,
-        "Distance and time: mean ± std over successful runs: {success}. Success: successful runs / runs (failures and errors count against it). Decision time per stage, mean ms: graph = viewpoint graph + utility + shortest paths; policy = the planner's choice.\n"
+        "Distance and time: mean ± std over successful runs: {success}. Retraced: mean distance travelled along edges the robot had already travelled (either way), and its mean share of the distance. Success: successful runs / runs (failures and errors count against it). Decision time per stage, mean ms: graph = viewpoint graph + utility + shortest paths; policy = the planner's choice.\n"
     );
     let px_head = if pixels { " distance (px) |" } else { "" };
     let _ = writeln!(
         t,
-        "| world | planner | distance (m) |{px_head} time (s) | success | steps | decision ms | mapping | graph | communities | guidance | policy |"
+        "| world | planner | distance (m) |{px_head} retraced (m, share) | time (s) | success | steps | decision ms | mapping | graph | communities | guidance | policy |"
     );
     let _ = writeln!(
         t,
-        "|---|---|---|{}---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|{}---|---|---|---|---|---|---|---|---|---|",
         if pixels { "---|" } else { "" }
     );
     for g in groups {
@@ -450,6 +452,8 @@ fn table(
             };
             let (d, ds) = stat(&|r| r.distance_m);
             let (tm, ts) = stat(&|r| r.time_s);
+            let (rt, _) = stat(&|r| r.retraced_m);
+            let (rs_share, _) = stat(&|r| r.retraced_share);
             let (st, _) = stat(&|r| r.steps as f64);
             let all = |f: fn(&RunSummary) -> f64| {
                 mean_std(&rs.iter().map(|r| f(r)).collect::<Vec<_>>()).0
@@ -462,7 +466,8 @@ fn table(
             };
             let _ = writeln!(
                 t,
-                "| {g} | {p} | {d:.1} ± {ds:.1} |{px} {tm:.1} ± {ts:.1} | {}/{n} | {st:.0} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |",
+                "| {g} | {p} | {d:.1} ± {ds:.1} |{px} {rt:.1} ({:.0} %) | {tm:.1} ± {ts:.1} | {}/{n} | {st:.0} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |",
+                rs_share * 100.0,
                 ok.len(),
                 all(|r| r.decision_ms_mean),
                 all(|r| r.stage_ms_mean.mapping),

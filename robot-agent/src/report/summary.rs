@@ -42,6 +42,10 @@ pub struct RunSummary {
     pub done_reason: DoneReason,
     /// Distance travelled, metres.
     pub distance_m: f64,
+    /// Distance travelled along edges already travelled before (either way), metres.
+    pub retraced_m: f64,
+    /// `retraced_m` ÷ `distance_m` (0 before any motion).
+    pub retraced_share: f64,
     /// Travel time at the configured speed, seconds.
     pub time_s: f64,
     /// Decisions made (moves executed).
@@ -110,6 +114,8 @@ impl RunSummary {
             coverage: ep.sim.coverage(),
             done_reason: done,
             distance_m: m.distance_m,
+            retraced_m: ep.retraced_m,
+            retraced_share: ep.retraced_share(),
             time_s: m.time_s,
             steps: m.steps,
             decision_ms_mean: totals.iter().sum::<f64>() / n,
