@@ -29,7 +29,19 @@ fn bench_writes_every_episode_and_a_table() {
     let rows: Vec<&str> = csv.lines().skip(1).collect();
     assert_eq!(rows.len(), 2 * 2 * 2, "{csv}");
     assert!(rows.iter().all(|r| r.contains(",complete,")), "{csv}");
+    // Backtracking is measured: part of the distance, never more than all of it.
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    for r in &rows {
+        let f: Vec<&str> = r.split(',').collect();
+        let (d, back): (f64, f64) =
+            (f[col("distance_m")].parse().unwrap(), f[col("retraced_m")].parse().unwrap());
+        let share: f64 = f[col("retraced_share")].parse().unwrap();
+        assert!(back >= 0.0 && back < d, "{r}");
+        assert!((share - back / d).abs() < 1e-3, "{r}");
+    }
     let table = std::fs::read_to_string(d.join("b/table.md")).unwrap();
+    assert!(table.contains("retraced (m, share)"), "{table}");
     for row in [
         "| indoor | greedy |",
         "| indoor | nearest |",
