@@ -6,9 +6,18 @@ use crate::heuristic::HeuristicWeights;
 use crate::llm::{Dialect, LlmConfig};
 use crate::service::ServiceConfig;
 use fare_protocol::GuidepostWeights;
+use fare_protocol::input::{MIB, read_text};
 use serde::Deserialize;
 use std::path::Path;
 use std::time::Duration;
+
+/// Largest service config (TOML) or Zenoh config (JSON5) file, bytes.
+pub const MAX_CONFIG_BYTES: u64 = MIB;
+
+/// Longest `strategy` name, bytes: it is echoed in every path, as `llm (<name>)` in the LLM's,
+/// within the path message's limit.
+pub const MAX_STRATEGY_NAME_BYTES: usize =
+    fare_protocol::validate::MAX_STRATEGY_BYTES - "llm ()".len();
 
 /// The TOML file as written; every key optional.
 #[derive(Debug, Default, Deserialize)]
@@ -45,6 +54,7 @@ struct LlmFile {
     api_key_env: Option<String>,
     connect_timeout_s: Option<f64>,
     timeout_s: Option<f64>,
+    deadline_s: Option<f64>,
     max_tokens_path: Option<u32>,
     max_tokens_strategy: Option<u32>,
     temperature: Option<f64>,
@@ -74,7 +84,7 @@ pub struct LlmOverrides {
 /// is given by either.
 ///
 /// # Errors
-/// [`Error::ConfigRead`], [`Error::ConfigParse`], or a value error naming the file (or
+/// [`Error::ConfigInput`], [`Error::ConfigParse`], or a value error naming the file (or
 /// `command line`) and the key at fault.
 pub fn load_config_with_llm(path: Option<&Path>, over: &LlmOverrides) -> Result<ServiceConfig> {
     let (mut cfg, file) = read(path)?;
@@ -122,6 +132,7 @@ pub fn load_config_with_llm(path: Option<&Path>, over: &LlmOverrides) -> Result<
         api_key_env: f.api_key_env.unwrap_or(d.api_key_env),
         connect_timeout: secs(f.connect_timeout_s, d.connect_timeout, "connect_timeout_s", false)?,
         timeout: secs(over.timeout_s.or(f.timeout_s), d.timeout, "timeout_s", false)?,
+        deadline: secs(f.deadline_s, d.deadline, "deadline_s", false)?,
         max_tokens_path,
         max_tokens_strategy,
         temperature,
@@ -157,11 +168,23 @@ struct Weights {
 fn read(path: Option<&Path>) -> Result<(ServiceConfig, File)> {
     let mut cfg = ServiceConfig::default();
     let Some(path) = path else { return Ok((cfg, File::default())) };
-    let text = std::fs::read_to_string(path)
-        .map_err(|source| Error::ConfigRead { path: path.into(), source })?;
-    let f: File =
-        toml::from_str(&text).map_err(|source| Error::ConfigParse { path: path.into(), source })?;
+    let text = read_text(path, MAX_CONFIG_BYTES).map_err(Error::ConfigInput)?;
     let origin = format!("config {}", path.display());
+    // The dotted key of a value of the wrong type (toml's own message has only the line).
+    let f: File =
+        serde_path_to_error::deserialize(toml::Deserializer::new(&text)).map_err(|e| {
+            let key = e.path().to_string();
+            let source = e.into_inner();
+            if key.is_empty() || key == "." {
+                Error::ConfigParse { path: path.into(), source }
+            } else {
+                Error::ConfigValue {
+                    origin: origin.clone(),
+                    key,
+                    problem: format!("is not valid: {}", source.message()),
+                }
+            }
+        })?;
     let bad = |key: &str, problem: String| Error::ConfigValue {
         origin: origin.clone(),
         key: key.to_string(),
@@ -201,6 +224,13 @@ fn read(path: Option<&Path>) -> Result<(ServiceConfig, File)> {
         .check()
         .map_err(|source| Error::Guideposts { origin: origin.clone(), source })?;
     if let Some(s) = f.strategy.clone() {
+        if s.is_empty() || s.len() > MAX_STRATEGY_NAME_BYTES {
+            let problem = format!(
+                "must have 1 to {MAX_STRATEGY_NAME_BYTES} bytes (it is echoed in every path), got {}",
+                s.len()
+            );
+            return Err(bad("strategy", problem));
+        }
         cfg.strategy = s;
     }
     if let Some(p) = f.status_period_s {
@@ -237,7 +267,14 @@ pub fn zenoh_config(
 ) -> Result<zenoh::Config> {
     let fail = |what: String| move |source| Error::ZenohConfig { what, source };
     let mut c = match file {
-        Some(p) => zenoh::Config::from_file(p).map_err(fail(p.display().to_string()))?,
+        Some(p) => {
+            let text = read_text(p, MAX_CONFIG_BYTES).map_err(Error::ZenohConfigInput)?;
+            let yaml = p.extension().is_some_and(|e| e == "yaml" || e == "yml");
+            // Zenoh reads YAML only from a path; the check above has vetted that path.
+            let parsed =
+                if yaml { zenoh::Config::from_file(p) } else { zenoh::Config::from_json5(&text) };
+            parsed.map_err(fail(p.display().to_string()))?
+        }
         None => {
             let mut c = zenoh::Config::default();
             c.insert_json5("scouting/multicast/enabled", "false")
@@ -245,6 +282,15 @@ pub fn zenoh_config(
             c
         }
     };
+    for (flag, list) in [("--connect", connect), ("--listen", listen)] {
+        for e in list {
+            check_endpoint(e).map_err(|problem| Error::ConfigValue {
+                origin: "command line".into(),
+                key: format!("{flag} {e:?}"),
+                problem,
+            })?;
+        }
+    }
     let json_list = |v: &[String]| serde_json::to_string(v).unwrap_or_else(|_| "[]".into());
     if let Some(m) = mode {
         c.insert_json5("mode", &format!("{m:?}")).map_err(fail(format!("--mode {m}")))?;
@@ -257,6 +303,24 @@ pub fn zenoh_config(
         c.insert_json5("listen/endpoints", &json_list(listen)).map_err(fail("--listen".into()))?;
     }
     Ok(c)
+}
+
+/// An endpoint this build can use: `tcp/<host>:<port>` or `tls/<host>:<port>` (zenoh's
+/// syntax, with optional `#`/`?` parts), else why not.
+fn check_endpoint(e: &str) -> std::result::Result<(), String> {
+    let parsed: zenoh::config::EndPoint =
+        e.parse().map_err(|err| format!("is not a Zenoh endpoint: {err}"))?;
+    let proto = parsed.protocol();
+    let proto = proto.as_str();
+    if !matches!(proto, "tcp" | "tls") {
+        return Err(format!("uses {proto}/, this build speaks tcp/ and tls/ only"));
+    }
+    let address = parsed.address();
+    let port = address.as_str().rsplit_once(':').map(|(host, port)| (host, port.parse::<u16>()));
+    match port {
+        Some((host, Ok(_))) if !host.is_empty() => Ok(()),
+        _ => Err("must be <protocol>/<host>:<port>, e.g. tcp/127.0.0.1:7447".into()),
+    }
 }
 
 #[cfg(test)]
@@ -276,7 +340,15 @@ mod tests {
         for (text, want) in [
             ("[weights]\ndistance = -1.0\n", "weights.distance must be"),
             ("[weights]\nspeed = 1.0\n", "unknown field `speed`"),
-            ("strategy = 3\n", "invalid type"),
+            ("strategy = 3\n", "strategy is not valid: invalid type"),
+            // issue 19: a name the path message cannot carry is refused at load
+            (&format!("strategy = \"{}\"\n", "s".repeat(9000)), "strategy must have 1 to 8186"),
+            ("strategy = \"\"\n", "strategy must have 1 to"),
+            ("max_robots = 1.5\n", "max_robots is not valid: invalid type"),
+            ("[llm]\nurl = \"http://\"\nmodel = \"m\"\n", "llm.url"),
+            ("[llm]\nurl = \"http://:8000\"\nmodel = \"m\"\n", "llm.url"),
+            ("[llm]\ndeadline_s = nan\n", "llm.deadline_s must be"),
+            ("[llm]\ndeadline_s = 1e300\n", "llm.deadline_s must be"),
             ("[weights]\ndead_end = -2.0\n", "weights.dead_end must be"),
             ("max_robots = 0\n", "max_robots must be in 1..=4096"),
             ("robot_idle_s = 0.5\n", "robot_idle_s must be in 1..=3600"),
@@ -296,7 +368,11 @@ mod tests {
             assert!(e.contains(want) && e.contains("r.toml"), "{e}");
         }
         let e = load_service_config(Some(&dir.join("missing.toml"))).unwrap_err();
-        assert!(matches!(e, Error::ConfigRead { .. }) && e.to_string().contains("missing.toml"));
+        assert!(matches!(e, Error::ConfigInput(_)) && e.to_string().contains("missing.toml"));
+        let e = load_service_config(Some(Path::new("/dev/zero"))).unwrap_err().to_string();
+        assert!(e.contains("config /dev/zero: not a regular file"), "{e}");
+        let e = zenoh_config(Some(Path::new("/dev/zero")), None, &[], &[]).unwrap_err();
+        assert!(e.to_string().contains("zenoh config /dev/zero: not a regular file"), "{e}");
         std::fs::write(&p, "[llm]\ntimeout_s = 90\nmax_concurrent = 2\n").unwrap();
         assert_eq!(load_service_config(Some(&p)).unwrap().llm, None, "no url: no LLM");
         let over = LlmOverrides {
@@ -309,5 +385,25 @@ mod tests {
         assert_eq!((llm.timeout, llm.max_concurrent), (Duration::from_secs(90), 2));
         assert_eq!((llm.dialect, llm.model.as_str()), (Dialect::Ollama, "qwen3"));
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// Issue 19: a `--connect` or `--listen` that cannot work is refused, naming it.
+    #[test]
+    fn issue_19_unusable_endpoints_are_refused() {
+        for (e, want) in [
+            ("127.0.0.1:7447", "is not a Zenoh endpoint"),
+            ("udp/127.0.0.1:7447", "uses udp/"),
+            ("tcp/127.0.0.1", "must be <protocol>/<host>:<port>"),
+            ("tcp/127.0.0.1:99999", "must be <protocol>/<host>:<port>"),
+            ("tcp/:7447", "must be <protocol>/<host>:<port>"),
+        ] {
+            let c = zenoh_config(None, None, &[e.to_string()], &[]).unwrap_err().to_string();
+            assert!(c.contains(want) && c.contains("--connect") && c.contains(e), "{e}: {c}");
+        }
+        let l = zenoh_config(None, None, &[], &["tls/x".into()]).unwrap_err().to_string();
+        assert!(l.contains("--listen"), "{l}");
+        for ok in ["tcp/127.0.0.1:7447", "tcp/[::1]:7447", "tls/router.local:7447"] {
+            zenoh_config(None, None, &[ok.to_string()], &[]).unwrap();
+        }
     }
 }

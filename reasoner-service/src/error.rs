@@ -14,15 +14,13 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// The service config file could not be read.
-    #[error("config {}: {source}", path.display())]
-    ConfigRead {
-        /// The file.
-        path: PathBuf,
-        /// Why it could not be read.
-        #[source]
-        source: std::io::Error,
-    },
+    /// The service config file is missing, not a regular file, too large or not UTF-8.
+    #[error("config {0}")]
+    ConfigInput(fare_protocol::input::InputError),
+    /// The Zenoh config file is missing, not a regular file, too large or not UTF-8.
+    #[cfg(feature = "service")]
+    #[error("zenoh config {0}")]
+    ZenohConfigInput(fare_protocol::input::InputError),
     /// The service config file is not TOML of the expected shape (a syntax error, an unknown
     /// key, a value of the wrong type).
     #[cfg(feature = "service")]

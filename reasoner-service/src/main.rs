@@ -26,7 +26,8 @@ struct Cli {
     /// Zenoh mode override: peer or client.
     #[arg(long)]
     mode: Option<String>,
-    /// Endpoints to connect to (override), e.g. tcp/127.0.0.1:7447.
+    /// Endpoints to connect to (override), e.g. tcp/127.0.0.1:7447 (tcp/ or tls/,
+    /// host:port). One that cannot be reached is reported every 10 s while zenoh retries it.
     #[arg(long)]
     connect: Vec<String>,
     /// Endpoints to listen on (override).
@@ -43,7 +44,8 @@ struct Cli {
     /// ollama (native /api/chat).
     #[arg(long, global = true, value_enum)]
     dialect: Option<Dialect>,
-    /// Total timeout of one LLM request, seconds.
+    /// Total timeout of one LLM request, seconds (more than 0, less than 86400; the whole
+    /// exchange is also bounded by llm.deadline_s).
     #[arg(long, global = true)]
     llm_timeout_s: Option<f64>,
     /// max_tokens of a path answer.
@@ -78,10 +80,22 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", one_line(&e));
             ExitCode::FAILURE
         }
     }
+}
+
+/// `e` and its causes, `: `-separated, leaving out a cause whose text the line already holds
+/// (an error that prints its source as well as returning it).
+fn one_line(e: &anyhow::Error) -> String {
+    let mut line = String::new();
+    for text in e.chain().map(ToString::to_string) {
+        if !line.contains(&text) {
+            line += &if line.is_empty() { text } else { format!(": {text}") };
+        }
+    }
+    line
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -116,6 +130,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
     }
     let zcfg =
         zenoh_config(cli.zenoh_config.as_deref(), cli.mode.as_deref(), &cli.connect, &cli.listen)?;
+    let connect = connect_endpoints(&zcfg);
     rt.block_on(async move {
         // Watch the signals before anything else, so an early SIGTERM is a clean shutdown too.
         let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())?;
@@ -129,6 +144,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         });
         let session =
             zenoh::open(zcfg).await.map_err(|e| anyhow::anyhow!("opening zenoh session: {e}"))?;
+        if !connect.is_empty() {
+            tokio::spawn(report_connectivity(session.clone(), connect));
+        }
         let stats = fare_reasoner::service::serve(session.clone(), cfg, rx).await?;
         session.close().await.map_err(|e| anyhow::anyhow!("closing zenoh session: {e}"))?;
         println!(
@@ -153,4 +171,39 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         println!("reasoner-service telemetry: {}", serde_json::to_string(&stats.llm)?);
         anyhow::Ok(())
     })
+}
+
+/// The endpoints `cfg` connects to (from the file or `--connect`), as written; empty when
+/// it connects nowhere.
+fn connect_endpoints(cfg: &zenoh::Config) -> String {
+    let json = cfg.get_json("connect/endpoints").unwrap_or_default();
+    match json.trim() {
+        "" | "[]" | "{}" | "null" => String::new(),
+        _ => json,
+    }
+}
+
+/// Says on stderr when no router or peer is reachable at `endpoints` — after 3 s, then every
+/// 10 s while it lasts (zenoh keeps retrying them) — and when a connection is made.
+async fn report_connectivity(session: zenoh::Session, endpoints: String) {
+    let mut connected = true;
+    let mut wait = std::time::Duration::from_secs(3);
+    loop {
+        tokio::time::sleep(wait).await;
+        if session.is_closed() {
+            return;
+        }
+        let info = session.info();
+        let now =
+            info.routers_zid().await.next().is_some() || info.peers_zid().await.next().is_some();
+        match (connected, now) {
+            (_, false) => {
+                tracing::warn!("no router or peer reachable at {endpoints}: still retrying")
+            }
+            (false, true) => tracing::info!("connected to {endpoints}"),
+            (true, true) => {}
+        }
+        connected = now;
+        wait = std::time::Duration::from_secs(if now { 3 } else { 10 });
+    }
 }

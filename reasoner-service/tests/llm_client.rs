@@ -218,3 +218,38 @@ async fn strategy_generation_uses_the_llm_and_falls_back_per_call() {
         (Origin::Keywords, Origin::Rules, 0)
     );
 }
+
+/// Issue 19: a server that accepts and never answers costs one deadline for the whole
+/// characterisation + strategy exchange, not one timeout per call (it used to take two).
+#[tokio::test]
+async fn issue_19_characterize_is_bounded_by_one_deadline() {
+    let server = Server::start(vec![Reply::Hang(Duration::from_secs(30))]).await;
+    let cl = client(&server.url, |c| {
+        c.timeout = Duration::from_millis(700);
+        c.deadline = Duration::from_millis(700);
+    });
+    let t0 = Instant::now();
+    let (g, errors) = generate(Some(&cl), "dense forest").await;
+    let took = t0.elapsed();
+    assert_eq!((g.characterisation_source, g.strategy_source), (Origin::Keywords, Origin::Rules));
+    assert_eq!(errors.iter().map(LlmError::reason).collect::<Vec<_>>(), vec!["timeout"; 2]);
+    assert_eq!(server.requests(), 1, "no time was left for the strategy request");
+    assert!(took < Duration::from_millis(1400), "two timeouts' worth: {took:?}");
+}
+
+/// The retry of a path question shares the first call's deadline.
+#[tokio::test]
+async fn issue_19_a_retry_gets_only_what_is_left_of_the_deadline() {
+    let slow_wrong = Reply::Hang(Duration::from_millis(500));
+    let (a, server) = ask(vec![slow_wrong, Reply::Hang(Duration::from_secs(30))], |c| {
+        c.timeout = Duration::from_secs(5);
+        c.deadline = Duration::from_millis(900);
+    })
+    .await;
+    assert_eq!(server.requests(), 2, "{:?}", a.calls);
+    assert!(
+        matches!(a.result, Err(LlmError::Timeout { timeout_ms }) if timeout_ms < 500),
+        "{:?}",
+        a.result
+    );
+}

@@ -111,14 +111,31 @@ pub enum ProtocolChoice {
     Ariadne,
 }
 
-/// A positive, finite number (`--decision-hz`).
-#[cfg(feature = "lab")]
-fn positive(s: &str) -> std::result::Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-        Ok(v) => Err(format!("must be a positive number, got {v}")),
-        Err(e) => Err(e.to_string()),
+/// A finite number within `lo..=hi`, or why not; every number flag goes through one of
+/// these, so nothing out of range (NaN, infinities, a rate whose period overflows a
+/// `Duration`) gets past the command line.
+fn number_within(s: &str, lo: f64, hi: f64, unit: &str) -> std::result::Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && (lo..=hi).contains(&v) => Ok(v),
+        Ok(v) => Err(format!("must be between {lo} and {hi} {unit}, got {v}")),
+        Err(e) => Err(format!("{e}: want a number between {lo} and {hi} {unit}")),
     }
+}
+
+/// Least and greatest `--decision-hz`.
+pub const DECISION_HZ_RANGE: (f64, f64) = (0.001, 1000.0);
+
+/// A decision rate, Hz (`--decision-hz`): 0.001 to 1000.
+pub fn decision_hz(s: &str) -> std::result::Result<f64, String> {
+    number_within(s, DECISION_HZ_RANGE.0, DECISION_HZ_RANGE.1, "Hz")
+}
+
+/// Least and greatest `--timeout-s`, seconds.
+pub const TIMEOUT_S_RANGE: (f64, f64) = (0.1, 86_400.0);
+
+/// A timeout in seconds (`--timeout-s` of `run` and `sim`): 0.1 to 86400.
+pub fn timeout_s(s: &str) -> std::result::Result<f64, String> {
+    number_within(s, TIMEOUT_S_RANGE.0, TIMEOUT_S_RANGE.1, "seconds")
 }
 
 /// `robot-agent train`.
@@ -157,8 +174,8 @@ pub struct WorldArgs {
     /// Planner TOML whose keys override the embedded defaults for this kind of world.
     #[arg(long)]
     pub config: Option<PathBuf>,
-    /// Override of `episode.max_steps`.
-    #[arg(long)]
+    /// Override of `episode.max_steps`: the decision cap, at least 1.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub max_steps: Option<u32>,
 }
 
@@ -204,8 +221,9 @@ pub struct ExploreArgs {
     /// Robot id used in the Zenoh keys (`fare/<robot>/...`).
     #[arg(long, default_value = "robot")]
     pub robot_id: String,
-    /// Pace the simulated robot to this many decisions per second (default: as fast as it goes).
-    #[arg(long, value_parser = positive)]
+    /// Pace the simulated robot to this many decisions per second, 0.001 to 1000 (default:
+    /// as fast as it goes).
+    #[arg(long, value_parser = decision_hz, allow_negative_numbers = true)]
     pub decision_hz: Option<f64>,
     /// A short description of the environment (e.g. "indoor warehouse with narrow aisles"),
     /// sent to the reasoner on `fare/<robot>/env`; it characterises it once and picks a
@@ -243,14 +261,15 @@ pub struct GraphArgs {
 /// `robot-agent communities`.
 #[derive(Debug, Clone, Args)]
 pub struct CommunitiesArgs {
-    /// Input graph: `{"nodes": [ids] or count, "edges": [[u, v], ...]}`.
+    /// Input graph: `{"nodes": [ids] or count, "edges": [[u, v], ...]}`, at most
+    /// 1000000 nodes in a file of at most 64 MiB.
     #[arg(long)]
     pub graph: PathBuf,
     /// Louvain seed.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Run Louvain this many times and report the mean time.
-    #[arg(long, default_value_t = 1)]
+    /// Run Louvain this many times (at least 1) and report the mean time.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
     pub repeat: u32,
     /// Output JSON file.
     #[arg(long, default_value = "communities.json")]
@@ -286,8 +305,8 @@ pub struct RunArgs {
     /// Planner TOML overriding the embedded map defaults.
     #[arg(long)]
     pub config: Option<PathBuf>,
-    /// Give up when the robot sends nothing for this long, seconds.
-    #[arg(long, default_value_t = 30.0)]
+    /// Give up when the robot sends nothing for this long, seconds (0.1 to 86400).
+    #[arg(long, default_value_t = 30.0, value_parser = timeout_s, allow_negative_numbers = true)]
     pub timeout_s: f64,
     /// Folder for metrics.json (none written when absent).
     #[arg(long)]

@@ -11,7 +11,11 @@ use crate::planner::PlannerParams;
 use fare_sim::generate::WorldKind;
 use fare_sim::{LidarConfig, SimConfig};
 use serde::Deserialize;
+use serde::de::DeserializeOwned;
 use std::path::Path;
+
+/// Largest planner or training TOML a user may name, bytes.
+pub const MAX_CONFIG_BYTES: u64 = fare_protocol::input::MIB;
 
 /// Which embedded default to start from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -166,11 +170,6 @@ impl Checks<'_> {
     fn within(&self, v: f64, lo: f64, hi: f64, key: &str, want: &str) -> Result<()> {
         self.check(v.is_finite() && (lo..=hi).contains(&v), key, want, v)
     }
-
-    /// `v` is finite and above zero.
-    fn positive(&self, v: f64, key: &str, want: &str) -> Result<()> {
-        self.check(v.is_finite() && v > 0.0, key, want, v)
-    }
 }
 
 impl ConfigFile {
@@ -189,8 +188,9 @@ impl ConfigFile {
         c.within(g.node_resolution_m, 0.1, 10.0, res, "between 0.1 and 10 metres")?;
         let in_range = |v: f64, max: f64| v.is_finite() && v > 0.0 && v <= max;
         c.check(in_range(s.range_m, 100.0), "sensor.range_m", "in (0, 100] metres", s.range_m)?;
+        // The beams per scan (360 / step) bound every scan's time: 3600 at most.
         let step = s.angle_step_deg;
-        c.check(in_range(step, 10.0), "sensor.angle_step_deg", "in (0, 10] degrees", step)?;
+        c.within(step, 0.1, 10.0, "sensor.angle_step_deg", "between 0.1 and 10 degrees")?;
         c.check(
             g.utility_range_m.is_finite()
                 && g.utility_range_m > 0.0
@@ -198,6 +198,12 @@ impl ConfigFile {
             "graph.utility_range_m",
             "positive and at most sensor.range_m",
             g.utility_range_m,
+        )?;
+        c.check(
+            g.min_utility <= 10_000,
+            "graph.min_utility",
+            "between 0 and 10000",
+            f64::from(g.min_utility),
         )?;
         c.check(
             (1..=16).contains(&g.frontier_block_cells),
@@ -215,30 +221,40 @@ impl ConfigFile {
             "between 1 and 256",
             k.top_k as f64,
         )?;
+        let growth = k.refresh_growth;
+        c.within(growth, 0.0, 100.0, "communities.refresh_growth", "a fraction between 0 and 100")?;
         c.check(
-            k.refresh_growth.is_finite() && k.refresh_growth >= 0.0,
-            "communities.refresh_growth",
-            "a fraction >= 0",
-            k.refresh_growth,
+            (1..=1_000_000).contains(&k.refresh_interval),
+            "communities.refresh_interval",
+            "between 1 and 1000000",
+            f64::from(k.refresh_interval),
+        )?;
+        let gd = &self.guidance;
+        c.check(
+            (1..=86_400_000).contains(&gd.stale_ms),
+            "guidance.stale_ms",
+            "between 1 and 86400000 milliseconds",
+            gd.stale_ms as f64,
         )?;
         c.check(
-            k.refresh_interval >= 1,
-            "communities.refresh_interval",
-            "at least 1",
-            f64::from(k.refresh_interval),
+            (1..=1_000_000).contains(&gd.stale_decisions),
+            "guidance.stale_decisions",
+            "between 1 and 1000000",
+            gd.stale_decisions as f64,
         )
     }
 
     fn check_episode(&self, c: &Checks<'_>) -> Result<()> {
         let e = &self.episode;
-        c.check(e.max_steps >= 1, "episode.max_steps", "at least 1", f64::from(e.max_steps))?;
-        c.positive(e.speed_mps, "episode.speed_mps", "positive")?;
         c.check(
-            e.scan_spacing_m.is_finite() && e.scan_spacing_m >= 0.05,
-            "episode.scan_spacing_m",
-            "at least 0.05 metres",
-            e.scan_spacing_m,
+            (1..=1_000_000).contains(&e.max_steps),
+            "episode.max_steps",
+            "between 1 and 1000000",
+            f64::from(e.max_steps),
         )?;
+        c.within(e.speed_mps, 0.01, 100.0, "episode.speed_mps", "between 0.01 and 100 m/s")?;
+        let spacing = e.scan_spacing_m;
+        c.within(spacing, 0.05, 100.0, "episode.scan_spacing_m", "between 0.05 and 100 metres")?;
         c.check(
             e.complete_coverage > 0.0 && e.complete_coverage <= 1.0,
             "episode.complete_coverage",
@@ -316,8 +332,7 @@ impl AgentConfig {
         let mut source_name = name.to_string();
         if let Some(path) = user {
             source_name = path.display().to_string();
-            let text = std::fs::read_to_string(path)
-                .map_err(|source| Error::ConfigRead { path: path.into(), source })?;
+            let text = fare_protocol::input::read_text(path, MAX_CONFIG_BYTES)?;
             merge(&mut table, parse_table(&text, &source_name)?, "", &source_name)?;
         }
         Self::from_table(table, &source_name)
@@ -329,9 +344,7 @@ impl AgentConfig {
     }
 
     fn from_table(table: toml::Table, source_name: &str) -> Result<Self> {
-        let file: ConfigFile = toml::Value::Table(table)
-            .try_into()
-            .map_err(|source| Error::ConfigParse { source_name: source_name.into(), source })?;
+        let file: ConfigFile = deserialize_named(toml::Value::Table(table), source_name)?;
         file.check(source_name)?;
         Ok(file.into_config())
     }
@@ -340,6 +353,28 @@ impl AgentConfig {
     pub fn stride_cells(&self, cell_m: f64) -> u32 {
         (self.node_resolution_m / cell_m).round().max(1.0) as u32
     }
+}
+
+/// `T` from TOML (a parsed value, or a text [`toml::Deserializer`]); an error names the
+/// dotted key it is about (`graph.node_resolution_m is not valid: invalid type: ...`).
+pub(crate) fn deserialize_named<'de, T, D>(de: D, source_name: &str) -> Result<T>
+where
+    T: DeserializeOwned,
+    D: serde::Deserializer<'de, Error = toml::de::Error>,
+{
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let key = e.path().to_string();
+        let source = e.into_inner();
+        if key.is_empty() || key == "." {
+            Error::ConfigParse { source_name: source_name.into(), source }
+        } else {
+            Error::ConfigValue {
+                source_name: source_name.into(),
+                key,
+                problem: format!("is not valid: {}", source.message()),
+            }
+        }
+    })
 }
 
 /// Deep-merges `over` into `base`; a key `over` has that `base` lacks is an error.
@@ -386,7 +421,22 @@ mod tests {
         assert_eq!(c.stride_cells(0.4), 5);
         let cases = [
             ("[graph]\nnode_resolution_m = -1.0\n", "graph.node_resolution_m must be"),
-            ("[graph]\nnode_resolution_m = \"big\"\n", "invalid type"),
+            (
+                "[graph]\nnode_resolution_m = \"big\"\n",
+                "graph.node_resolution_m is not valid: invalid type",
+            ),
+            // issue 19: every key has a bounded range, and it is named
+            ("[sensor]\nangle_step_deg = 0.0001\n", "sensor.angle_step_deg must be between 0.1"),
+            ("[sensor]\nangle_step_deg = nan\n", "sensor.angle_step_deg must be"),
+            ("[episode]\nspeed_mps = 1e-300\n", "episode.speed_mps must be between 0.01"),
+            ("[episode]\nscan_spacing_m = inf\n", "episode.scan_spacing_m must be"),
+            ("[episode]\nmax_steps = 0\n", "episode.max_steps must be between 1"),
+            ("[episode]\nmax_steps = -1\n", "episode.max_steps is not valid"),
+            ("[episode]\ncomplete_coverage = nan\n", "episode.complete_coverage"),
+            ("[communities]\nrefresh_growth = 1e300\n", "communities.refresh_growth must be"),
+            ("[communities]\ntop_k = 1.5\n", "communities.top_k is not valid"),
+            ("[guidance]\nstale_ms = 0\n", "guidance.stale_ms must be between 1"),
+            ("[graph]\nmin_utility = 4000000000\n", "graph.min_utility must be"),
             ("[graph]\nnode_res = 1.0\n", "unknown key graph.node_res"),
             (
                 "[sensor]\nrange_m = 4.0\n",
@@ -408,5 +458,19 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("nope.toml"), "{e}");
+    }
+
+    /// Issue 19: a config that is a device or a FIFO is refused before it is opened.
+    #[cfg(unix)]
+    #[test]
+    fn issue_19_special_files_are_refused_without_reading() {
+        let e = AgentConfig::load(ConfigBase::Indoor, Some(Path::new("/dev/zero"))).unwrap_err();
+        assert!(e.to_string().contains("/dev/zero: not a regular file"), "{e}");
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("cfg.toml");
+        if std::process::Command::new("mkfifo").arg(&fifo).status().is_ok_and(|s| s.success()) {
+            let e = AgentConfig::load(ConfigBase::Indoor, Some(&fifo)).unwrap_err().to_string();
+            assert!(e.contains("cfg.toml: not a regular file (it is a FIFO)"), "{e}");
+        }
     }
 }

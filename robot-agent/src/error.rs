@@ -1,8 +1,9 @@
 //! Errors of the robot-agent library: each variant names the file, key, value or action at
-//! fault and keeps the error that caused it (`{:#}` in the binaries prints the chain).
+//! fault and keeps the error that caused it ([`one_line`] in the binaries prints the chain).
 //!
-//! Values given on the command line are checked by clap before anything runs (the planner,
-//! reasoner and protocol choices are value enums), so they never reach this type.
+//! A value given on the command line is checked by clap before anything runs (ranges, and
+//! value enums for the planner, reasoner and protocol choices); what depends on several
+//! flags together is [`Error::Argument`].
 
 use std::path::PathBuf;
 
@@ -17,15 +18,6 @@ pub type BoxError = Box<dyn std::error::Error + Send + Sync>;
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// A configuration file (planner or training TOML) could not be read.
-    #[error("config {}: {source}", path.display())]
-    ConfigRead {
-        /// The file.
-        path: PathBuf,
-        /// Why it could not be read.
-        #[source]
-        source: std::io::Error,
-    },
     /// A configuration is not TOML of the expected shape (syntax, a value of the wrong type,
     /// a missing key); `source_name` is the file or the embedded default it came from.
     #[error("config {source_name}: {}", source.message())]
@@ -197,14 +189,74 @@ pub enum Error {
     /// SIGINT or SIGTERM came before the robot sent a map and a pose (`robot-agent run`).
     #[error("stopped by a signal before the robot sent a map and a pose")]
     Interrupted,
+    /// A command-line argument that makes no sense, alone or with the others
+    /// (`bench --runs 0`, a planner listed twice, `--model` for planners without a policy).
+    #[error("{flag}: {problem}")]
+    Argument {
+        /// The flag, e.g. `--runs`.
+        flag: &'static str,
+        /// What is wrong with it.
+        problem: String,
+    },
     /// The in-process reasoner could not be started (its runtime or thread).
     #[error("starting the embedded reasoner: {0}")]
     EmbeddedReasoner(#[source] std::io::Error),
+}
+
+/// An error and its causes on one line, `: `-separated, leaving out a cause whose text the
+/// line already holds (a wrapper that prints its source as well as returning it would
+/// otherwise show it twice).
+pub fn one_line<'a>(
+    chain: impl IntoIterator<Item = &'a (dyn std::error::Error + 'static)>,
+) -> String {
+    let mut line = String::new();
+    for e in chain {
+        let text = e.to_string();
+        if line.contains(&text) {
+            continue;
+        }
+        if !line.is_empty() {
+            line.push_str(": ");
+        }
+        line.push_str(&text);
+    }
+    line
 }
 
 impl Error {
     /// An error writing `path`, keeping `source`.
     pub fn write(path: impl Into<PathBuf>, source: impl Into<BoxError>) -> Self {
         Self::Write { path: path.into(), source: source.into() }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_line_shows_each_cause_once() {
+        let io = std::io::Error::other("disk on fire");
+        let inner = Error::Read { path: "a.json".into(), source: io };
+        let outer = anyhow::Error::new(inner).context("loading the graph");
+        // `Read` prints its source and returns it: the cause appears once.
+        assert_eq!(one_line(outer.chain()), "loading the graph: reading a.json: disk on fire");
+    }
+
+    /// Issue 19: a map error used to print its cause two or three times.
+    #[test]
+    fn issue_19_a_map_error_prints_its_cause_once() {
+        let dir = tempfile::tempdir().unwrap();
+        for (name, bytes) in [("missing.png", None), ("broken.png", Some(&b"\x89PNG\r\n"[..]))] {
+            let path = dir.path().join(name);
+            if let Some(b) = bytes {
+                std::fs::write(&path, b).unwrap();
+            }
+            let e = anyhow::Error::new(Error::from(fare_sim::World::from_path(&path).unwrap_err()));
+            let line = one_line(e.chain());
+            let root = e.chain().last().unwrap().to_string();
+            assert_eq!(line.matches(root.as_str()).count(), 1, "{line}");
+            assert!(line.contains(name), "{line}");
+        }
     }
 }

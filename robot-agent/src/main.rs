@@ -1,4 +1,7 @@
 //! `robot-agent`: parse, dispatch, print the error chain on failure.
+//!
+//! Exit status: 0 on success, 1 on an error (the message on stderr), 3 when `explore` ran
+//! but hit the decision cap before the map was complete (its outputs are written).
 
 use clap::Parser;
 use fare_agent::cli::{Cli, Command};
@@ -8,15 +11,19 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     fare_agent::cli::init_logging(&cli.log);
     match run(cli.command) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", fare_agent::error::one_line(e.chain()));
             ExitCode::FAILURE
         }
     }
 }
 
-fn run(command: Command) -> anyhow::Result<()> {
+/// Exit status of an `explore` that ended at the decision cap.
+#[cfg(feature = "lab")]
+const EXIT_STEP_CAP: u8 = 3;
+
+fn run(command: Command) -> anyhow::Result<ExitCode> {
     match command {
         #[cfg(feature = "lab")]
         Command::Explore(args) => {
@@ -35,6 +42,9 @@ fn run(command: Command) -> anyhow::Result<()> {
                 s.decision_ms_p95,
                 args.out.display()
             );
+            if s.done_reason == fare_agent::episode::DoneReason::StepCap {
+                return Ok(ExitCode::from(EXIT_STEP_CAP));
+            }
         }
         #[cfg(feature = "lab")]
         Command::Graph(args) => {
@@ -96,5 +106,5 @@ fn run(command: Command) -> anyhow::Result<()> {
             );
         }
     }
-    Ok(())
+    Ok(ExitCode::SUCCESS)
 }

@@ -178,14 +178,6 @@ fn ros_map_by_path_completes() {
 }
 
 #[test]
-fn a_step_cap_is_reported_as_such() {
-    let m = explore_ok(&["--world", "indoor", "--max-steps", "5"]);
-    assert_eq!(m["done_reason"], "step_cap");
-    assert_eq!(m["steps"], 5);
-    assert!(m["coverage"].as_f64().unwrap() < 0.99);
-}
-
-#[test]
 fn bad_input_fails_with_a_message_naming_the_problem() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();

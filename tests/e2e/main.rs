@@ -1,5 +1,6 @@
 //! End-to-end tests: real processes, as a user runs them.
 
+mod bad_input;
 mod bench;
 mod communities;
 mod explore;

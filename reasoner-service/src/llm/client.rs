@@ -1,6 +1,9 @@
 //! [`LlmClient`]: one OpenAI-compatible endpoint over HTTP(S), shared by every robot.
 //!
 //! reqwest with rustls (no OpenSSL). Every request has a connect timeout and a total timeout,
+//! and [`LlmClient::chat_before`] also an overall deadline, shared by the calls of one
+//! exchange (a question and its retry, a characterisation and its strategy), so an endpoint
+//! that accepts and never answers costs one deadline, not one timeout per call. A request
 //! always sets `max_tokens`, and waits for a slot of the endpoint's semaphore first, so that
 //! many robots sharing one server (one Jetson, one GPU) queue instead of piling up. The API
 //! key, if any, comes from the environment variable the config names and is sent as a bearer
@@ -23,6 +26,11 @@ pub struct Completion {
     pub prompt_bytes: usize,
     /// The answer, or why there is none.
     pub answer: Result<RawAnswer, LlmError>,
+}
+
+/// The error of a request that got no answer within `limit`.
+fn timeout(limit: Duration) -> LlmError {
+    LlmError::Timeout { timeout_ms: limit.as_millis() as u64 }
 }
 
 /// A client of one LLM endpoint; cheap to clone (clones share the connection pool and the
@@ -69,13 +77,32 @@ impl LlmClient {
         &self.endpoint
     }
 
-    /// Sends one chat request (`messages` as (role, content)) constrained by `schema`.
+    /// Sends one chat request (`messages` as (role, content)) constrained by `schema`, under
+    /// the per-request timeout alone.
     pub async fn chat(
         &self,
         messages: &[(String, String)],
         name: &str,
         schema: &Value,
         max_tokens: u32,
+    ) -> Completion {
+        self.chat_before(messages, name, schema, max_tokens, None).await
+    }
+
+    /// The instant by which an exchange starting now must be over ([`LlmConfig::deadline`]).
+    pub fn deadline_from_now(&self) -> Instant {
+        Instant::now() + self.cfg.deadline
+    }
+
+    /// As [`chat`](Self::chat), and over by `deadline` too: the request gets the per-request
+    /// timeout or the time left, whichever is shorter, and none is sent when no time is left.
+    pub async fn chat_before(
+        &self,
+        messages: &[(String, String)],
+        name: &str,
+        schema: &Value,
+        max_tokens: u32,
+        deadline: Option<Instant>,
     ) -> Completion {
         let prompt_bytes = messages.iter().map(|(_, c)| c.len()).sum();
         let body = self.cfg.dialect.body(
@@ -95,26 +122,39 @@ impl LlmClient {
             };
         };
         let t0 = Instant::now();
+        let limit = match deadline {
+            Some(d) => self.cfg.timeout.min(d.saturating_duration_since(t0)),
+            None => self.cfg.timeout,
+        };
+        if limit.is_zero() {
+            let timeout_ms = self.cfg.deadline.as_millis() as u64;
+            return Completion {
+                latency: Duration::ZERO,
+                prompt_bytes,
+                answer: Err(LlmError::Timeout { timeout_ms }),
+            };
+        }
         // reqwest's own timeout covers the request; this one guards the whole exchange.
-        let limit = self.cfg.timeout + Duration::from_millis(250);
-        let answer = match tokio::time::timeout(limit, self.send(&body, max_tokens)).await {
+        let guard = limit + Duration::from_millis(250);
+        let answer = match tokio::time::timeout(guard, self.send(&body, max_tokens, limit)).await {
             Ok(a) => a,
-            Err(_) => Err(self.timeout()),
+            Err(_) => Err(timeout(limit)),
         };
         Completion { latency: t0.elapsed(), prompt_bytes, answer }
     }
 
-    fn timeout(&self) -> LlmError {
-        LlmError::Timeout { timeout_ms: self.cfg.timeout.as_millis() as u64 }
-    }
-
-    async fn send(&self, body: &Value, max_tokens: u32) -> Result<RawAnswer, LlmError> {
-        let mut req = self.http.post(&self.endpoint).json(body);
+    async fn send(
+        &self,
+        body: &Value,
+        max_tokens: u32,
+        limit: Duration,
+    ) -> Result<RawAnswer, LlmError> {
+        let mut req = self.http.post(&self.endpoint).json(body).timeout(limit);
         if let Some(key) = &self.api_key {
             req = req.bearer_auth(key);
         }
         let classify = |e: reqwest::Error| {
-            if e.is_timeout() { self.timeout() } else { LlmError::Transport(e.to_string()) }
+            if e.is_timeout() { timeout(limit) } else { LlmError::Transport(e.to_string()) }
         };
         let resp = req.send().await.map_err(classify)?;
         let status = resp.status();

@@ -43,6 +43,9 @@ pub struct LlmConfig {
     pub connect_timeout: Duration,
     /// Limit on one whole request, from sending to the last byte of the answer.
     pub timeout: Duration,
+    /// Limit on one whole exchange — a path question and its retry, or a characterisation and
+    /// the strategy that follows — however many requests it takes.
+    pub deadline: Duration,
     /// `max_tokens` of a graph-reasoning answer.
     pub max_tokens_path: u32,
     /// `max_tokens` of a characterisation or strategy answer.
@@ -60,8 +63,8 @@ pub struct LlmConfig {
 }
 
 impl LlmConfig {
-    /// Checks what a client needs: an http(s) URL and a model name; `origin` (a file, or
-    /// `command line`) names where they came from in the error.
+    /// Checks what a client needs: an http(s) URL with a host and a model name; `origin` (a
+    /// file, or `command line`) names where they came from in the error.
     ///
     /// # Errors
     /// [`Error::ConfigValue`] naming `llm.url` or `llm.model`.
@@ -75,6 +78,17 @@ impl LlmConfig {
             return Err(bad(
                 "llm.url",
                 format!("must start with http:// or https://, got {:?}", self.url),
+            ));
+        }
+        if !reqwest::Url::parse(&self.url)
+            .is_ok_and(|u| u.host_str().is_some_and(|h| !h.is_empty()))
+        {
+            return Err(bad(
+                "llm.url",
+                format!(
+                    "must be a URL with a host, e.g. http://127.0.0.1:8000, got {:?}",
+                    self.url
+                ),
             ));
         }
         if self.model.is_empty() {
@@ -96,6 +110,7 @@ impl Default for LlmConfig {
             api_key_env: "FARE_LLM_API_KEY".into(),
             connect_timeout: Duration::from_secs(3),
             timeout: Duration::from_secs(45),
+            deadline: Duration::from_secs(60),
             max_tokens_path: 160,
             max_tokens_strategy: 400,
             temperature: 0.2,

@@ -36,7 +36,8 @@ fn read(c: &Completion, g: &GlobalGraphMsg, join_hops: bool) -> Result<CheckedPa
 }
 
 /// Asks for a path on `g`; one retry with the error text when the answer was wrong (not on
-/// timeouts, transport or HTTP errors).
+/// timeouts, transport or HTTP errors). Both calls share one deadline
+/// ([`LlmConfig::deadline`](super::LlmConfig::deadline)).
 pub async fn ask_path(
     client: &LlmClient,
     g: &GlobalGraphMsg,
@@ -46,8 +47,10 @@ pub async fn ask_path(
     let cfg = client.config();
     let prompt: Prompt = path_prompt(g, memory, strategy);
     let mut calls = Vec::new();
+    let deadline = Some(client.deadline_from_now());
+    let (max_tokens, schema) = (cfg.max_tokens_path, &prompt.schema);
     let first =
-        client.chat(&prompt.messages, prompt.name, &prompt.schema, cfg.max_tokens_path).await;
+        client.chat_before(&prompt.messages, prompt.name, schema, max_tokens, deadline).await;
     let mut result = read(&first, g, cfg.join_hops);
     let content = first.answer.as_ref().map(|a| a.content.clone()).unwrap_or_default();
     calls.push((first, result.as_ref().err().cloned()));
@@ -55,8 +58,9 @@ pub async fn ask_path(
         && e.worth_a_retry()
     {
         let retry = prompt.with_correction(&content, &e.to_string());
-        let second =
-            client.chat(&retry.messages, retry.name, &retry.schema, cfg.max_tokens_path).await;
+        let second = client
+            .chat_before(&retry.messages, retry.name, &retry.schema, max_tokens, deadline)
+            .await;
         result = read(&second, g, cfg.join_hops);
         calls.push((second, result.as_ref().err().cloned()));
     }

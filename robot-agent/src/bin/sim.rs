@@ -17,7 +17,12 @@ use std::time::{Duration, Instant};
 
 /// A simulated robot on the Zenoh network.
 #[derive(Debug, Parser)]
-#[command(name = "sim", version, about)]
+#[command(
+    name = "sim",
+    version,
+    about = "FARE simulated robot: plays a robot over Zenoh (FARE's messages or a ROS 2 node) for `robot-agent run`.",
+    after_help = "Exit status: 0 when the map was completed, 3 when the episode ended otherwise (decision cap, no utility, or no waypoint within --timeout-s), 1 on an error."
+)]
 struct Cli {
     #[command(flatten)]
     world: WorldArgs,
@@ -33,8 +38,8 @@ struct Cli {
     /// Robot id used in the Zenoh keys.
     #[arg(long, default_value = "robot")]
     robot_id: String,
-    /// Give up when no waypoint arrives for this long, seconds.
-    #[arg(long, default_value_t = 30.0)]
+    /// Give up when no waypoint arrives for this long, seconds (0.1 to 86400).
+    #[arg(long, default_value_t = 30.0, value_parser = fare_agent::cli::timeout_s, allow_negative_numbers = true)]
     timeout_s: f64,
     /// Folder for metrics.json.
     #[arg(long)]
@@ -51,7 +56,7 @@ fn main() -> ExitCode {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::from(3),
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", fare_agent::error::one_line(e.chain()));
             ExitCode::FAILURE
         }
     }
@@ -86,8 +91,10 @@ fn run(cli: &Cli) -> anyhow::Result<bool> {
         // (as SLAM and TF do), so an agent that starts or reconnects later still gets it.
         let t0 = Instant::now();
         let mut published = Instant::now();
+        // `--timeout-s` is within 0.1..=86400 (clap), so it fits a Duration.
+        let timeout = Duration::from_secs_f64(cli.timeout_s);
         let to = loop {
-            let left = Duration::from_secs_f64(cli.timeout_s).saturating_sub(t0.elapsed());
+            let left = timeout.saturating_sub(t0.elapsed());
             if left.is_zero() {
                 break 'episode;
             }

@@ -122,9 +122,53 @@ type Curve = Vec<(f64, f64)>;
 /// What one episode gave: its summary and exploration curve, or the error that stopped it.
 type Outcome = std::result::Result<(RunSummary, Curve), String>;
 
+/// Refuses arguments that would make a table that lies: no runs, a planner or world listed
+/// twice (two rows for one thing), seeds past `u64::MAX`, no threads, a `--model` no listed
+/// planner reads.
+fn check_args(args: &BenchArgs, planners: &[PlannerKind]) -> Result<()> {
+    let bad = |flag, problem: String| Err(Error::Argument { flag, problem });
+    if args.runs == 0 {
+        return bad("--runs", "must be at least 1".into());
+    }
+    if args.jobs == Some(0) {
+        return bad("--jobs", "must be at least 1".into());
+    }
+    if args.maps.is_none() && args.seed_base.checked_add(u64::from(args.runs) - 1).is_none() {
+        return bad(
+            "--seed-base",
+            format!(
+                "{} + {} runs goes past the largest seed, {}",
+                args.seed_base,
+                args.runs,
+                u64::MAX
+            ),
+        );
+    }
+    if let Some(p) = first_repeat(planners) {
+        return bad("--planners", format!("lists {p} twice"));
+    }
+    let names: Vec<&str> = args.worlds.iter().map(|w| w.trim()).collect();
+    if let (None, Some(w)) = (&args.maps, first_repeat(&names)) {
+        return bad("--worlds", format!("lists {w} twice"));
+    }
+    if args.model.is_some() && !planners.iter().any(|p| p.uses_model()) {
+        return bad(
+            "--model",
+            "applies to the rl and fare planners, and none of them is listed".into(),
+        );
+    }
+    Ok(())
+}
+
+/// The first item that `items` holds more than once.
+fn first_repeat<T: PartialEq>(items: &[T]) -> Option<&T> {
+    items.iter().enumerate().find_map(|(i, x)| items[..i].contains(x).then_some(x))
+}
+
 /// Runs the benchmark; returns the per-episode summaries in job order.
 pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
     let planners: Vec<PlannerKind> = args.planners.clone().unwrap_or(PlannerKind::ALL.to_vec());
+    check_args(args, &planners)?;
     let (worlds, jobs) = plan(args, &planners)?;
     let protocol = Protocol::resolve(args.protocol, &worlds)?;
     // Check every world once up front, so a bad name fails before hours of work.
@@ -147,7 +191,8 @@ fn plan(args: &BenchArgs, planners: &[PlannerKind]) -> Result<(Vec<WorldSource>,
     let seeds: Vec<u64> = if args.maps.is_some() {
         vec![0]
     } else {
-        (0..args.runs.max(1) as u64).map(|k| args.seed_base + k).collect()
+        // `check_args` has made sure the last seed fits.
+        (0..u64::from(args.runs)).map(|k| args.seed_base + k).collect()
     };
     let worlds: Vec<WorldSource> = match &args.maps {
         Some(dir) => map_files(dir)?.into_iter().map(WorldSource::MapFile).collect(),
@@ -197,10 +242,8 @@ fn run_jobs(
     );
     let next = AtomicUsize::new(0);
     let results: Mutex<Vec<Option<Outcome>>> = Mutex::new(vec![None; jobs.len()]);
-    let threads = args
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .max(1);
+    let threads =
+        args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     std::thread::scope(|s| {
         for _ in 0..threads {
             s.spawn(|| {
@@ -474,4 +517,45 @@ fn table(
         }
     }
     t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cli::{Cli, Command};
+    use clap::Parser;
+
+    fn args(extra: &[&str]) -> BenchArgs {
+        let argv = ["robot-agent", "bench"].iter().chain(extra).copied();
+        match Cli::try_parse_from(argv).unwrap().command {
+            Command::Bench(a) => a,
+            _ => unreachable!(),
+        }
+    }
+
+    /// Issue 19: arguments that would make the table lie are refused before anything runs.
+    #[test]
+    fn issue_19_senseless_bench_arguments_are_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        let out = out.to_str().unwrap();
+        for (extra, want) in [
+            (&["--runs", "0"][..], "--runs: must be at least 1"),
+            (&["--jobs", "0"], "--jobs: must be at least 1"),
+            (&["--seed-base", "18446744073709551615", "--runs", "2"], "past the largest seed"),
+            (&["--planners", "greedy,nearest,greedy"], "--planners: lists greedy twice"),
+            (&["--worlds", "indoor, indoor"], "--worlds: lists indoor twice"),
+            (&["--planners", "greedy", "--model", "m.fpm"], "--model: applies to the rl and fare"),
+        ] {
+            let a = args(&[extra, &["--out", out]].concat());
+            let e = run(&a).unwrap_err().to_string();
+            assert!(e.contains(want), "{extra:?}: {e}");
+        }
+        assert!(!dir.path().join("out").exists(), "nothing written for refused arguments");
+        // The last seed may be u64::MAX itself.
+        let a = args(&["--seed-base", "18446744073709551615", "--runs", "1"]);
+        let planners = PlannerKind::ALL.to_vec();
+        check_args(&a, &planners).unwrap();
+        assert_eq!(plan(&a, &planners).unwrap().1[0].seed, u64::MAX);
+    }
 }

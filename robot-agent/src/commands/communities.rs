@@ -2,7 +2,9 @@
 //! against other implementations and timing.
 //!
 //! Input: `{"nodes": [ids…] or a count, "edges": [[u, v], …]}` (undirected; duplicate edges
-//! are merged; self-loops and unknown ids are errors). Output: `{"communities": [[ids…]…],
+//! are merged; self-loops and unknown ids are errors; at most [`MAX_NODES`] nodes in a file
+//! of at most [`MAX_GRAPH_BYTES`], so no count in the file can make it allocate more than a
+//! few hundred MB). Output: `{"communities": [[ids…]…],
 //! "modularity": Q, "community_q": […], "louvain_ms_mean": …, "repeat": n}`.
 
 use crate::cli::CommunitiesArgs;
@@ -10,14 +12,21 @@ use crate::communities::{
     community_shares, community_terms, edge_count, louvain, total_modularity,
 };
 use crate::error::{Error, Result};
+use fare_protocol::input::{MIB, read_text};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::time::Instant;
 
+/// Most nodes an input graph may have.
+pub const MAX_NODES: usize = 1_000_000;
+
+/// Largest input file, bytes (a million-node graph with five million edges fits).
+pub const MAX_GRAPH_BYTES: u64 = 64 * MIB;
+
 #[derive(Deserialize)]
 #[serde(untagged)]
 enum Nodes {
-    Count(u32),
+    Count(u64),
     Ids(Vec<u64>),
 }
 
@@ -49,8 +58,15 @@ fn parse(text: &str, source: &str) -> Result<(Vec<Vec<u32>>, Vec<u64>)> {
     let err = |problem: String| Error::GraphInput { source_name: source.into(), problem };
     let input: Input = serde_json::from_str(text)
         .map_err(|e| Error::GraphJson { source_name: source.into(), source: e })?;
+    let n = match &input.nodes {
+        Nodes::Count(n) => *n,
+        Nodes::Ids(v) => v.len() as u64,
+    };
+    if n > MAX_NODES as u64 {
+        return Err(err(format!("\"nodes\" has {n} nodes, more than the limit of {MAX_NODES}")));
+    }
     let ids: Vec<u64> = match input.nodes {
-        Nodes::Count(n) => (0..n as u64).collect(),
+        Nodes::Count(n) => (0..n).collect(),
         Nodes::Ids(v) => v,
     };
     let dense: HashMap<u64, u32> = ids.iter().enumerate().map(|(i, &id)| (id, i as u32)).collect();
@@ -78,8 +94,7 @@ fn parse(text: &str, source: &str) -> Result<(Vec<Vec<u32>>, Vec<u64>)> {
 /// Runs the command.
 pub fn run(args: &CommunitiesArgs) -> Result<Output> {
     let source = args.graph.display().to_string();
-    let text = std::fs::read_to_string(&args.graph)
-        .map_err(|source| Error::Read { path: args.graph.clone(), source })?;
+    let text = read_text(&args.graph, MAX_GRAPH_BYTES)?;
     let (adj, ids) = parse(&text, &source)?;
     let repeat = args.repeat.max(1);
     let t0 = Instant::now();
@@ -118,6 +133,10 @@ mod tests {
             (r#"{"nodes": [1, 1], "edges": []}"#, "not unique"),
             (r#"{"nodes": 3}"#, "missing field `edges`"),
             (r#"{"nodes": 3, "edges": [[0]]}"#, "invalid length"),
+            // issue 19: a count is never trusted with an allocation
+            (r#"{"nodes": 4000000000, "edges": []}"#, "more than the limit of 1000000"),
+            (r#"{"nodes": 1e300, "edges": []}"#, "did not match any variant"),
+            (r#"{"nodes": -1, "edges": []}"#, "did not match any variant"),
         ] {
             let e = parse(text, "g.json").unwrap_err().to_string();
             assert!(e.contains(want) && e.contains("g.json"), "{e}");

@@ -1,9 +1,14 @@
 //! `robot-agent explore`: one exploration with a progress bar, then the three output files.
+//!
+//! Every argument is checked before anything starts (the world, the config, the model, the
+//! robot id and description, the Zenoh config), so a bad one fails with its own message and
+//! leaves no reasoner thread or session behind. An episode that hits the decision cap is
+//! written like any other; `main` then exits with status 3, so scripts can tell it apart.
 
 use super::create_out_dir;
 use crate::cli::{ExploreArgs, ReasonerMode};
 use crate::episode::{DoneReason, Episode};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::io::record::RunRecorder;
 use crate::link::{GuidanceSource, InlineReasoner, Link, LinkStats, open_session, zenoh_config};
 use crate::planner::PlannerKind;
@@ -18,11 +23,27 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
     let default_planner =
         if reasoner == ReasonerMode::None { PlannerKind::Rl } else { PlannerKind::Fare };
     let planner = args.planner.unwrap_or(default_planner);
+    if args.model.is_some() && !planner.uses_model() {
+        return Err(Error::Argument {
+            flag: "--model",
+            problem: format!("applies to --planner rl or fare only, not {planner}"),
+        });
+    }
+    if reasoner != ReasonerMode::None && reasoner != ReasonerMode::Inline {
+        fare_protocol::keys::check_robot_id(&args.robot_id).map_err(Error::RobotId)?;
+    }
+    if let Some(d) = &args.env_description {
+        check_description(d)?;
+    }
+    let zenoh = match reasoner {
+        ReasonerMode::None | ReasonerMode::Inline => None,
+        _ => Some(zenoh_config(args.zenoh_config.as_deref())?),
+    };
+    // `--decision-hz` is within 0.001..=1000 (clap), so the period fits a Duration.
     let period = args.decision_hz.map(|hz| Duration::from_secs_f64(1.0 / hz));
     let spec = args.world.spec()?;
     let seed = spec.world.seed();
     let Scenario { world, config: cfg } = spec.build()?;
-    create_out_dir(&args.out)?;
     tracing::info!(world = %world.name, planner = %planner, node_resolution_m = cfg.node_resolution_m, "exploring");
 
     let mut ep =
@@ -39,7 +60,9 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
             "--env-description has no effect without a reasoner (--reasoner inline|embedded|remote)"
         );
     }
-    let mut reasoner_link = ReasonerLink::open(args, description.as_deref())?;
+    let mut reasoner_link = ReasonerLink::open(args, zenoh, description.as_deref())?;
+    // Everything is checked and open: only now is the output folder made.
+    create_out_dir(&args.out)?;
     let mut recorder = args.record.as_deref().map(RunRecorder::create).transpose()?;
     let done = explore(&mut ep, reasoner_link.source(), period, args.quiet, recorder.as_mut())?;
     if let Some(r) = recorder {
@@ -58,6 +81,15 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
     Ok(summary)
 }
 
+/// An environment description short enough for its message.
+fn check_description(d: &str) -> Result<()> {
+    let max = fare_protocol::validate::MAX_DESCRIPTION_BYTES;
+    if d.len() > max {
+        return Err(Error::DescriptionTooLong { bytes: d.len(), max });
+    }
+    Ok(())
+}
+
 /// Where the run's reasoner paths come from; the link (and, for `embedded`, the reasoner on
 /// the same session) lives for the run.
 enum ReasonerLink {
@@ -72,13 +104,19 @@ enum ReasonerLink {
 }
 
 impl ReasonerLink {
-    fn open(args: &ExploreArgs, description: Option<&str>) -> Result<Self> {
-        let session = match args.reasoner {
-            ReasonerMode::None => return Ok(Self::None),
-            ReasonerMode::Inline => {
+    /// `zenoh` is the session config, for the modes that open one.
+    fn open(
+        args: &ExploreArgs,
+        zenoh: Option<zenoh::Config>,
+        description: Option<&str>,
+    ) -> Result<Self> {
+        let session = match (args.reasoner, zenoh) {
+            (ReasonerMode::None, _) => return Ok(Self::None),
+            (ReasonerMode::Inline, _) => {
                 return Ok(Self::Inline(InlineReasoner::for_environment(description)));
             }
-            _ => open_session(zenoh_config(args.zenoh_config.as_deref())?)?,
+            (_, Some(cfg)) => open_session(cfg)?,
+            (_, None) => open_session(zenoh_config(None)?)?,
         };
         #[cfg(feature = "embedded-reasoner")]
         let embedded = (args.reasoner == ReasonerMode::Embedded)

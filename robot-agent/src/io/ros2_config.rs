@@ -166,8 +166,10 @@ impl Ros2Config {
         for (key, v) in
             [("max_pose_age_s", self.max_pose_age_s), ("replan_period_s", self.replan_period_s)]
         {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(bad(key, format!("must be a positive number of seconds, got {v}")));
+            // a Duration is made of it: bounded, so that cannot overflow
+            if !(v.is_finite() && v > 0.0 && v <= 86_400.0) {
+                let problem = format!("must be more than 0 and at most 86400 seconds, got {v}");
+                return Err(bad(key, problem));
             }
         }
         let t = &self.topics;
@@ -265,6 +267,7 @@ mod tests {
             ("[ros2]\ndomain_id = 300\n", "ros2.domain_id"),
             ("[ros2]\nnode_name = \"bad name\"\n", "ros2.node_name"),
             ("[ros2]\nmax_pose_age_s = -1.0\n", "ros2.max_pose_age_s"),
+            ("[ros2]\nreplan_period_s = 1e300\n", "ros2.replan_period_s must be more than 0"),
             ("[ros2.topics]\ngoal = \"goal//pose\"\n", "ros2.topics.goal"),
             ("[ros2.frames]\nmap = \"\"\n", "ros2.frames.map"),
         ] {

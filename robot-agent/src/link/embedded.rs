@@ -21,7 +21,10 @@ impl EmbeddedReasoner {
     /// Starts the reasoner service on `session` in a thread of its own.
     pub fn start(session: zenoh::Session, cfg: ServiceConfig) -> Result<Self> {
         let (stop, rx) = watch::channel(false);
-        let rt = tokio::runtime::Builder::new_current_thread()
+        // Zenoh refuses to be dropped inside a current-thread runtime (it panics there), and
+        // `serve` drops its session when it returns: one worker thread, multi-thread kind.
+        let rt = tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(1)
             .enable_all()
             .build()
             .map_err(Error::EmbeddedReasoner)?;
@@ -43,5 +46,22 @@ impl Drop for EmbeddedReasoner {
         if let Some(t) = self.thread.take() {
             let _ = t.join();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 19: stopping at once (as a failed start of the run after it does) ends the
+    /// thread cleanly; it used to panic when the session was dropped in its runtime.
+    #[test]
+    fn issue_19_a_reasoner_stopped_at_once_does_not_panic() {
+        let session = crate::link::open_session(crate::link::zenoh_config(None).unwrap()).unwrap();
+        let mut r = EmbeddedReasoner::start_default(session).unwrap();
+        // The reasoner's clone is the last one now: it is dropped inside its runtime.
+        let _ = r.stop.send(true);
+        let joined = r.thread.take().unwrap().join();
+        assert!(joined.is_ok(), "the embedded reasoner's thread panicked");
     }
 }

@@ -42,12 +42,22 @@ pub trait GuidanceSource {
     );
 }
 
-/// A Zenoh config from a JSON5 file, or — without one — a peer that listens nowhere and does
-/// not scout (everything in one process, as for `--reasoner embedded`).
+/// Largest Zenoh session config file, bytes.
+pub const MAX_ZENOH_CONFIG_BYTES: u64 = fare_protocol::input::MIB;
+
+/// A Zenoh config from a JSON5 file (read as every file a user names is, capped at
+/// [`MAX_ZENOH_CONFIG_BYTES`]), or — without one — a peer that listens nowhere and does not
+/// scout (everything in one process, as for `--reasoner embedded`).
 pub fn zenoh_config(file: Option<&Path>) -> Result<zenoh::Config> {
     match file {
-        Some(p) => zenoh::Config::from_file(p)
-            .map_err(|source| Error::ZenohConfig { what: p.display().to_string(), source }),
+        Some(p) => {
+            let text = fare_protocol::input::read_text(p, MAX_ZENOH_CONFIG_BYTES)?;
+            let yaml = p.extension().is_some_and(|e| e == "yaml" || e == "yml");
+            // Zenoh reads YAML only from a path; the check above has vetted that path.
+            let parsed =
+                if yaml { zenoh::Config::from_file(p) } else { zenoh::Config::from_json5(&text) };
+            parsed.map_err(|source| Error::ZenohConfig { what: p.display().to_string(), source })
+        }
         None => {
             let mut c = zenoh::Config::default();
             for (k, v) in [
@@ -83,5 +93,8 @@ mod tests {
         }
         assert!(n >= 6, "only {n} configs found");
         assert!(super::zenoh_config(Some(std::path::Path::new("/nonexistent.json5"))).is_err());
+        // issue 19: a device is refused before it is opened, not read forever
+        let e = super::zenoh_config(Some(std::path::Path::new("/dev/zero"))).unwrap_err();
+        assert!(e.to_string().contains("/dev/zero: not a regular file"), "{e}");
     }
 }

@@ -133,6 +133,11 @@ impl PlannerKind {
         }
     }
 
+    /// Whether this planner runs the policy (and so reads `--model`).
+    pub fn uses_model(self) -> bool {
+        matches!(self, PlannerKind::Rl | PlannerKind::Fare)
+    }
+
     /// A fresh planner of this kind with the built-in parameters ([`PlannerParams::default`],
     /// the values of the embedded planner TOMLs); learned planners get the shipped model.
     pub fn build(self) -> Result<Box<dyn Planner>> {

@@ -1,9 +1,13 @@
-//! The policy model file: a small header (magic, JSON metadata) followed by the burnpack
-//! record of the policy network's weights.
+//! The policy model file: a small header (magic, JSON metadata, the SHA-256 of the weights)
+//! followed by the burnpack record of the policy network's weights.
 //!
 //! ```text
-//! b"FAREPOL1" | u32 LE metadata length | metadata JSON | burnpack bytes
+//! b"FAREPOL2" | u32 LE metadata length | metadata JSON | SHA-256 of the burnpack bytes (32) | burnpack bytes
 //! ```
+//!
+//! The checksum is checked before the weights are decoded: a flipped byte in a tensor would
+//! otherwise load and steer the robot with wrong weights. (`FAREPOL1` files, from before the
+//! checksum, are refused with a message saying so.)
 //!
 //! The shipped model (`models/policy.fpm`, the output of `robot-agent train` with
 //! `configs/train.toml`) is embedded in the binary; `--model FILE` loads another one.
@@ -14,11 +18,18 @@ use burn::module::Module;
 use burn::prelude::*;
 use burn::store::ModuleRecord;
 use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 
-const MAGIC: &[u8; 8] = b"FAREPOL1";
+const MAGIC: &[u8; 8] = b"FAREPOL2";
+/// The magic of the format before the checksum.
+const MAGIC_V1: &[u8; 8] = b"FAREPOL1";
 /// Metadata larger than this is not a model file of ours.
 const MAX_META: usize = 64 * 1024;
+/// Bytes of the weights' checksum.
+const DIGEST_LEN: usize = 32;
+/// Largest model file `--model` may name, bytes (the shipped one is about 110 KB).
+pub const MAX_MODEL_BYTES: u64 = 256 * fare_protocol::input::MIB;
 
 /// The shipped model file.
 pub const SHIPPED: &[u8] = include_bytes!("../../../models/policy.fpm");
@@ -62,21 +73,28 @@ impl PolicyModel {
             .into_record()
             .into_bytes()
             .map_err(|e| err(Path::new("<memory>"), format!("weights: {e}")))?;
-        let mut out = Vec::with_capacity(12 + meta.len() + record.len());
+        let mut out = Vec::with_capacity(12 + meta.len() + DIGEST_LEN + record.len());
         out.extend_from_slice(MAGIC);
         out.extend_from_slice(&(meta.len() as u32).to_le_bytes());
         out.extend_from_slice(&meta);
+        out.extend_from_slice(&Sha256::digest(&*record));
         out.extend_from_slice(&record);
         Ok(out)
     }
 
     /// Decodes a model from `bytes`; `path` names the source in errors.
     pub fn from_bytes(bytes: &[u8], path: &Path, device: &Device) -> Result<Self> {
+        if bytes.len() >= 8 && &bytes[..8] == MAGIC_V1 {
+            return Err(err(
+                path,
+                "an old FAREPOL1 model without a checksum of its weights: save it again with this version (robot-agent train writes FAREPOL2)",
+            ));
+        }
         if bytes.len() < 12 || &bytes[..8] != MAGIC {
-            return Err(err(path, "not a FARE policy model (bad magic; expected FAREPOL1)"));
+            return Err(err(path, "not a FARE policy model (bad magic; expected FAREPOL2)"));
         }
         let len = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]) as usize;
-        if len > MAX_META || 12 + len > bytes.len() {
+        if len > MAX_META || 12 + len + DIGEST_LEN > bytes.len() {
             return Err(err(path, format!("truncated or corrupt header (metadata {len} bytes)")));
         }
         let meta: ModelMeta =
@@ -85,10 +103,13 @@ impl PolicyModel {
         if !(meta.window_m.is_finite() && meta.window_m > 0.0) {
             return Err(err(path, format!("window_m {} must be positive", meta.window_m)));
         }
-        let record = ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(
-            bytes[12 + len..].to_vec(),
-        ))
-        .map_err(|e| err(path, format!("weights: {e}")))?;
+        let (digest, weights) = bytes[12 + len..].split_at(DIGEST_LEN);
+        if Sha256::digest(weights).as_slice() != digest {
+            return Err(err(path, "weights do not match their checksum (the file is corrupt)"));
+        }
+        let record =
+            ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(weights.to_vec()))
+                .map_err(|e| err(path, format!("weights: {e}")))?;
         // A record that does not match the network's shapes is refused by the loader; burn
         // panics on some malformed buffers instead of returning an error, so catch that too.
         let skeleton = PolicyNet::new(&meta.net, device);
@@ -108,12 +129,56 @@ impl PolicyModel {
 
     /// Reads a model from `path`.
     pub fn load(path: &Path, device: &Device) -> Result<Self> {
-        let bytes = std::fs::read(path).map_err(|e| err(path, e))?;
+        // A missing, special or oversized file: the reader's error names it.
+        let bytes = fare_protocol::input::read_bytes(path, MAX_MODEL_BYTES)?;
         Self::from_bytes(&bytes, path, device)
     }
 
     /// The model shipped in the binary.
     pub fn shipped(device: &Device) -> Result<Self> {
         Self::from_bytes(SHIPPED, &PathBuf::from("<embedded models/policy.fpm>"), device)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::policy::cpu;
+
+    /// Issue 19: one flipped byte anywhere in the weights is refused, not loaded.
+    #[test]
+    fn issue_19_corrupted_weights_are_refused() {
+        let dev = cpu();
+        let good = SHIPPED.to_vec();
+        let p = Path::new("m.fpm");
+        PolicyModel::from_bytes(&good, p, &dev).unwrap();
+        let len = u32::from_le_bytes([good[8], good[9], good[10], good[11]]) as usize;
+        let weights = 12 + len + DIGEST_LEN;
+        for at in [weights, weights + (good.len() - weights) / 2, good.len() - 1] {
+            let mut bad = good.clone();
+            bad[at] ^= 0x10;
+            let e = PolicyModel::from_bytes(&bad, p, &dev).unwrap_err().to_string();
+            assert!(e.contains("m.fpm") && e.contains("do not match their checksum"), "{e}");
+        }
+        let mut v1 = good.clone();
+        v1[..8].copy_from_slice(MAGIC_V1);
+        let e = PolicyModel::from_bytes(&v1, p, &dev).unwrap_err().to_string();
+        assert!(e.contains("old FAREPOL1 model"), "{e}");
+        let e = PolicyModel::from_bytes(&good[..weights - 1], p, &dev).unwrap_err().to_string();
+        assert!(e.contains("truncated or corrupt header"), "{e}");
+    }
+
+    /// The shipped file is what saving its model gives back, byte for byte.
+    #[test]
+    fn saving_the_shipped_model_gives_the_shipped_file() {
+        let m = PolicyModel::shipped(&cpu()).unwrap();
+        assert!(m.to_bytes().unwrap() == SHIPPED);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_device_is_not_read_as_a_model() {
+        let e = PolicyModel::load(Path::new("/dev/zero"), &cpu()).unwrap_err().to_string();
+        assert!(e.contains("not a regular file"), "{e}");
     }
 }

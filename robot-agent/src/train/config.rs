@@ -116,8 +116,7 @@ pub struct RewardConfig {
 impl TrainConfig {
     /// Reads and checks a config file.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|source| Error::ConfigRead { path: path.into(), source })?;
+        let text = fare_protocol::input::read_text(path, crate::config::MAX_CONFIG_BYTES)?;
         Self::parse(&text, &path.display().to_string())
     }
 
@@ -128,8 +127,8 @@ impl TrainConfig {
             key: key.into(),
             problem,
         };
-        let cfg: TrainConfig = toml::from_str(text)
-            .map_err(|source| Error::ConfigParse { source_name: name.into(), source })?;
+        let cfg: TrainConfig =
+            crate::config::deserialize_named(toml::Deserializer::new(text), name)?;
         cfg.net.validate().map_err(|m| err("net", m))?;
         let positive = [
             ("window_m", cfg.window_m),
