@@ -4,6 +4,7 @@
 //! has a short snake_case [`reason`](LlmError::reason) used in telemetry (`rejected` counts by
 //! reason), and none stops the service.
 
+#[cfg(feature = "service")]
 use std::path::PathBuf;
 use thiserror::Error;
 
