@@ -12,7 +12,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         [kind, size, seed, out] => {
             (generate(kind.parse::<WorldKind>()?, size.parse::<WorldSize>()?, seed.parse()?)?, out)
         }
-        [path, out] => (fare_sim::World::from_path(Path::new(path))?, out),
+        [path, out] => {
+            (fare_sim::World::from_path(Path::new(path), &fare_sim::MapOptions::default())?, out)
+        }
         _ => {
             return Err(
                 "usage: render_world KIND SIZE SEED OUT.png | render_world MAP OUT.png".into()
@@ -20,11 +22,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     };
     let spec = world.grid.spec;
-    let reachable = world.reachable();
+    let reachable = world.reachable(&fare_sim::Footprint::new(0.3, spec.resolution_m));
     let mut img = image::RgbImage::new(spec.width, spec.height);
     for (x, y, p) in img.enumerate_pixels_mut() {
         let i = ((spec.height - 1 - y) * spec.width + x) as usize;
-        p.0 = if world.grid.occupied[i] {
+        p.0 = if world.grid.cells[i] != fare_sim::Truth::Free {
             [40, 40, 40]
         } else if reachable[i] {
             [235, 235, 235]

@@ -54,6 +54,13 @@ pub enum MapFileError {
     /// A value in the file is out of range (for example a negative resolution).
     #[error("bad value: {0}")]
     Value(String),
+    /// The file could not be read under the rules for map files (not a regular file, over the
+    /// size cap, not UTF-8).
+    #[error("{0}")]
+    Read(String),
+    /// The map is larger than a stated limit (pixels or planning cells).
+    #[error("too large: {0}")]
+    TooLarge(String),
     /// The image could not be decoded, or has an unsupported layout.
     #[error("bad image: {0}")]
     Image(String),

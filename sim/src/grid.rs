@@ -66,12 +66,12 @@ impl GridSpec {
         CellIndex::new((i % self.width as usize) as i64, (i / self.width as usize) as i64)
     }
 
-    /// The cell containing world point `p` (it may lie off the grid).
+    /// The cell containing world point `p` (it may lie off the grid), from its
+    /// [`grid_coords`](Self::grid_coords): a point within 2⁻²¹ cells of a cell boundary
+    /// belongs to the cell above it, wherever the origin lies.
     pub fn cell_at(&self, p: Point2) -> CellIndex {
-        CellIndex::new(
-            ((p.x - self.origin.x) / self.resolution_m).floor() as i64,
-            ((p.y - self.origin.y) / self.resolution_m).floor() as i64,
-        )
+        let (gx, gy) = self.grid_coords(p);
+        CellIndex::new(gx.floor() as i64, gy.floor() as i64)
     }
 
     /// World position of the centre of cell `c`, metres.
@@ -90,6 +90,26 @@ impl GridSpec {
     /// Area of one cell, square metres.
     pub fn cell_area_m2(&self) -> f64 {
         self.resolution_m * self.resolution_m
+    }
+
+    /// Position of `p` in cells from the grid's origin, rounded to a multiple of 2⁻²⁰ cells.
+    ///
+    /// Rounding removes the last bits that depend on where the origin lies: the same map at
+    /// two origins a whole number of cells apart gives the same fractional part, so traces and
+    /// distances computed from these coordinates are identical (issue 19).
+    pub fn grid_coords(&self, p: Point2) -> (f64, f64) {
+        const SNAP: f64 = (1u64 << 20) as f64;
+        let g = |v: f64, o: f64| ((v - o) / self.resolution_m * SNAP).round() / SNAP;
+        (g(p.x, self.origin.x), g(p.y, self.origin.y))
+    }
+
+    /// Distance between two world points, metres, computed from their [`grid_coords`]
+    /// (so it does not depend on where the grid's origin lies).
+    ///
+    /// [`grid_coords`]: Self::grid_coords
+    pub fn distance_m(&self, a: Point2, b: Point2) -> f64 {
+        let ((ax, ay), (bx, by)) = (self.grid_coords(a), self.grid_coords(b));
+        (bx - ax).hypot(by - ay) * self.resolution_m
     }
 }
 
@@ -132,9 +152,12 @@ pub struct SegmentTrace {
 /// yielded (same `t_enter`) before the diagonal one, so a wall made of 4-connected cells can
 /// never be crossed.
 pub fn trace_segment(spec: &GridSpec, a: Point2, b: Point2) -> SegmentTrace {
-    let len = a.distance(b);
-    let dir = if len > 0.0 { ((b.x - a.x) / len, (b.y - a.y) / len) } else { (0.0, 0.0) };
-    trace_ray(spec, a, dir, len)
+    // Direction and length from grid coordinates, so that they do not depend on the origin.
+    let ((ax, ay), (bx, by)) = (spec.grid_coords(a), spec.grid_coords(b));
+    let len_cells = (bx - ax).hypot(by - ay);
+    let dir =
+        if len_cells > 0.0 { ((bx - ax) / len_cells, (by - ay) / len_cells) } else { (0.0, 0.0) };
+    trace_ray(spec, a, dir, len_cells * spec.resolution_m)
 }
 
 /// Like [`trace_segment`] for the ray from `a` along the unit vector `dir` up to `len` metres.
@@ -143,12 +166,12 @@ pub fn trace_segment(spec: &GridSpec, a: Point2, b: Point2) -> SegmentTrace {
 /// lengths, which is what lets a beam's measured range be matched to its hit cell.
 pub fn trace_ray(spec: &GridSpec, a: Point2, dir: (f64, f64), len: f64) -> SegmentTrace {
     let (ux, uy) = dir;
-    let b = Point2::new(a.x + ux * len, a.y + uy * len);
     let res = spec.resolution_m;
-    let cur = spec.cell_at(a);
-    let end = spec.cell_at(b);
-    let gx = (a.x - spec.origin.x) / res;
-    let gy = (a.y - spec.origin.y) / res;
+    // Everything in grid coordinates: frame-independent (see `GridSpec::grid_coords`).
+    let (gx, gy) = spec.grid_coords(a);
+    let cur = CellIndex::new(gx.floor() as i64, gy.floor() as i64);
+    let (ex, ey) = (gx + ux * len / res, gy + uy * len / res);
+    let end = CellIndex::new(ex.floor() as i64, ey.floor() as i64);
     let axis = |u: f64, g: f64, c: i64| -> (i64, f64, f64) {
         if u > 0.0 {
             (1, ((c + 1) as f64 - g) * res / u, res / u)

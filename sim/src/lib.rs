@@ -25,6 +25,7 @@
 #![cfg_attr(not(test), warn(clippy::unwrap_used))]
 
 pub mod error;
+pub mod footprint;
 pub mod generate;
 pub mod grid;
 pub mod lidar;
@@ -35,9 +36,11 @@ pub mod simulator;
 pub mod world;
 
 pub use error::{Error, Result};
+pub use footprint::Footprint;
 pub use grid::{CellIndex, GridSpec};
 pub use lidar::{Beam, LidarConfig, Scan};
+pub use mapfile::MapOptions;
 pub use math::Point2;
 pub use metrics::EpisodeMetrics;
 pub use simulator::{SimConfig, Simulator};
-pub use world::{OccupancyGrid, World};
+pub use world::{OccupancyGrid, Truth, World};

@@ -1,13 +1,15 @@
 //! A 360° 2D LiDAR on the ground-truth grid, and the single rule of what a beam reveals.
 //!
-//! A beam stops at the first occupied cell (it never sees through a wall) or at its range.
+//! A beam stops at the first occupied cell (it never sees through a wall), at the first cell
+//! of unknown territory ([`Truth::Unknown`]: it stops there without a return and reveals
+//! nothing of it), or at its range.
 //! [`Beam::revealed_cells`] turns a measured beam back into cell observations; the simulator
 //! uses it to keep its own record of what has been observed, and the robot's belief map uses
 //! it to integrate scans, so both always agree cell for cell.
 
 use crate::grid::{CellIndex, GridSpec, trace_ray};
 use crate::math::Point2;
-use crate::world::OccupancyGrid;
+use crate::world::{OccupancyGrid, Truth};
 use serde::{Deserialize, Serialize};
 
 /// Sensor parameters.
@@ -43,8 +45,9 @@ impl LidarConfig {
 pub struct Beam {
     /// Direction, radians, world frame (0 = +x, counter-clockwise).
     pub angle_rad: f64,
-    /// Measured distance, metres: to the entry of the first occupied cell when `hit`, else the
-    /// sensor's maximum range.
+    /// Measured distance, metres: to the entry of the first occupied cell when `hit`; to the
+    /// entry of the first unknown cell when the beam ran into unknown territory (no return);
+    /// else the sensor's maximum range.
     pub range_m: f64,
     /// Whether the beam ended on an obstacle.
     pub hit: bool,
@@ -105,16 +108,45 @@ impl Beam {
     }
 }
 
+impl Beam {
+    /// The cell of unknown territory this beam stopped at without a return: `Some` only when
+    /// it ended short of `max_range_m` with no hit. Nothing can be seen through or driven into
+    /// that cell.
+    pub fn opaque_cell(
+        &self,
+        spec: &GridSpec,
+        origin: Point2,
+        max_range_m: f64,
+    ) -> Option<CellIndex> {
+        if self.hit || self.range_m >= max_range_m - 1e-9 {
+            return None;
+        }
+        let dir = (self.angle_rad.cos(), self.angle_rad.sin());
+        // At an exact corner crossing two or three cells share the entry distance and the
+        // beam does not say which stopped it: then none is named.
+        let mut at_end = trace_ray(spec, origin, dir, self.range_m + spec.resolution_m)
+            .skip_while(|s| s.t_enter < self.range_m)
+            .take_while(|s| s.t_enter <= self.range_m);
+        match (at_end.next(), at_end.next()) {
+            (Some(s), None) => Some(s.cell),
+            _ => None,
+        }
+    }
+}
+
 /// Casts a full scan from `origin` on the ground truth.
 pub fn cast_scan(grid: &OccupancyGrid, origin: Point2, cfg: &LidarConfig) -> Scan {
     let beams = (0..cfg.beam_count())
         .map(|k| {
             let angle = cfg.beam_angle(k);
             let dir = (angle.cos(), angle.sin());
-            let hit =
+            let stop =
                 trace_ray(&grid.spec, origin, dir, cfg.range_m).find(|s| !grid.is_free(s.cell));
-            match hit {
-                Some(s) => Beam { angle_rad: angle, range_m: s.t_enter, hit: true },
+            match stop.map(|s| (s, grid.state(s.cell))) {
+                Some((s, Truth::Occupied)) => {
+                    Beam { angle_rad: angle, range_m: s.t_enter, hit: true }
+                }
+                Some((s, _)) => Beam { angle_rad: angle, range_m: s.t_enter, hit: false },
                 None => Beam { angle_rad: angle, range_m: cfg.range_m, hit: false },
             }
         })
@@ -158,6 +190,25 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn beams_stop_at_unknown_territory_without_a_return_and_reveal_nothing_of_it() {
+        let spec = GridSpec { width: 30, height: 30, resolution_m: 0.4, origin: Point2::default() };
+        let mut g = OccupancyGrid::new_free(spec);
+        for y in 0..30 {
+            g.set(CellIndex::new(20, y), Truth::Unknown);
+        }
+        let o = Point2::new(6.2, 6.2);
+        let cfg = LidarConfig::default();
+        let scan = cast_scan(&g, o, &cfg);
+        let east = &scan.beams[0];
+        assert!(!east.hit && east.range_m < 8.0 && east.range_m > 1.7, "{east:?}");
+        assert_eq!(east.opaque_cell(&spec, o, 8.0).map(|c| c.x), Some(20));
+        for b in &scan.beams {
+            assert!(b.revealed_cells(&spec, o).all(|(c, _)| c.x < 20), "{b:?}");
+        }
+        assert_eq!(scan.beams[180].opaque_cell(&spec, o, 8.0), None);
     }
 
     #[test]

@@ -11,7 +11,7 @@ pub struct CoverageSample {
     pub distance_m: f64,
     /// Travel time so far at the configured speed, seconds.
     pub time_s: f64,
-    /// Explored fraction of the reachable free area, 0–1.
+    /// Explored fraction of the observable free area, 0–1.
     pub coverage: f64,
 }
 
@@ -24,10 +24,13 @@ pub struct EpisodeMetrics {
     pub time_s: f64,
     /// Moves executed.
     pub steps: u32,
-    /// Observed part of the reachable free area, square metres.
+    /// Observed part of the observable free area, square metres.
     pub explored_m2: f64,
-    /// Reachable free area, square metres.
+    /// Area the robot's footprint can reach from the start, square metres.
     pub reachable_m2: f64,
+    /// Free area that can be seen from the reachable area (line of sight, within sensor
+    /// range), square metres: what coverage and `complete` are measured against.
+    pub observable_m2: f64,
     /// The exploration curve: one sample per move (and one at the start).
     pub curve: Vec<CoverageSample>,
 }

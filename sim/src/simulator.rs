@@ -1,10 +1,18 @@
 //! The simulated robot: moves along straight segments, scans on the way, keeps score.
+//!
+//! The score is coverage of the **observable** area: every free cell that a beam (the LiDAR's
+//! rules: straight, stopped by anything not free, within range) could reveal from some cell of
+//! the region the robot's footprint can reach from the start. Cells nobody could see from
+//! anywhere the robot can go are not the planner's failure.
 
 use crate::error::{Error, Result};
+use crate::footprint::Footprint;
 use crate::grid::trace_segment;
+use crate::grid::{CellIndex, GridSpec};
 use crate::lidar::{LidarConfig, Scan, cast_scan};
 use crate::math::Point2;
 use crate::metrics::{CoverageSample, EpisodeMetrics};
+use crate::world::OccupancyGrid;
 use crate::world::World;
 use serde::{Deserialize, Serialize};
 
@@ -17,11 +25,24 @@ pub struct SimConfig {
     pub speed_mps: f64,
     /// Distance between scans while moving, metres (one scan is always taken at the end).
     pub scan_spacing_m: f64,
+    /// Radius of the robot's body, metres: the region it can reach is computed with this
+    /// [`Footprint`] (0.3 m by default).
+    #[serde(default = "default_radius")]
+    pub robot_radius_m: f64,
+}
+
+fn default_radius() -> f64 {
+    0.3
 }
 
 impl Default for SimConfig {
     fn default() -> Self {
-        Self { lidar: LidarConfig::default(), speed_mps: 2.0, scan_spacing_m: 1.0 }
+        Self {
+            lidar: LidarConfig::default(),
+            speed_mps: 2.0,
+            scan_spacing_m: 1.0,
+            robot_radius_m: default_radius(),
+        }
     }
 }
 
@@ -33,25 +54,33 @@ pub struct Simulator {
     pose: Point2,
     observed: Vec<bool>,
     reachable: Vec<bool>,
-    reachable_count: usize,
-    observed_reachable: usize,
+    observable: Vec<bool>,
+    observable_count: usize,
+    observed_observable: usize,
     metrics: EpisodeMetrics,
 }
 
 impl Simulator {
     /// Puts the robot at the world's start. No scan is taken yet.
     pub fn new(world: World, cfg: SimConfig) -> Self {
-        let reachable = world.reachable();
-        let reachable_count = reachable.iter().filter(|r| **r).count();
+        let footprint = Footprint::new(cfg.robot_radius_m, world.grid.spec.resolution_m);
+        let reachable = world.reachable(&footprint);
+        let observable = observable_from(&world.grid, &reachable, cfg.lidar.range_m);
+        let count = |m: &[bool]| m.iter().filter(|r| **r).count();
+        let observable_count = count(&observable);
         let area = world.grid.spec.cell_area_m2();
-        let metrics =
-            EpisodeMetrics { reachable_m2: reachable_count as f64 * area, ..Default::default() };
+        let metrics = EpisodeMetrics {
+            reachable_m2: count(&reachable) as f64 * area,
+            observable_m2: observable_count as f64 * area,
+            ..Default::default()
+        };
         Self {
             pose: world.start,
             observed: vec![false; world.grid.spec.len()],
             reachable,
-            reachable_count,
-            observed_reachable: 0,
+            observable,
+            observable_count,
+            observed_observable: 0,
             metrics,
             world,
             cfg,
@@ -120,12 +149,12 @@ impl Simulator {
         Ok(scans)
     }
 
-    /// Explored fraction of the reachable free area, 0–1.
+    /// Explored fraction of the observable free area, 0–1.
     pub fn coverage(&self) -> f64 {
-        if self.reachable_count == 0 {
+        if self.observable_count == 0 {
             return 1.0;
         }
-        self.observed_reachable as f64 / self.reachable_count as f64
+        self.observed_observable as f64 / self.observable_count as f64
     }
 
     /// Metrics so far.
@@ -138,9 +167,14 @@ impl Simulator {
         &self.observed
     }
 
-    /// Row-major mask of ground-truth free cells reachable from the start.
+    /// Row-major mask of the cells the robot's footprint can reach from the start.
     pub fn reachable(&self) -> &[bool] {
         &self.reachable
+    }
+
+    /// Row-major mask of the observable free cells (see the module docs).
+    pub fn observable(&self) -> &[bool] {
+        &self.observable
     }
 
     fn check_segment(&self, a: Point2, b: Point2) -> Result<()> {
@@ -171,13 +205,13 @@ impl Simulator {
                     && !self.observed[i]
                 {
                     self.observed[i] = true;
-                    if self.reachable[i] {
-                        self.observed_reachable += 1;
+                    if self.observable[i] {
+                        self.observed_observable += 1;
                     }
                 }
             }
         }
-        self.metrics.explored_m2 = self.observed_reachable as f64 * spec.cell_area_m2();
+        self.metrics.explored_m2 = self.observed_observable as f64 * spec.cell_area_m2();
     }
 
     fn push_sample(&mut self) {
@@ -191,11 +225,92 @@ impl Simulator {
     }
 }
 
+/// Reachable cells tried as viewpoints per candidate cell, nearest first.
+const VIEWPOINTS_PER_CELL: usize = 64;
+
+/// The free cells a beam could reveal from a cell of `reachable` (within `range_m`, every
+/// cell before it free, as [`crate::lidar`] traces). Every reachable cell is observable. Only
+/// free cells within range of the reachable region and in a 4-connected free component that
+/// holds a reachable cell can be seen at all (a trace of free cells is 4-connected); each is
+/// tested from its [`VIEWPOINTS_PER_CELL`] nearest reachable cells within range — a cell
+/// visible only from farther away is not counted (it still counts once seen, never as missed).
+pub fn observable_from(grid: &OccupancyGrid, reachable: &[bool], range_m: f64) -> Vec<bool> {
+    let spec = grid.spec;
+    let mut out = reachable.to_vec();
+    let r = (range_m / spec.resolution_m).floor().max(0.0) as i64;
+    let near = within_chebyshev(&spec, reachable, r);
+    let free: Vec<bool> = grid.cells.iter().map(|t| *t == crate::world::Truth::Free).collect();
+    let (label, sizes) = grid.components(&free);
+    let mut seen_component = vec![false; sizes.len()];
+    for (i, &l) in label.iter().enumerate() {
+        if reachable[i] && l != u32::MAX {
+            seen_component[l as usize] = true;
+        }
+    }
+    // Offsets within range, nearest first (ties in a fixed order).
+    let mut offsets: Vec<(i64, i64)> = (-r..=r)
+        .flat_map(|dy| (-r..=r).map(move |dx| (dx, dy)))
+        .filter(|&(dx, dy)| {
+            (dx, dy) != (0, 0) && ((dx * dx + dy * dy) as f64).sqrt() * spec.resolution_m <= range_m
+        })
+        .collect();
+    offsets.sort_by_key(|&(dx, dy)| (dx * dx + dy * dy, dy, dx));
+    for i in 0..spec.len() {
+        if out[i] || !near[i] || !free[i] || !seen_component[label[i] as usize] {
+            continue;
+        }
+        let c = spec.cell_of_index(i);
+        let target = spec.center(c);
+        out[i] = offsets
+            .iter()
+            .map(|&(dx, dy)| CellIndex::new(c.x + dx, c.y + dy))
+            .filter(|&q| spec.index(q).is_some_and(|j| reachable[j]))
+            .take(VIEWPOINTS_PER_CELL)
+            .any(|q| {
+                trace_segment(&spec, spec.center(q), target)
+                    .all(|s| s.cell == c || grid.is_free(s.cell))
+            });
+    }
+    out
+}
+
+/// Cells within `r` cells (Chebyshev) of a cell of `mask`: two passes of a 1-D sliding
+/// window, O(cells).
+fn within_chebyshev(spec: &GridSpec, mask: &[bool], r: i64) -> Vec<bool> {
+    let (w, h) = (spec.width as i64, spec.height as i64);
+    let spread = |src: &[bool], along_x: bool| -> Vec<bool> {
+        let mut out = vec![false; src.len()];
+        let (n, lines) = if along_x { (w, h) } else { (h, w) };
+        for line in 0..lines {
+            let idx = |k: i64| {
+                if along_x { (line * w + k) as usize } else { (k * w + line) as usize }
+            };
+            // Distance to the last set cell seen, forwards then backwards.
+            let mut last = i64::MIN / 2;
+            for k in 0..n {
+                if src[idx(k)] {
+                    last = k;
+                }
+                out[idx(k)] = k - last <= r;
+            }
+            let mut next = i64::MAX / 2;
+            for k in (0..n).rev() {
+                if src[idx(k)] {
+                    next = k;
+                }
+                if next - k <= r {
+                    out[idx(k)] = true;
+                }
+            }
+        }
+        out
+    };
+    spread(&spread(mask, true), false)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid::{CellIndex, GridSpec};
-    use crate::world::OccupancyGrid;
 
     fn corridor() -> World {
         let spec = GridSpec { width: 50, height: 10, resolution_m: 0.4, origin: Point2::default() };
@@ -219,6 +334,28 @@ mod tests {
         assert!((sim.metrics().time_s - 3.5).abs() < 1e-9);
         assert!(sim.coverage() > c0);
         assert_eq!(sim.metrics().curve.len(), 2);
+    }
+
+    #[test]
+    fn the_observable_area_is_what_can_be_seen_from_where_the_robot_can_go() {
+        // 0.2 m cells (r = 0.3 m inflates the 8 neighbours): a room x 0..9, a wall at x = 10,
+        // a closet x 11..19 behind it. Cells along the room's walls are too close to them to
+        // stand on but are seen; the closet is neither.
+        let spec = GridSpec { width: 20, height: 10, resolution_m: 0.2, origin: Point2::default() };
+        let mut g = OccupancyGrid::new_free(spec);
+        for y in 0..10 {
+            g.set_occupied(CellIndex::new(10, y), true);
+        }
+        let w = World::new("room", g, Point2::new(1.0, 1.0)).unwrap();
+        let sim = Simulator::new(w, SimConfig::default());
+        let (reach, obs) = (sim.reachable(), sim.observable());
+        let at = |x, y| spec.index(CellIndex::new(x, y)).unwrap();
+        assert!(reach[at(3, 3)] && obs[at(3, 3)]);
+        assert!(!reach[at(9, 3)] && obs[at(9, 3)] && !reach[at(0, 0)] && obs[at(0, 0)]);
+        assert!(!obs[at(15, 3)] && !reach[at(15, 3)]);
+        let m = sim.metrics();
+        assert!((m.reachable_m2 - 8.0 * 8.0 * 0.04).abs() < 1e-9, "{m:?}");
+        assert!((m.observable_m2 - 10.0 * 10.0 * 0.04).abs() < 1e-9, "{m:?}");
     }
 
     #[test]

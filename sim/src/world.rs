@@ -1,53 +1,92 @@
-//! Ground truth: which cells are occupied, where the robot starts, and what is reachable.
+//! Ground truth: which cells are free, occupied or unknown, where the robot starts, and what
+//! its footprint can reach.
 
 use crate::error::{Error, Result};
+use crate::footprint::Footprint;
 use crate::generate::WorldKind;
 use crate::grid::{CellIndex, GridSpec};
+use crate::mapfile::MapOptions;
 use crate::math::Point2;
 use std::collections::VecDeque;
 use std::path::Path;
 
-/// A ground-truth occupancy grid: every cell is free or occupied (map files' "unknown" cells
-/// are read as occupied: nothing there can be explored).
+/// What the ground truth says about one cell.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum Truth {
+    /// Open floor: the robot may drive here and beams pass through.
+    Free = 0,
+    /// An obstacle: beams end here with a return.
+    Occupied = 1,
+    /// Unknown territory of a map file (never mapped): the robot can neither enter it nor see
+    /// through it, and it is not part of the area to explore. A beam entering it stops without
+    /// a return and without revealing it.
+    Unknown = 2,
+}
+
+/// A ground-truth grid: every cell is [`Truth::Free`], [`Truth::Occupied`] or (map files
+/// only) [`Truth::Unknown`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct OccupancyGrid {
     /// Geometry of the grid.
     pub spec: GridSpec,
-    /// Row-major, `true` = occupied.
-    pub occupied: Vec<bool>,
+    /// Row-major cell states.
+    pub cells: Vec<Truth>,
 }
 
 impl OccupancyGrid {
     /// An all-free grid.
     pub fn new_free(spec: GridSpec) -> Self {
-        Self { occupied: vec![false; spec.len()], spec }
+        Self { cells: vec![Truth::Free; spec.len()], spec }
+    }
+
+    /// State of `c`; cells off the grid are [`Truth::Unknown`].
+    pub fn state(&self, c: CellIndex) -> Truth {
+        self.spec.index(c).map_or(Truth::Unknown, |i| self.cells[i])
     }
 
     /// Whether `c` is on the grid and free.
     pub fn is_free(&self, c: CellIndex) -> bool {
-        self.spec.index(c).is_some_and(|i| !self.occupied[i])
+        self.state(c) == Truth::Free
     }
 
-    /// Marks `c` occupied (ignored off the grid).
-    pub fn set_occupied(&mut self, c: CellIndex, occupied: bool) {
+    /// Whether the cell at row-major index `i` is occupied.
+    pub fn is_occupied_at(&self, i: usize) -> bool {
+        self.cells[i] == Truth::Occupied
+    }
+
+    /// Sets `c` (ignored off the grid).
+    pub fn set(&mut self, c: CellIndex, t: Truth) {
         if let Some(i) = self.spec.index(c) {
-            self.occupied[i] = occupied;
+            self.cells[i] = t;
         }
+    }
+
+    /// Marks `c` occupied or free (ignored off the grid).
+    pub fn set_occupied(&mut self, c: CellIndex, occupied: bool) {
+        self.set(c, if occupied { Truth::Occupied } else { Truth::Free });
     }
 
     /// Number of free cells.
     pub fn free_count(&self) -> usize {
-        self.occupied.iter().filter(|o| !**o).count()
+        self.cells.iter().filter(|t| **t == Truth::Free).count()
     }
 
-    /// Labels the 4-connected free regions: per cell the region index (`u32::MAX` for
-    /// occupied cells), and each region's size in cells. One pass over the grid.
-    pub fn components(&self) -> (Vec<u32>, Vec<usize>) {
+    /// Cells the robot's body fits on ([`Footprint::traversable`]), row-major.
+    pub fn traversable(&self, footprint: &Footprint) -> Vec<bool> {
+        (0..self.spec.len())
+            .map(|i| footprint.traversable(self.spec.cell_of_index(i), |c| self.is_free(c)))
+            .collect()
+    }
+
+    /// Labels the 4-connected regions of `mask`: per cell the region index (`u32::MAX`
+    /// outside the mask), and each region's size in cells. One pass over the grid.
+    pub fn components(&self, mask: &[bool]) -> (Vec<u32>, Vec<usize>) {
         let mut label = vec![u32::MAX; self.spec.len()];
         let mut sizes = Vec::new();
         let mut queue = VecDeque::new();
         for i in 0..self.spec.len() {
-            if self.occupied[i] || label[i] != u32::MAX {
+            if !mask[i] || label[i] != u32::MAX {
                 continue;
             }
             let id = sizes.len() as u32;
@@ -59,7 +98,7 @@ impl OccupancyGrid {
                 for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
                     let n = CellIndex::new(c.x + dx, c.y + dy);
                     if let Some(j) = self.spec.index(n)
-                        && !self.occupied[j]
+                        && mask[j]
                         && label[j] == u32::MAX
                     {
                         label[j] = id;
@@ -72,13 +111,32 @@ impl OccupancyGrid {
         (label, sizes)
     }
 
-    /// Free cells 4-connected to `start` (row-major mask). Empty if `start` is not free.
-    pub fn reachable_from(&self, start: CellIndex) -> Vec<bool> {
-        let Some(s) = self.spec.index(start).filter(|&i| !self.occupied[i]) else {
-            return vec![false; self.spec.len()];
-        };
-        let (label, _) = self.components();
-        label.iter().map(|&l| l == label[s]).collect()
+    /// Cells of `mask` 4-connected to `start` within it (row-major). Empty if `start` is not
+    /// in the mask.
+    pub fn region_of(&self, mask: &[bool], start: CellIndex) -> Vec<bool> {
+        let mut out = vec![false; self.spec.len()];
+        let Some(s) = self.spec.index(start).filter(|&i| mask[i]) else { return out };
+        out[s] = true;
+        let mut queue = VecDeque::from([start]);
+        while let Some(c) = queue.pop_front() {
+            for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
+                let n = CellIndex::new(c.x + dx, c.y + dy);
+                if let Some(j) = self.spec.index(n)
+                    && mask[j]
+                    && !out[j]
+                {
+                    out[j] = true;
+                    queue.push_back(n);
+                }
+            }
+        }
+        out
+    }
+
+    /// Cells the robot of `footprint` can reach from `start`: traversable cells 4-connected
+    /// to it through traversable cells (row-major). Empty if the start is not traversable.
+    pub fn reachable_from(&self, start: CellIndex, footprint: &Footprint) -> Vec<bool> {
+        self.region_of(&self.traversable(footprint), start)
     }
 
     /// A canonical byte encoding (header + one byte per cell), used to compare worlds exactly.
@@ -89,7 +147,7 @@ impl OccupancyGrid {
         out.extend_from_slice(&self.spec.resolution_m.to_le_bytes());
         out.extend_from_slice(&self.spec.origin.x.to_le_bytes());
         out.extend_from_slice(&self.spec.origin.y.to_le_bytes());
-        out.extend(self.occupied.iter().map(|&o| o as u8));
+        out.extend(self.cells.iter().map(|&t| t as u8));
         out
     }
 }
@@ -133,14 +191,16 @@ impl World {
         Ok(Self { kind: Some(kind), ..Self::new(kind.name(), grid, start)? })
     }
 
-    /// Reads a map file: `.yaml`/`.yml` (ROS map_server) or `.png` (DungeonMaps).
-    pub fn from_path(path: &Path) -> Result<Self> {
-        crate::mapfile::load(path)
+    /// Reads a map file: `.yaml`/`.yml` (ROS map_server) or `.png` (DungeonMaps), pooled and
+    /// checked as [`MapOptions`] says.
+    pub fn from_path(path: &Path, opts: &MapOptions) -> Result<Self> {
+        crate::mapfile::load(path, opts)
     }
 
-    /// Mask of ground-truth free cells reachable from the start (4-connected).
-    pub fn reachable(&self) -> Vec<bool> {
-        self.grid.reachable_from(self.grid.spec.cell_at(self.start))
+    /// Mask of cells the robot of `footprint` can reach from the start
+    /// ([`OccupancyGrid::reachable_from`]).
+    pub fn reachable(&self, footprint: &Footprint) -> Vec<bool> {
+        self.grid.reachable_from(self.grid.spec.cell_at(self.start), footprint)
     }
 
     /// Canonical bytes of the world (grid + start), for exact comparisons and hashing.
@@ -163,7 +223,7 @@ mod tests {
         for y in 0..5 {
             g.set_occupied(CellIndex::new(4, y), true);
         }
-        let r = g.reachable_from(CellIndex::new(0, 0));
+        let r = g.reachable_from(CellIndex::new(0, 0), &Footprint::point());
         assert_eq!(r.iter().filter(|b| **b).count(), 20);
         assert!(World::new("t", g, Point2::new(4.5, 2.5)).is_err());
     }

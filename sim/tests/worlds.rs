@@ -52,7 +52,8 @@ fn nearly_all_free_space_is_reachable_from_the_start() {
     for seed in 1..=5 {
         for size in [WorldSize::Small, WorldSize::Large] {
             for world in all_worlds(size, seed) {
-                let reachable = world.reachable().iter().filter(|r| **r).count();
+                let fp = fare_sim::Footprint::new(0.3, world.grid.spec.resolution_m);
+                let reachable = world.reachable(&fp).iter().filter(|r| **r).count();
                 let free = world.grid.free_count();
                 let share = reachable as f64 / free as f64;
                 assert!(
@@ -77,7 +78,7 @@ fn issue_18_a_map_file_named_forest_yaml_has_no_description() {
     let dir = tempfile::tempdir().unwrap();
     let yaml = dir.path().join("forest.yaml");
     fare_sim::mapfile::ros::save(&forest, &yaml).unwrap();
-    let map = fare_sim::World::from_path(&yaml).unwrap();
+    let map = fare_sim::World::from_path(&yaml, &fare_sim::MapOptions::default()).unwrap();
     assert_eq!(map.name, "forest");
     assert_eq!((map.kind, map.description()), (None, None));
 }

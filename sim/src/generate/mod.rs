@@ -313,8 +313,10 @@ mod tests {
         let mut o = Obstacles::default();
         o.rect(0.8, 0.8, 4.0, 1.2); // exactly one row of cells
         let g = o.rasterise(spec);
-        let occ: Vec<_> =
-            (0..spec.len()).filter(|&i| g.occupied[i]).map(|i| spec.cell_of_index(i)).collect();
+        let occ: Vec<_> = (0..spec.len())
+            .filter(|&i| g.is_occupied_at(i))
+            .map(|i| spec.cell_of_index(i))
+            .collect();
         assert_eq!(occ.len(), 8);
         assert!(occ.iter().all(|c| c.y == 2 && (2..10).contains(&c.x)));
     }

@@ -4,13 +4,16 @@
 //! Grey = ⌊0.2125 R + 0.7154 G + 0.0721 B⌋. The start is the 128th pixel in row-major order
 //! whose grey value is 208 (the marker's top-left corner + (15, 7)). The images carry no scale:
 //! [`DungeonOptions`] reads 1 px as 0.1 m and pools 4 × 4 pixels into one 0.4 m cell (a cell is
-//! occupied when any of its pixels is). State the scale with every reported figure.
+//! occupied when any of its pixels is, [`super::pool`]). State the scale with every reported
+//! figure.
 
-use super::{err, nearest_free};
+use super::pool::{self, Raster};
+use super::{MapOptions, check_cells, err, finish, nearest_traversable, read_image};
 use crate::error::{MapFileError, Result};
+use crate::footprint::Footprint;
 use crate::grid::{CellIndex, GridSpec};
 use crate::math::Point2;
-use crate::world::{OccupancyGrid, World};
+use crate::world::{Truth, World};
 use std::path::Path;
 
 /// How to turn pixels into metres.
@@ -48,18 +51,28 @@ fn pixels_per_cell(cell_m: f64, pixel_m: f64, path: &Path) -> Result<u32> {
     Ok(k as u32)
 }
 
-/// Reads a DungeonMaps PNG.
-pub fn load(path: &Path, opts: &DungeonOptions) -> Result<World> {
-    let k = pixels_per_cell(opts.cell_m, opts.pixel_m, path)?;
-    let img =
-        image::open(path).map_err(|e| err(path, MapFileError::Image(e.to_string())))?.into_rgb8();
+/// Reads a DungeonMaps PNG, pooled to `opts.cell_m` (`map` gives the robot's radius and an
+/// optional start) (see [`super::pool`]) — the pooled grid
+/// is the same as before pooling had a module of its own: a cell is an obstacle when any of
+/// its pixels is. The start cell is the marker's, or the nearest one within 2 cells the robot
+/// fits on; a marker with nowhere to go (inside a wall) is an error ([`super::finish`]).
+pub fn load(path: &Path, opts: &DungeonOptions, map: &MapOptions) -> Result<World> {
+    let cell_m = opts.cell_m;
+    pixels_per_cell(cell_m, opts.pixel_m, path)?;
+    let img = read_image(path)?.into_rgb8();
     let (w, h) = img.dimensions();
+    let cells = |px: u32| (px as f64 * opts.pixel_m / cell_m).ceil() as u64;
+    check_cells(path, cells(w), cells(h), cell_m)?;
     let mut marker_seen = 0usize;
     let mut start_px = None;
-    let mut free_px = vec![false; (w * h) as usize];
+    let spec =
+        GridSpec { width: w, height: h, resolution_m: opts.pixel_m, origin: Point2::default() };
+    let mut px = vec![Truth::Occupied; spec.len()];
     for (x, y, p) in img.enumerate_pixels() {
         let g = grey(p.0[0], p.0[1], p.0[2]);
-        free_px[(y * w + x) as usize] = g > 150;
+        if g > 150 {
+            px[(h - 1 - y) as usize * w as usize + x as usize] = Truth::Free;
+        }
         if g == 208 {
             marker_seen += 1;
             if marker_seen == 128 {
@@ -72,35 +85,23 @@ pub fn load(path: &Path, opts: &DungeonOptions) -> Result<World> {
             "found {marker_seen} start-marker pixels (grey 208), need the 16 × 16 marker (≥ 128)"
         )))
     })?;
-    let (cw, ch) = (w.div_ceil(k), h.div_ceil(k));
-    let spec =
-        GridSpec { width: cw, height: ch, resolution_m: opts.cell_m, origin: Point2::default() };
-    let mut grid = OccupancyGrid::new_free(spec);
-    // Image row 0 is the top of the map; grid row 0 the bottom. The grid is aligned to the
-    // image's top-left corner, so a partial block (if any) lies at the bottom of the map.
-    for cy in 0..ch {
-        for cx in 0..cw {
-            let all_free = (0..k).all(|dy| {
-                (0..k).all(|dx| {
-                    let (px, py) = (cx * k + dx, cy * k + dy);
-                    px < w && py < h && free_px[(py * w + px) as usize]
-                })
-            });
-            grid.set_occupied(CellIndex::new(cx as i64, (ch - 1 - cy) as i64), !all_free);
+    drop(img);
+    // Image row 0 is the top of the map; grid row 0 the bottom. Cells are aligned to the
+    // image's lower-left corner, so a partial block (if any) lies at the top of the map.
+    let grid = pool::pool(&Raster { spec, cells: px }, cell_m);
+    let marker =
+        Point2::new((sx as f64 + 0.5) * opts.pixel_m, ((h - 1 - sy) as f64 + 0.5) * opts.pixel_m);
+    let footprint = Footprint::new(map.robot_radius_m, grid.spec.resolution_m);
+    let requested = match map.start {
+        Some(p) => (p, "--start"),
+        None => {
+            let c = grid.spec.cell_at(marker);
+            let cell = nearest_traversable(&grid, &footprint, c, 2).unwrap_or(c);
+            (grid.spec.center(cell), "start marker")
         }
-    }
-    let start_cell = CellIndex::new((sx / k) as i64, (ch - 1 - sy / k) as i64);
-    let cell = nearest_free(&grid, start_cell, 2).ok_or_else(|| {
-        err(
-            path,
-            MapFileError::NoStart(format!(
-                "start pixel ({sx}, {sy}) has no free cell within 2 cells"
-            )),
-        )
-    })?;
+    };
     let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("dungeon").to_string();
-    World::new(name, grid.clone(), spec.center(cell))
-        .map_err(|e| err(path, MapFileError::NoStart(e.to_string())))
+    finish(path, name, grid, Some(requested), map.robot_radius_m)
 }
 
 /// Writes `world` as a DungeonMaps PNG: each cell becomes `cell_m / pixel_m` pixels square,
@@ -179,8 +180,8 @@ mod tests {
         )
         .unwrap();
         save(&world, &p, &DungeonOptions::default()).unwrap();
-        let back = load(&p, &DungeonOptions::default()).unwrap();
-        assert_eq!(back.grid.occupied, world.grid.occupied);
+        let back = load(&p, &DungeonOptions::default(), &MapOptions::default()).unwrap();
+        assert_eq!(back.grid.cells, world.grid.cells);
         assert_eq!(back.grid.spec.cell_at(back.start), world.grid.spec.cell_at(world.start));
     }
 
@@ -196,7 +197,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("img_1.png");
         write_map(&p, true);
-        let w = load(&p, &DungeonOptions::default()).unwrap();
+        let w = load(&p, &DungeonOptions::default(), &MapOptions::default()).unwrap();
         assert_eq!((w.grid.spec.width, w.grid.spec.height), (16, 12));
         // Room 4..30 × 4..44 px → cells 1..7 (4 px cells fully inside: x 4..28) × rows 1..11.
         assert_eq!(w.grid.free_count(), 6 * 10 + 8 * 2);
@@ -210,14 +211,39 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("nomarker.png");
         write_map(&p, false);
-        let e = load(&p, &DungeonOptions::default()).unwrap_err().to_string();
+        let e =
+            load(&p, &DungeonOptions::default(), &MapOptions::default()).unwrap_err().to_string();
         assert!(e.contains("nomarker.png") && e.contains("start-marker"), "{e}");
         write_map(&p, true);
-        let e = load(&p, &DungeonOptions { pixel_m: 0.1, cell_m: 0.25 }).unwrap_err().to_string();
+        let e = load(&p, &DungeonOptions { pixel_m: 0.1, cell_m: 0.25 }, &MapOptions::default())
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("whole multiple"), "{e}");
         std::fs::write(&p, b"\x89PNG\r\n\x1a\nnot really").unwrap();
         assert!(
-            load(&p, &DungeonOptions::default()).unwrap_err().to_string().contains("bad image")
+            load(&p, &DungeonOptions::default(), &MapOptions::default())
+                .unwrap_err()
+                .to_string()
+                .contains("bad image")
         );
+    }
+
+    #[test]
+    fn issue_19_a_start_marker_inside_a_wall_is_an_error_not_a_finished_map() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("walled.png");
+        write_map(&p, false);
+        // The marker painted over solid wall, away from the room and the corridor.
+        let mut img = image::open(&p).unwrap().into_rgba8();
+        for y in 30..46 {
+            for x in 40..56 {
+                img.put_pixel(x, y, image::Rgba([255, 216, 0, 255]));
+            }
+        }
+        img.save(&p).unwrap();
+        let e = load(&p, &DungeonOptions::default(), &MapOptions::default()).unwrap_err();
+        let e = e.to_string();
+        assert!(e.contains("walled.png") && e.contains("can reach only"), "{e}");
+        assert!(e.contains("minimum of 4"), "{e}");
     }
 }

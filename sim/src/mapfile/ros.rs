@@ -1,21 +1,31 @@
 //! ROS map_server maps: a YAML file (`image`, `resolution`, `origin`, `negate`,
 //! `occupied_thresh`, `free_thresh`, optional `mode`) naming a PGM/PNG image.
 //!
-//! Reading follows map_server: p = (255 − v) / 255 (v / 255 when `negate`), occupied when
-//! p > `occupied_thresh`, free when p < `free_thresh`, unknown otherwise; image row 0 is the
-//! *top* of the map. Unknown cells become occupied ground truth. The origin's yaw is ignored,
-//! as by most of ROS. FARE adds an optional `start: [x, y]` key (metres); map_server ignores it.
+//! Reading follows Nav2's map_server: a pixel's shade is the mean of its colour channels,
+//! p = (255 − v) / 255 (v / 255 when `negate`). `trinary` (the default): occupied when
+//! p > `occupied_thresh`, free when p < `free_thresh`, unknown otherwise. `scale`: the same,
+//! and a pixel that is not fully opaque is unknown. `raw`: v is the occupancy in percent
+//! (0–100, judged by the same thresholds), anything above 100 is unknown. Image row 0 is the
+//! *top* of the map. The origin's yaw rotates the map about the origin ([`pool::rotate`]).
+//! Unknown pixels are unknown ground truth ([`crate::world::Truth::Unknown`]). The map is
+//! then pooled to the planning cell ([`pool::pool`]). FARE adds an optional `start: [x, y]`
+//! key (metres, map frame); map_server ignores it.
 //!
-//! Writing produces what Nav2's map_saver writes (free 254, occupied 0, thresholds 0.65/0.25,
-//! keys in its order), plus `start`.
+//! Writing produces what map_saver writes (free 254, occupied 0, unknown 205, thresholds
+//! 0.65/0.196 — with 0.25, unknown 205 would read back as free — keys in its order), plus
+//! `start`.
 
-use super::{auto_start, err};
+use super::pool::{self, Raster};
+use super::{MapOptions, check_cells, err, finish, read_image, read_yaml};
 use crate::error::{MapFileError, Result};
 use crate::grid::{CellIndex, GridSpec};
 use crate::math::Point2;
-use crate::world::{OccupancyGrid, World};
+use crate::world::{Truth, World};
 use serde::Deserialize;
 use std::path::Path;
+
+/// Coarsest map resolution accepted, metres per pixel.
+pub const MAX_RESOLUTION_M: f64 = 5.0;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -33,20 +43,23 @@ struct MapYaml {
     start: Option<Vec<f64>>,
 }
 
-/// Reads a map_server YAML and its image.
-pub fn load(path: &Path) -> Result<World> {
-    let text = std::fs::read_to_string(path).map_err(|e| err(path, e.into()))?;
+/// Reads a map_server YAML and its image, pooled to `opts.cell_m`.
+pub fn load(path: &Path, opts: &MapOptions) -> Result<World> {
+    let text = read_yaml(path)?;
     let y: MapYaml =
         serde_yaml_ng::from_str(&text).map_err(|e| err(path, MapFileError::Yaml(e.to_string())))?;
     let bad = |m: String| err(path, MapFileError::Value(m));
-    if !(y.resolution.is_finite() && y.resolution > 0.0) {
+    if !(y.resolution.is_finite() && y.resolution > 0.0 && y.resolution <= MAX_RESOLUTION_M) {
         return Err(bad(format!(
-            "resolution must be a positive number of metres per pixel, got {}",
+            "resolution must be a number of metres per pixel in (0, {MAX_RESOLUTION_M}], got {}",
             y.resolution
         )));
     }
-    if y.origin.len() != 3 || y.origin.iter().any(|v| !v.is_finite()) {
-        return Err(bad(format!("origin must be [x, y, yaw], got {:?}", y.origin)));
+    if y.origin.len() != 3 || y.origin.iter().any(|v| !v.is_finite() || v.abs() > 1e7) {
+        return Err(bad(format!(
+            "origin must be [x, y, yaw] (finite, |v| <= 1e7), got {:?}",
+            y.origin
+        )));
     }
     if !(0.0..=1.0).contains(&y.free_thresh)
         || !(0.0..=1.0).contains(&y.occupied_thresh)
@@ -64,40 +77,76 @@ pub fn load(path: &Path) -> Result<World> {
     if !matches!(mode, "trinary" | "scale" | "raw") {
         return Err(bad(format!("mode must be trinary, scale or raw, got {mode:?}")));
     }
+    let start_key = match y.start {
+        Some(s) if s.len() == 2 && s.iter().all(|v| v.is_finite()) => Some(Point2::new(s[0], s[1])),
+        Some(s) => return Err(bad(format!("start must be [x, y] in metres, got {s:?}"))),
+        None => None,
+    };
     let image_path = path.parent().unwrap_or(Path::new(".")).join(&y.image);
-    let img = image::open(&image_path)
-        .map_err(|e| err(&image_path, MapFileError::Image(e.to_string())))?
-        .into_rgba8();
+    let img = read_image(&image_path)?.into_rgba8();
     let (w, h) = img.dimensions();
-    if w == 0 || h == 0 {
-        return Err(err(&image_path, MapFileError::Image("image has no pixels".into())));
+    let res = y.resolution;
+    // Limits first: the rotated raster and the pooled grid must both fit.
+    let yaw = y.origin[2];
+    let diag = (w as f64).hypot(h as f64);
+    let (rw, rh) = if yaw.abs() < 1e-12 { (w as f64, h as f64) } else { (diag, diag) };
+    if rw * rh > super::MAX_SOURCE_PIXELS as f64 {
+        return Err(err(
+            &image_path,
+            MapFileError::TooLarge(format!(
+                "{w} × {h} pixels rotated by the yaw {yaw} is more than the limit of {} pixels; crop the image",
+                super::MAX_SOURCE_PIXELS
+            )),
+        ));
     }
+    let cell_m = opts.cell_m;
+    let cells_of = |px: f64| (px * res / cell_m.max(res)).ceil() as u64;
+    check_cells(path, cells_of(rw), cells_of(rh), cell_m.max(res))?;
+    let (free_t, occ_t, negate) = (y.free_thresh, y.occupied_thresh, y.negate == 1);
+    let truth = |p: [u8; 4]| -> Truth {
+        let [r, g, b, a] = p;
+        let v = (r as f64 + g as f64 + b as f64) / 3.0;
+        let judge = |occ: f64| {
+            if occ > occ_t {
+                Truth::Occupied
+            } else if occ < free_t {
+                Truth::Free
+            } else {
+                Truth::Unknown
+            }
+        };
+        match mode {
+            "raw" => {
+                let percent = v.round();
+                if percent <= 100.0 { judge(percent / 100.0) } else { Truth::Unknown }
+            }
+            "scale" if a < 255 => Truth::Unknown,
+            _ => judge(if negate { v / 255.0 } else { (255.0 - v) / 255.0 }),
+        }
+    };
     let spec = GridSpec {
         width: w,
         height: h,
-        resolution_m: y.resolution,
+        resolution_m: res,
         origin: Point2::new(y.origin[0], y.origin[1]),
     };
-    let mut grid = OccupancyGrid::new_free(spec);
+    let mut cells = vec![Truth::Unknown; spec.len()];
     for (px, py, p) in img.enumerate_pixels() {
-        let [r, g, b, a] = p.0;
-        let v = (r as u32 + g as u32 + b as u32) / 3;
-        let free = if mode == "raw" {
-            v == 0
-        } else {
-            let occ = if y.negate == 1 { v as f64 / 255.0 } else { (255 - v) as f64 / 255.0 };
-            a > 0 && occ < y.free_thresh
-        };
-        grid.set_occupied(CellIndex::new(px as i64, (h - 1 - py) as i64), !free);
+        cells[(h - 1 - py) as usize * w as usize + px as usize] = truth(p.0);
+    }
+    drop(img);
+    let raster = pool::rotate(Raster { spec, cells }, yaw);
+    let grid = pool::pool(&raster, cell_m);
+    if grid.free_count() == 0 {
+        return Err(err(path, MapFileError::NoStart("the map has no free cell".into())));
     }
     let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("map").to_string();
-    let start = match y.start {
-        Some(s) if s.len() == 2 && s.iter().all(|v| v.is_finite()) => Point2::new(s[0], s[1]),
-        Some(s) => return Err(bad(format!("start must be [x, y] in metres, got {s:?}"))),
-        None => auto_start(&grid)
-            .ok_or_else(|| err(path, MapFileError::NoStart("the map has no free cell".into())))?,
+    let requested = match (opts.start, start_key) {
+        (Some(p), _) => Some((p, "--start")),
+        (None, Some(p)) => Some((p, "start:")),
+        (None, None) => None,
     };
-    World::new(name, grid, start).map_err(|e| err(path, MapFileError::NoStart(e.to_string())))
+    finish(path, name, grid, requested, opts.robot_radius_m)
 }
 
 /// Writes `world` as `yaml_path` plus a PGM beside it with the same stem.
@@ -107,13 +156,17 @@ pub fn save(world: &World, yaml_path: &Path) -> Result<()> {
     let mut img = image::GrayImage::new(spec.width, spec.height);
     for (px, py, p) in img.enumerate_pixels_mut() {
         let c = CellIndex::new(px as i64, (spec.height - 1 - py) as i64);
-        p.0 = [if world.grid.is_free(c) { 254 } else { 0 }];
+        p.0 = [match world.grid.state(c) {
+            Truth::Free => 254,
+            Truth::Occupied => 0,
+            Truth::Unknown => 205,
+        }];
     }
     img.save_with_format(&pgm_path, image::ImageFormat::Pnm)
         .map_err(|e| err(&pgm_path, MapFileError::Image(e.to_string())))?;
     let image_name = pgm_path.file_name().and_then(|n| n.to_str()).unwrap_or("map.pgm");
     let yaml = format!(
-        "image: {image_name}\nmode: trinary\nresolution: {}\norigin: [{}, {}, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\nstart: [{}, {}]\n",
+        "image: {image_name}\nmode: trinary\nresolution: {}\norigin: [{}, {}, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nstart: [{}, {}]\n",
         spec.resolution_m, spec.origin.x, spec.origin.y, world.start.x, world.start.y
     );
     std::fs::write(yaml_path, yaml).map_err(|e| err(yaml_path, e.into()))
@@ -130,7 +183,7 @@ mod tests {
         let world = generate(WorldKind::Indoor, WorldSize::Small, 3).unwrap();
         let p = dir.path().join("office.yaml");
         save(&world, &p).unwrap();
-        let back = load(&p).unwrap();
+        let back = load(&p, &MapOptions::default()).unwrap();
         assert_eq!(back.grid, world.grid);
         assert_eq!(back.start, world.start);
         assert_eq!(back.name, "office");
@@ -144,11 +197,14 @@ mod tests {
         save(&world, &p).unwrap();
         let good = std::fs::read_to_string(&p).unwrap();
         let cases = [
-            (good.replace("resolution: 0.4", "resolution: -1"), "resolution must be a positive"),
+            (
+                good.replace("resolution: 0.4", "resolution: -1"),
+                "resolution must be a number of metres",
+            ),
             (good.replace("resolution: 0.4\n", ""), "missing field `resolution`"),
             (good.replace("origin: [0, 0, 0]", "origin: [0, 0]"), "origin must be [x, y, yaw]"),
             (
-                good.replace("free_thresh: 0.25", "free_thresh: 0.9"),
+                good.replace("free_thresh: 0.196", "free_thresh: 0.9"),
                 "free_thresh <= occupied_thresh",
             ),
             (good.replace("mode: trinary", "mode: fancy"), "mode must be trinary"),
@@ -159,7 +215,7 @@ mod tests {
         ];
         for (text, want) in cases {
             std::fs::write(&p, &text).unwrap();
-            let e = format!("{}", load(&p).unwrap_err());
+            let e = format!("{}", load(&p, &MapOptions::default()).unwrap_err());
             assert!(e.contains(want), "expected {want:?} in {e:?}");
             assert!(e.contains("m.yaml") || e.contains("missing.pgm"), "{e}");
         }
@@ -174,10 +230,10 @@ mod tests {
         let pgm = dir.path().join("w.pgm");
         let bytes = std::fs::read(&pgm).unwrap();
         std::fs::write(&pgm, &bytes[..bytes.len() / 2]).unwrap();
-        let e = load(&p).unwrap_err().to_string();
+        let e = load(&p, &MapOptions::default()).unwrap_err().to_string();
         assert!(e.contains("bad image") && e.contains("w.pgm"), "{e}");
         std::fs::write(&pgm, b"P5\n10 10\n255\n").unwrap();
-        assert!(load(&p).is_err());
+        assert!(load(&p, &MapOptions::default()).is_err());
     }
 
     #[test]
@@ -190,7 +246,7 @@ mod tests {
         let cut: String =
             text.lines().filter(|l| !l.starts_with("start")).map(|l| format!("{l}\n")).collect();
         std::fs::write(&p, cut).unwrap();
-        let w = load(&p).unwrap();
+        let w = load(&p, &MapOptions::default()).unwrap();
         assert!(w.grid.is_free(w.grid.spec.cell_at(w.start)));
     }
 }

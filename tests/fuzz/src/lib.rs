@@ -227,13 +227,13 @@ fn map_ros(data: &[u8]) {
         None => (data, &[][..]),
     };
     with_files(&[("map.yaml", yaml), ("map.pgm", image), ("map.png", image)], |dir| {
-        let _ = fare_sim::mapfile::load(&dir.join("map.yaml"));
+        let _ = fare_sim::mapfile::load(&dir.join("map.yaml"), &fare_sim::MapOptions::default());
     });
 }
 
 fn map_dungeon(data: &[u8]) {
     with_files(&[("dungeon.png", data)], |dir| {
-        let _ = fare_sim::mapfile::load(&dir.join("dungeon.png"));
+        let _ = fare_sim::mapfile::load(&dir.join("dungeon.png"), &fare_sim::MapOptions::default());
     });
 }
 

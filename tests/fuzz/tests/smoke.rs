@@ -115,11 +115,13 @@ fn seeds_are_accepted_by_their_decoders() {
         std::fs::write(dir.path().join("map.yaml"), &s[..nul]).unwrap();
         std::fs::write(dir.path().join("map.pgm"), &s[nul + 1..]).unwrap();
         std::fs::write(dir.path().join("map.png"), &s[nul + 1..]).unwrap();
-        fare_sim::mapfile::load(&dir.path().join("map.yaml")).unwrap();
+        fare_sim::mapfile::load(&dir.path().join("map.yaml"), &fare_sim::MapOptions::default())
+            .unwrap();
     }
     for s in corpus(fare_fuzz::target("map-dungeon").unwrap()) {
         std::fs::write(dir.path().join("d.png"), &s).unwrap();
-        fare_sim::mapfile::load(&dir.path().join("d.png")).unwrap();
+        fare_sim::mapfile::load(&dir.path().join("d.png"), &fare_sim::MapOptions::default())
+            .unwrap();
     }
     ros2_seeds_are_accepted();
 }
