@@ -160,6 +160,9 @@ pub struct WorldArgs {
     /// Override of `episode.max_steps`.
     #[arg(long)]
     pub max_steps: Option<u32>,
+    /// Start `X,Y` in metres (map frame) on a map file, overriding the map's own start.
+    #[arg(long, value_parser = crate::scenario::parse_start, allow_hyphen_values = true)]
+    pub start: Option<fare_sim::Point2>,
 }
 
 impl WorldArgs {
@@ -173,6 +176,7 @@ impl WorldArgs {
             world: WorldSource::parse(&self.world, self.size, self.seed)?,
             config: self.config.clone(),
             max_steps: self.max_steps,
+            start: self.start,
         })
     }
 }

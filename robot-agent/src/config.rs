@@ -93,6 +93,10 @@ pub struct GraphSection {
     pub min_utility: u32,
     /// Frontier down-sampling block, cells.
     pub frontier_block_cells: u32,
+    /// Radius of the robot's body, metres.
+    pub robot_radius_m: f64,
+    /// Planning cell of map files and `run`'s incoming grids, metres.
+    pub map_cell_m: f64,
 }
 
 /// `[sensor]` of the config file.
@@ -130,6 +134,9 @@ pub struct AgentConfig {
     pub min_utility: u32,
     /// Frontier down-sampling block, cells.
     pub frontier_block_cells: u32,
+    /// Planning cell that map files and `run`'s incoming grids are pooled to, metres (the
+    /// robot's radius is `sim.robot_radius_m`).
+    pub map_cell_m: f64,
     /// Global belief graph construction and refresh.
     pub communities: GlobalGraphConfig,
     /// When a reasoner path may be followed.
@@ -187,6 +194,8 @@ impl ConfigFile {
         let (g, s) = (&self.graph, &self.sensor);
         let res = "graph.node_resolution_m";
         c.within(g.node_resolution_m, 0.1, 10.0, res, "between 0.1 and 10 metres")?;
+        c.within(g.robot_radius_m, 0.0, 5.0, "graph.robot_radius_m", "between 0 and 5 metres")?;
+        c.within(g.map_cell_m, 0.05, 5.0, "graph.map_cell_m", "between 0.05 and 5 metres")?;
         let in_range = |v: f64, max: f64| v.is_finite() && v > 0.0 && v <= max;
         c.check(in_range(s.range_m, 100.0), "sensor.range_m", "in (0, 100] metres", s.range_m)?;
         let step = s.angle_step_deg;
@@ -284,12 +293,14 @@ impl ConfigFile {
             utility_range_m: g.utility_range_m,
             min_utility: g.min_utility,
             frontier_block_cells: g.frontier_block_cells,
+            map_cell_m: g.map_cell_m,
             communities: self.communities,
             guidance: self.guidance,
             sim: SimConfig {
                 lidar: LidarConfig { range_m: s.range_m, angle_step_deg: s.angle_step_deg },
                 speed_mps: e.speed_mps,
                 scan_spacing_m: e.scan_spacing_m,
+                robot_radius_m: g.robot_radius_m,
             },
             max_steps: e.max_steps,
             complete_coverage: e.complete_coverage,

@@ -1,6 +1,7 @@
 //! A whole exploration in the in-process simulator: decide, move, sense, until done.
 //!
-//! Done means ≥ `complete_coverage` of the reachable free area is known (`complete`), no
+//! Done means ≥ `complete_coverage` of the observable free area is known (`complete`: see
+//! [`fare_sim::simulator`] — what can be seen from where the robot's footprint can go), no
 //! reachable node has utility (`no_utility`), or the decision cap was hit (`step_cap`, a
 //! failure). The same loop serves `explore`, `graph`, the benchmarks and training.
 //!

@@ -107,6 +107,22 @@ pub enum Error {
         /// The folder.
         path: PathBuf,
     },
+    /// `--start` given for a generated world (it applies to map files).
+    #[error("--start applies to map files; {world} is a generated world with its own start")]
+    StartNeedsMap {
+        /// The world given.
+        world: String,
+    },
+    /// `bench --maps` on a folder that mixes DungeonMaps PNGs and map_server YAMLs without
+    /// `--protocol` saying which rules to run.
+    #[error(
+        "maps folder {}: mixes DungeonMaps .png and map_server .yaml maps; give --protocol native (or bench each format on its own)",
+        path.display()
+    )]
+    MixedMapFormats {
+        /// The folder.
+        path: PathBuf,
+    },
     /// `bench --protocol ariadne` on worlds that are not all DungeonMaps PNGs.
     #[error("--protocol ariadne runs on DungeonMaps PNGs only: give --maps a folder of .png maps")]
     AriadneNeedsDungeonMaps,

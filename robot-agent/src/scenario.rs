@@ -8,8 +8,8 @@
 
 use crate::config::{AgentConfig, ConfigBase};
 use crate::error::{Error, Result};
-use fare_sim::World;
 use fare_sim::generate::{WorldKind, WorldSize, generate};
+use fare_sim::{MapOptions, Point2, World};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -46,15 +46,31 @@ impl WorldSource {
         Ok(Self::MapFile(path.into()))
     }
 
-    /// Generates or reads the world.
+    /// Generates or reads the world (a map file with the default [`MapOptions`]).
     ///
     /// # Errors
     /// [`Error::Sim`] when the map file cannot be read or the world not be generated.
     pub fn build(&self) -> Result<World> {
+        self.build_with(&MapOptions::default())
+    }
+
+    /// Generates the world, or reads the map file pooled and checked as `opts` says.
+    ///
+    /// # Errors
+    /// [`Error::Sim`] when the map file cannot be read or the world not be generated.
+    pub fn build_with(&self, opts: &MapOptions) -> Result<World> {
         Ok(match self {
             Self::Generated { kind, size, seed } => generate(*kind, *size, *seed)?,
-            Self::MapFile(path) => World::from_path(path)?,
+            Self::MapFile(path) => World::from_path(path, opts)?,
         })
+    }
+
+    /// The embedded planner defaults for this world ([`ConfigBase::for_world`]).
+    pub fn config_base(&self) -> ConfigBase {
+        match self {
+            Self::Generated { kind, .. } => ConfigBase::from(*kind),
+            Self::MapFile(_) => ConfigBase::Map,
+        }
     }
 
     /// The seed a run on this world reports: the generator's, 0 for a map file.
@@ -96,6 +112,9 @@ pub struct ScenarioSpec {
     pub config: Option<PathBuf>,
     /// Override of `episode.max_steps` (at least 1).
     pub max_steps: Option<u32>,
+    /// Start position for a map file (`--start X,Y`, metres, map frame), overriding the
+    /// map's own.
+    pub start: Option<Point2>,
 }
 
 /// A world and the agent configuration to explore it with.
@@ -111,7 +130,7 @@ pub struct Scenario {
 impl ScenarioSpec {
     /// `world` with its embedded defaults as they are.
     pub fn new(world: WorldSource) -> Self {
-        Self { world, config: None, max_steps: None }
+        Self { world, config: None, max_steps: None, start: None }
     }
 
     /// Builds the world and its configuration.
@@ -119,9 +138,16 @@ impl ScenarioSpec {
     /// # Errors
     /// The world's ([`WorldSource::build`]) or the configuration's ([`AgentConfig::load`]).
     pub fn build(&self) -> Result<Scenario> {
-        let world = self.world.build()?;
-        let mut config =
-            AgentConfig::load(ConfigBase::for_world(world.kind), self.config.as_deref())?;
+        let mut config = AgentConfig::load(self.world.config_base(), self.config.as_deref())?;
+        if self.start.is_some() && !matches!(self.world, WorldSource::MapFile(_)) {
+            return Err(Error::StartNeedsMap { world: self.world.to_string() });
+        }
+        let opts = MapOptions {
+            cell_m: config.map_cell_m,
+            robot_radius_m: config.sim.robot_radius_m,
+            start: self.start,
+        };
+        let world = self.world.build_with(&opts)?;
         if let Some(n) = self.max_steps {
             config.max_steps = n.max(1);
         }
@@ -129,7 +155,32 @@ impl ScenarioSpec {
     }
 }
 
-/// Map files (`.png`, `.yaml`, `.yml`) in `dir`, sorted by path.
+/// `--start X,Y`: two finite numbers, metres.
+///
+/// # Errors
+/// A message saying what is wrong, for the command line.
+pub fn parse_start(s: &str) -> std::result::Result<Point2, String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|t| t.trim().parse::<f64>().map_err(|e| format!("{t:?}: {e}")))
+        .collect::<std::result::Result<_, _>>()?;
+    match v[..] {
+        [x, y] if x.is_finite() && y.is_finite() => Ok(Point2::new(x, y)),
+        _ => Err(format!("expected X,Y in metres (two finite numbers), got {s:?}")),
+    }
+}
+
+/// Whether `p` names a map file by its extension.
+fn is_map_file(p: &Path) -> bool {
+    p.is_file()
+        && p.extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| matches!(e, "png" | "yaml" | "yml"))
+}
+
+/// Map files in `dir`, sorted by path: every `.png`, `.yaml` and `.yml` file in it, and each
+/// subfolder's `map.yaml` (the layout of `maps/real/`: one map per folder with its image and
+/// README).
 ///
 /// # Errors
 /// [`Error::MapFolder`] when `dir` cannot be listed, [`Error::NoMaps`] when it holds none.
@@ -137,11 +188,8 @@ pub fn map_files(dir: &Path) -> Result<Vec<PathBuf>> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(|source| Error::MapFolder { path: dir.into(), source })?
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.extension()
-                .and_then(|e| e.to_str())
-                .is_some_and(|e| matches!(e, "png" | "yaml" | "yml"))
-        })
+        .filter_map(|p| if p.is_dir() { Some(p.join("map.yaml")) } else { Some(p) })
+        .filter(|p| is_map_file(p))
         .filter(|p| p.to_str().is_some())
         .collect();
     v.sort();
@@ -179,7 +227,52 @@ mod tests {
         assert_eq!(s.config, AgentConfig { max_steps: 1, ..map_defaults });
         let g = ScenarioSpec::new(w).build().unwrap();
         assert_eq!(g.config, AgentConfig::embedded(ConfigBase::Forest).unwrap());
-        assert_eq!(map_files(dir.path()).unwrap(), vec![yaml]);
+        assert_eq!(map_files(dir.path()).unwrap(), vec![yaml.clone()]);
+        // One map per subfolder, as maps/real/ holds them.
+        let sub = dir.path().join("house");
+        std::fs::create_dir(&sub).unwrap();
+        fare_sim::mapfile::ros::save(&generated, &sub.join("map.yaml")).unwrap();
+        assert_eq!(map_files(dir.path()).unwrap(), vec![yaml, sub.join("map.yaml")]);
         assert!(matches!(map_files(&dir.path().join("none")), Err(Error::MapFolder { .. })));
+        assert_eq!(parse_start(" 1.5, -2").unwrap(), Point2::new(1.5, -2.0));
+        for bad in ["1", "1,2,3", "a,b", "nan,1", "1,inf"] {
+            assert!(parse_start(bad).is_err(), "{bad}");
+        }
+    }
+
+    /// Runs greedy on `world` saved as a map file with its origin at `origin`.
+    fn greedy_on(world: &World, origin: Point2, dir: &Path) -> crate::episode::Episode {
+        let mut w = world.clone();
+        w.grid.spec.origin = origin;
+        w.start = Point2::new(world.start.x + origin.x, world.start.y + origin.y);
+        let p = dir.join(format!("at_{}_{}.yaml", origin.x, origin.y));
+        fare_sim::mapfile::ros::save(&w, &p).unwrap();
+        let s = ScenarioSpec::new(WorldSource::MapFile(p)).build().unwrap();
+        let planner = crate::planner::PlannerKind::Greedy.build().unwrap();
+        let mut ep = crate::episode::Episode::new(s.world, &s.config, planner);
+        ep.run(|_| {}).unwrap();
+        ep
+    }
+
+    #[test]
+    fn issue_19_the_same_map_at_two_origins_gives_identical_episodes() {
+        let world = generate(WorldKind::Indoor, WorldSize::Small, 2).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let a = greedy_on(&world, Point2::new(0.0, 0.0), dir.path());
+        // Whole cells away (0.4 m): -308 and +142 cells.
+        let b = greedy_on(&world, Point2::new(-123.2, 56.8), dir.path());
+        let (ma, mb) = (a.sim.metrics(), b.sim.metrics());
+        assert_eq!(ma.steps, mb.steps);
+        assert!(
+            (ma.distance_m - mb.distance_m).abs() < 1e-6,
+            "{} vs {}",
+            ma.distance_m,
+            mb.distance_m
+        );
+        let curve = |m: &fare_sim::EpisodeMetrics| -> Vec<f64> {
+            m.curve.iter().map(|c| c.coverage).collect()
+        };
+        assert_eq!(curve(ma), curve(mb));
+        assert_eq!(a.done(), b.done());
     }
 }

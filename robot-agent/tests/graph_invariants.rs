@@ -44,8 +44,8 @@ proptest! {
         let gt = &ep.sim.world().grid;
         for (i, s) in a.belief.cells().iter().enumerate() {
             match s {
-                CellState::Free => prop_assert!(!gt.occupied[i] && ep.sim.observed()[i]),
-                CellState::Occupied => prop_assert!(gt.occupied[i] && ep.sim.observed()[i]),
+                CellState::Free => prop_assert!(gt.cells[i] == fare_sim::Truth::Free && ep.sim.observed()[i]),
+                CellState::Occupied => prop_assert!(gt.cells[i] != fare_sim::Truth::Free && ep.sim.observed()[i]),
                 CellState::Unknown => {}
             }
         }

@@ -4,5 +4,6 @@ mod global_graph;
 mod graph_invariants;
 mod guidance;
 mod incremental;
+mod mapfiles;
 mod policy;
 mod util;

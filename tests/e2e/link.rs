@@ -241,3 +241,62 @@ fn agent_runs_a_zenoh_robot_played_by_sim() {
     assert!(m["paths_received"].as_u64().unwrap() > 0, "{m}");
     assert_eq!(m["robot_bad_messages"], 0);
 }
+
+/// Issue 12: a SLAM map at its own resolution (small_house, 0.05 m) comes in through
+/// `robot-agent run` from the `sim` binary, which serves it unpooled; the agent plans on it
+/// pooled to 0.4 m cells and explores it without a blocked move.
+#[test]
+fn issue_12_run_pools_a_0_05_m_map_served_by_sim() {
+    let mut net = Net::up();
+    let (d, cfg) = (net.dir.path(), net.cfg.clone());
+    let c = cfg.to_str().unwrap();
+    let fine = d.join("fine.toml");
+    std::fs::write(&fine, "[graph]\nmap_cell_m = 0.05\n").unwrap();
+    let map = Path::new(env!("CARGO_MANIFEST_DIR")).join("../maps/real/small_house/map.yaml");
+    let (body_out, mind_out) = (d.join("body"), d.join("mind"));
+    let mut body = Proc::start(
+        "sim",
+        &binary("sim"),
+        &[
+            "--world",
+            map.to_str().unwrap(),
+            "--config",
+            fine.to_str().unwrap(),
+            "--robot-id",
+            "fine",
+            "--zenoh-config",
+            c,
+            "--out",
+            body_out.to_str().unwrap(),
+        ],
+        d,
+    );
+    let mut mind = Proc::start(
+        "agent",
+        &binary("robot-agent"),
+        &[
+            "run",
+            "--robot-id",
+            "fine",
+            "--reasoner",
+            "none",
+            "--zenoh-config",
+            c,
+            "--timeout-s",
+            "10",
+            "--out",
+            mind_out.to_str().unwrap(),
+        ],
+        d,
+    );
+    body.wait_for(Duration::from_secs(240)).expect("sim finished");
+    let st = mind.wait_for(Duration::from_secs(60)).expect("agent finished");
+    assert!(st.success(), "{}", log(d, "agent"));
+    assert!(net.reasoner.terminate());
+    let (b, m) = (metrics(&body_out), metrics(&mind_out));
+    assert!((m["map_resolution_m"].as_f64().unwrap() - 0.05).abs() < 1e-9, "{m}");
+    assert!((m["planning_cell_m"].as_f64().unwrap() - 0.4).abs() < 1e-9, "{m}");
+    assert_eq!(b["blocked_moves"], 0, "the agent sent a waypoint through a wall: {b}");
+    assert!(m["decisions"].as_u64().unwrap() > 10, "{m}");
+    assert!(b["coverage"].as_f64().unwrap() >= 0.9, "{b}\n{m}");
+}

@@ -9,12 +9,18 @@ use super::grid::{BeliefGrid, CellState};
 use super::update::ChangeSet;
 use fare_sim::{CellIndex, GridSpec};
 
-/// Whether `c` is a frontier cell of `belief`: free, with an unknown 8-neighbour on the grid.
+/// Whether `c` is a frontier cell of `belief`: free, with an unknown 8-neighbour on the grid
+/// that is open to it — a diagonal neighbour behind a closed corner (both cells beside the
+/// corner occupied) can be neither seen nor entered from `c`, so it does not count.
 pub fn is_frontier(belief: &BeliefGrid, c: CellIndex) -> bool {
+    let occupied =
+        |dx: i64, dy: i64| belief.state(CellIndex::new(c.x + dx, c.y + dy)) == CellState::Occupied;
     belief.state(c) == CellState::Free
         && (-1..=1).any(|dy| {
             (-1..=1).any(|dx| {
-                (dx, dy) != (0, 0) && belief.is_unknown(CellIndex::new(c.x + dx, c.y + dy))
+                (dx, dy) != (0, 0)
+                    && belief.is_unknown(CellIndex::new(c.x + dx, c.y + dy))
+                    && !(dx != 0 && dy != 0 && occupied(dx, 0) && occupied(0, dy))
             })
         })
 }

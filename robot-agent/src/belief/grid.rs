@@ -1,6 +1,6 @@
 //! The belief grid: what the robot knows of each cell.
 
-use fare_sim::{CellIndex, GridSpec};
+use fare_sim::{CellIndex, Footprint, GridSpec};
 
 /// Knowledge of one cell.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -65,18 +65,54 @@ impl CellBox {
     }
 }
 
-/// Free / occupied / unknown per cell, on the same [`GridSpec`] as the map it is built from.
+/// Free / occupied / unknown per cell, on the same [`GridSpec`] as the map it is built from,
+/// and the robot's [`Footprint`]: where its body fits ([`BeliefGrid::is_passable`]) is what
+/// the viewpoint graph, edges and paths use; sensing (line of sight) uses the cells as they are.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BeliefGrid {
     spec: GridSpec,
     cells: Vec<CellState>,
     known: usize,
+    footprint: Footprint,
+    max_range_m: f64,
 }
 
 impl BeliefGrid {
-    /// An all-unknown belief.
+    /// An all-unknown belief for a point robot whose sensor's range is not known (so no beam
+    /// counts as stopped short, see [`BeliefGrid::with_robot`]).
     pub fn new(spec: GridSpec) -> Self {
-        Self { cells: vec![CellState::Unknown; spec.len()], spec, known: 0 }
+        Self {
+            cells: vec![CellState::Unknown; spec.len()],
+            spec,
+            known: 0,
+            footprint: Footprint::point(),
+            max_range_m: 0.0,
+        }
+    }
+
+    /// The same belief for a robot of `radius_m` whose sensor reaches `max_range_m`: a beam
+    /// that ends short of that range without a return stopped at territory it cannot see
+    /// into (see [`fare_sim::Beam::opaque_cell`]).
+    pub fn with_robot(mut self, radius_m: f64, max_range_m: f64) -> Self {
+        self.footprint = Footprint::new(radius_m, self.spec.resolution_m);
+        self.max_range_m = max_range_m;
+        self
+    }
+
+    /// The robot's footprint on this grid.
+    pub fn footprint(&self) -> &Footprint {
+        &self.footprint
+    }
+
+    /// The sensor's maximum range, metres (0 when not known).
+    pub fn max_range_m(&self) -> f64 {
+        self.max_range_m
+    }
+
+    /// Whether the robot's body fits on `c`: `c` and every cell within its radius are known
+    /// free ([`Footprint::traversable`]).
+    pub fn is_passable(&self, c: CellIndex) -> bool {
+        self.footprint.traversable(c, |n| self.is_free(n))
     }
 
     /// Geometry of the grid.

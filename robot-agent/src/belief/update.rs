@@ -96,10 +96,20 @@ impl BeliefGrid {
         Ok(())
     }
 
-    /// Integrates one scan: free along each beam, occupied where it hit. Returns what changed.
+    /// Integrates one scan: free along each beam, occupied where it hit, and occupied where a
+    /// beam stopped short of the sensor's range without a return (territory that can be
+    /// neither seen into nor entered: its frontier is dead, not worth visiting). Returns what
+    /// changed.
     pub fn update_from_scan(&mut self, scan: &Scan, changes: &mut ChangeSet) {
         let spec = *self.spec();
+        let max_range = self.max_range_m();
         for beam in &scan.beams {
+            if let Some(cell) = beam.opaque_cell(&spec, scan.origin, max_range)
+                && self.is_unknown(cell)
+                && self.set(cell, CellState::Occupied)
+            {
+                changes.push(cell);
+            }
             for (cell, obs) in beam.revealed_cells(&spec, scan.origin) {
                 let s = match obs {
                     CellObservation::Free => CellState::Free,
@@ -110,5 +120,37 @@ impl BeliefGrid {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fare_sim::lidar::{LidarConfig, cast_scan};
+    use fare_sim::{GridSpec, OccupancyGrid, Point2, Truth};
+
+    #[test]
+    fn issue_12_a_beam_stopped_by_unknown_territory_kills_its_frontier() {
+        // Unknown territory from column 20 on: beams stop there without a return; the belief
+        // marks the cell they stopped at occupied, so no frontier faces it.
+        let spec = GridSpec { width: 30, height: 30, resolution_m: 0.4, origin: Point2::default() };
+        let mut g = OccupancyGrid::new_free(spec);
+        for y in 0..30 {
+            for x in 20..30 {
+                g.set(CellIndex::new(x, y), Truth::Unknown);
+            }
+        }
+        let o = Point2::new(6.2, 6.2);
+        let scan = cast_scan(&g, o, &LidarConfig::default());
+        let mut b = BeliefGrid::new(spec).with_robot(0.3, 8.0);
+        let mut ch = ChangeSet::default();
+        b.update_from_scan(&scan, &mut ch);
+        assert_eq!(b.state(CellIndex::new(19, 15)), CellState::Free);
+        assert_eq!(b.state(CellIndex::new(20, 15)), CellState::Occupied);
+        assert_eq!(b.state(CellIndex::new(21, 15)), CellState::Unknown);
+        // Without the sensor's range the belief cannot tell, and leaves the cell unknown.
+        let mut plain = BeliefGrid::new(spec);
+        plain.update_from_scan(&scan, &mut ChangeSet::default());
+        assert_eq!(plain.state(CellIndex::new(20, 15)), CellState::Unknown);
     }
 }

@@ -56,15 +56,25 @@ pub enum Protocol {
 
 impl Protocol {
     /// Resolves `--protocol` for the episodes' worlds: `auto` is `ariadne` when they are all
-    /// DungeonMaps PNGs, else `native`.
+    /// DungeonMaps PNGs, `native` when none is.
     ///
     /// # Errors
-    /// [`Error::AriadneNeedsDungeonMaps`] for `ariadne` on other worlds.
-    pub fn resolve(choice: ProtocolChoice, worlds: &[WorldSource]) -> Result<Protocol> {
+    /// [`Error::AriadneNeedsDungeonMaps`] for `ariadne` on other worlds;
+    /// [`Error::MixedMapFormats`] for `auto` on a `--maps` folder (`maps`) that mixes PNGs
+    /// and YAMLs.
+    pub fn resolve(
+        choice: ProtocolChoice,
+        worlds: &[WorldSource],
+        maps: Option<&Path>,
+    ) -> Result<Protocol> {
         let all_png = !worlds.is_empty() && worlds.iter().all(WorldSource::is_dungeon_png);
+        let any_png = worlds.iter().any(WorldSource::is_dungeon_png);
         match choice {
             ProtocolChoice::Native => Ok(Protocol::Native),
             ProtocolChoice::Auto if all_png => Ok(Protocol::Ariadne),
+            ProtocolChoice::Auto if any_png && maps.is_some() => {
+                Err(Error::MixedMapFormats { path: maps.unwrap_or(Path::new(".")).into() })
+            }
             ProtocolChoice::Auto => Ok(Protocol::Native),
             ProtocolChoice::Ariadne if all_png => Ok(Protocol::Ariadne),
             ProtocolChoice::Ariadne => Err(Error::AriadneNeedsDungeonMaps),
@@ -82,11 +92,11 @@ impl Protocol {
         cfg.utility_range_m = cfg.utility_range_m.min(cfg.sim.lidar.range_m);
         cfg.max_steps = ARIADNE_MAX_DECISIONS;
         cfg.node_resolution_m = ARIADNE_NODE_SPACING_PX * px;
-        let spec = world.grid.spec;
-        let reachable_m2 =
-            world.reachable().iter().filter(|r| **r).count() as f64 * spec.cell_area_m2();
+        // Coverage is of the observable area (what the simulator measures against).
+        let sim = fare_sim::Simulator::new(world.clone(), cfg.sim);
+        let observable_m2 = sim.metrics().observable_m2;
         let done_m2 = ARIADNE_DONE_UNKNOWN_PX * px * px;
-        cfg.complete_coverage = (1.0 - done_m2 / reachable_m2.max(done_m2)).max(f64::EPSILON);
+        cfg.complete_coverage = (1.0 - done_m2 / observable_m2.max(done_m2)).max(f64::EPSILON);
     }
 
     /// Whether an episode that ended for `done` counts as a success.
@@ -126,11 +136,15 @@ type Outcome = std::result::Result<(RunSummary, Curve), String>;
 pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
     let planners: Vec<PlannerKind> = args.planners.clone().unwrap_or(PlannerKind::ALL.to_vec());
     let (worlds, jobs) = plan(args, &planners)?;
-    let protocol = Protocol::resolve(args.protocol, &worlds)?;
+    let protocol = Protocol::resolve(args.protocol, &worlds, args.maps.as_deref())?;
     // Check every world once up front, so a bad name fails before hours of work.
     for w in &worlds {
-        ScenarioSpec { world: w.clone(), config: args.config.clone(), max_steps: Some(1) }
-            .build()?;
+        ScenarioSpec {
+            max_steps: Some(1),
+            config: args.config.clone(),
+            ..ScenarioSpec::new(w.clone())
+        }
+        .build()?;
     }
     create_out_dir(&args.out)?;
     let results = run_jobs(args, protocol, &jobs, &worlds[0])?;
@@ -297,8 +311,7 @@ fn episode(
     job: &Job,
     first_world: &WorldSource,
 ) -> Result<(RunSummary, Curve)> {
-    let spec =
-        ScenarioSpec { world: job.world.clone(), config: args.config.clone(), max_steps: None };
+    let spec = ScenarioSpec { config: args.config.clone(), ..ScenarioSpec::new(job.world.clone()) };
     let Scenario { world, config: mut cfg } = spec.build()?;
     protocol.apply(&mut cfg, &world);
     let mut ep =

@@ -42,6 +42,11 @@ pub struct RunReport {
     pub io: IoReport,
     /// Why it stopped: `no_utility`, `robot_silent` or `interrupted` (SIGINT/SIGTERM).
     pub done_reason: String,
+    /// Resolution of the robot's first map as it arrived, metres per cell.
+    pub map_resolution_m: f64,
+    /// Planning cell the maps were pooled to (`graph.map_cell_m`, or the map's own when
+    /// coarser), metres.
+    pub planning_cell_m: f64,
 }
 
 /// Set by SIGINT or SIGTERM.
@@ -50,12 +55,14 @@ static STOP: AtomicBool = AtomicBool::new(false);
 /// How often a wait for the robot looks at [`STOP`].
 const STOP_POLL: Duration = Duration::from_millis(200);
 
-/// The next observation within `timeout`, in slices so that a stop request is seen; `Err`
+/// The next observation within `timeout`, its map pooled to `cell_m` ([`crate::io::pooled`]),
+/// and the map's resolution as it arrived, in slices so that a stop request is seen; `Err`
 /// when stopped.
 fn wait_next(
     robot: &mut dyn RobotIo,
     timeout: Duration,
-) -> std::result::Result<Option<Observation>, ()> {
+    cell_m: f64,
+) -> std::result::Result<Option<(Observation, f64)>, ()> {
     let t0 = Instant::now();
     loop {
         if STOP.load(Ordering::Relaxed) {
@@ -67,7 +74,8 @@ fn wait_next(
         }
         let slice = Instant::now();
         if let Some(o) = robot.next(left.min(STOP_POLL)) {
-            return Ok(Some(o));
+            let (map, res) = (crate::io::pooled(&o.map, cell_m), o.map.resolution_m);
+            return Ok(Some((Observation { map, ..o }, res)));
         }
         // a face that answered early (it counts silence itself) is not asked in a busy loop
         std::thread::sleep(
@@ -106,8 +114,13 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
         tracing::warn!("no SIGINT/SIGTERM handler: {e}");
     }
 
-    let first = match wait_next(robot.as_mut(), timeout) {
-        Ok(Some(o)) => o,
+    let cell_m = cfg.map_cell_m;
+    let map_resolution_m;
+    let first = match wait_next(robot.as_mut(), timeout, cell_m) {
+        Ok(Some((o, source_res))) => {
+            map_resolution_m = source_res;
+            o
+        }
         Ok(None) => {
             return Err(Error::RobotSilent {
                 robot: args.robot_id.clone(),
@@ -132,7 +145,7 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
     tracing::info!(robot = %args.robot_id, width = map.width, height = map.height, "robot connected");
     let guidance = link.as_mut().map(|l| l as &mut dyn GuidanceSource);
     let done_reason =
-        drive(&mut agent, robot.as_mut(), guidance, first, timeout, recorder.as_mut())?;
+        drive(&mut agent, robot.as_mut(), guidance, first, timeout, cell_m, recorder.as_mut())?;
     if let Some(r) = recorder {
         tracing::info!(messages = r.messages(), "recording written");
         r.finish()?;
@@ -150,6 +163,8 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
         robot_bad_messages: robot.report().bad_messages,
         io: robot.report(),
         done_reason: done_reason.into(),
+        map_resolution_m,
+        planning_cell_m: spec.resolution_m,
     };
     if let Some(out) = &args.out {
         create_out_dir(out)?;
@@ -169,6 +184,7 @@ fn drive(
     mut guidance: Option<&mut dyn GuidanceSource>,
     mut obs: Observation,
     timeout: Duration,
+    cell_m: f64,
     mut recorder: Option<&mut RunRecorder>,
 ) -> Result<&'static str> {
     let clock = WallClock::start();
@@ -200,8 +216,8 @@ fn drive(
             return Ok("no_utility");
         }
         agent.arrive(node);
-        match wait_next(robot, timeout) {
-            Ok(Some(o)) => obs = o,
+        match wait_next(robot, timeout, cell_m) {
+            Ok(Some((o, _))) => obs = o,
             Ok(None) => return Ok("robot_silent"),
             Err(()) => {
                 tracing::info!("stop requested: ending the run");

@@ -116,7 +116,7 @@ fn count(
         .points_near(node.cell, radius)
         .filter(|&f| {
             let p = spec.center(f);
-            p.distance(node.pos) <= range_m && segment_is_free(belief, node.pos, p)
+            spec.distance_m(p, node.pos) <= range_m && segment_is_free(belief, node.pos, p)
         })
         .count() as u32
 }

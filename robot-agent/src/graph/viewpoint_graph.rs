@@ -1,16 +1,19 @@
 //! The viewpoint graph G_t: lattice viewpoints in known free space and collision-free edges.
 //!
 //! Lattice point (i, j) sits at the centre of cell (i·s, j·s), where s = node_resolution /
-//! cell size. Extra nodes (the start pose) may sit anywhere free; they connect to the lattice
+//! cell size. A node is active where the robot's body fits ([`BeliefGrid::is_passable`]).
+//! Extra nodes (the start pose) may sit anywhere passable; they connect to the lattice
 //! points of the 5 × 5 neighbourhood around their nearest lattice point. An edge exists when
-//! the segment between two nodes crosses only known free cells (and they are not on the same
-//! cell: a start pose on a lattice point's cell gets no near-zero-length edge to it).
+//! the body fits along the whole segment between two nodes (and they are not on the same
+//! cell: a start pose on a lattice point's cell gets no near-zero-length edge to it). Edge
+//! lengths come from grid coordinates ([`GridSpec::distance_m`]), so they do not depend on
+//! where the map's origin lies.
 //!
 //! [`ViewpointGraph::update`] touches only lattice points within the changed cells' box and
 //! edges within two lattice steps of it: an edge is at most 2√2 steps long, so any edge that
 //! crosses a changed cell has an endpoint within √2 steps of that cell.
 
-use super::edge_check::segment_is_free;
+use super::edge_check::segment_is_passable;
 use crate::belief::{BeliefGrid, CellBox};
 use fare_sim::{CellIndex, GridSpec, Point2};
 use serde::{Deserialize, Serialize};
@@ -170,6 +173,8 @@ impl ViewpointGraph {
         if changed.is_empty() {
             return Vec::new();
         }
+        // A cell's passability depends on the cells within the footprint.
+        let changed = &changed.expanded(belief.footprint().reach_cells());
         let s = self.stride;
         // 1. Lattice points in the changed box: create on free cells, (de)activate on change.
         let mut created = Vec::new();
@@ -184,7 +189,7 @@ impl ViewpointGraph {
         for j in j0..=j1 {
             for i in i0..=i1 {
                 let cell = CellIndex::new(i * s, j * s);
-                let free = belief.is_free(cell);
+                let free = belief.is_passable(cell);
                 match self.lattice[(j * self.lat_w + i) as usize] {
                     None if free => {
                         let id = NodeId(self.nodes.len() as u32);
@@ -206,8 +211,8 @@ impl ViewpointGraph {
         for k in 0..self.extras.len() {
             let id = self.extras[k];
             let n = &self.nodes[id.index()];
-            if changed.contains(n.cell) && n.active != belief.is_free(n.cell) {
-                let free = belief.is_free(n.cell);
+            if changed.contains(n.cell) && n.active != belief.is_passable(n.cell) {
+                let free = belief.is_passable(n.cell);
                 self.set_active(id, free);
             }
         }
@@ -219,8 +224,8 @@ impl ViewpointGraph {
                 let ok = self.nodes[a.index()].cell != self.nodes[b.index()].cell
                     && self.nodes[a.index()].active
                     && self.nodes[b.index()].active
-                    && segment_is_free(belief, pa, pb);
-                self.set_edge(a, b, ok.then(|| pa.distance(pb)));
+                    && segment_is_passable(belief, pa, pb);
+                self.set_edge(a, b, ok.then(|| self.spec.distance_m(pa, pb)));
             }
         }
         created

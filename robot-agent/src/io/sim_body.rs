@@ -25,14 +25,14 @@ use zenoh::pubsub::Subscriber;
 use zenoh::sample::Sample;
 
 /// What the simulated robot has seen: −1 unknown, 100 occupied, 0 free (row-major from the
-/// map origin, like an occupancy grid).
+/// map origin, like an occupancy grid). Unknown territory of a map file is never seen.
 pub fn observed_cells(sim: &Simulator) -> Vec<i8> {
     let w = sim.world();
     (0..w.grid.spec.len())
         .map(|i| {
             if !sim.observed()[i] {
                 -1
-            } else if w.grid.occupied[i] {
+            } else if w.grid.is_occupied_at(i) {
                 100
             } else {
                 0

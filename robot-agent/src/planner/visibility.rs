@@ -19,6 +19,6 @@ pub fn visible_frontier<'a>(
     let radius_cells = (range_m / spec.resolution_m).ceil() as i64 + 1;
     frontiers.points_near(spec.cell_at(pos), radius_cells).filter(move |&f| {
         let p = spec.center(f);
-        pos.distance(p) <= range_m && segment_is_free(belief, pos, p)
+        spec.distance_m(pos, p) <= range_m && segment_is_free(belief, pos, p)
     })
 }

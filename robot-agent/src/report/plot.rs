@@ -112,13 +112,14 @@ pub fn draw_trajectory(ep: &Episode, path: &Path) -> Result<()> {
     let world = ep.sim.world();
     let observed = ep.sim.observed();
     let m = ep.sim.metrics();
-    let mut canvas =
-        Canvas::new(world.grid.spec, |i| match (world.grid.occupied[i], observed[i]) {
+    let mut canvas = Canvas::new(world.grid.spec, |i| {
+        match (!world.grid.is_free(world.grid.spec.cell_of_index(i)), observed[i]) {
             (true, true) => OBSERVED_WALL,
             (true, false) => OCCUPIED,
             (false, true) => EXPLORED,
             (false, false) => UNEXPLORED,
-        });
+        }
+    });
     canvas.caption(&[
         format!(
             "{} - {}: {:.0} m, {} decisions, {:.1}% explored",

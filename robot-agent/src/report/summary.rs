@@ -36,7 +36,7 @@ pub struct RunSummary {
     pub seed: u64,
     /// Planner name.
     pub planner: String,
-    /// Explored fraction of the reachable free area, 0–1.
+    /// Explored fraction of the observable free area, 0–1.
     pub coverage: f64,
     /// `complete`, `no_utility` or `step_cap`.
     pub done_reason: DoneReason,
@@ -52,10 +52,13 @@ pub struct RunSummary {
     pub decision_ms_p95: f64,
     /// Mean time per stage, milliseconds.
     pub stage_ms_mean: StageMeans,
-    /// Explored reachable area, square metres.
+    /// Explored part of the observable area, square metres.
     pub explored_m2: f64,
-    /// Reachable free area, square metres.
+    /// Area the robot's footprint can reach from the start, square metres.
     pub reachable_m2: f64,
+    /// Free area that can be seen from the reachable area (the target of `coverage`),
+    /// square metres.
+    pub observable_m2: f64,
     /// Explored area per metre travelled, m²/m.
     pub explored_m2_per_m: f64,
     /// Lattice spacing used, metres.
@@ -125,6 +128,7 @@ impl RunSummary {
             },
             explored_m2: m.explored_m2,
             reachable_m2: m.reachable_m2,
+            observable_m2: m.observable_m2,
             explored_m2_per_m: m.explored_per_metre(),
             node_resolution_m,
             cell_m: spec.resolution_m,

@@ -23,7 +23,7 @@ use super::visibility::visible_frontier;
 use super::{Choice, Planner, keep_goal, towards};
 use crate::belief::CellBox;
 use crate::graph::NodeId;
-use crate::graph::edge_check::segment_is_free;
+use crate::graph::edge_check::segment_is_passable;
 use crate::guidance::local_goal;
 use crate::world_model::PlanView;
 use fare_sim::{CellIndex, Point2};
@@ -135,7 +135,7 @@ impl DsvpLike {
             .filter(|&n| n != view.robot && view.utility.value(n) > 0 && view.paths.reachable(n))
             .map(|n| (n, view.graph.node(n).pos.distance(pos)))
             .filter(|&(n, d)| {
-                d <= reach_m && segment_is_free(view.belief, pos, view.graph.node(n).pos)
+                d <= reach_m && segment_is_passable(view.belief, pos, view.graph.node(n).pos)
             })
             .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
             .map(|(n, _)| n)

@@ -7,7 +7,7 @@
 //! generator gives the same tree for the same belief.
 
 use crate::belief::BeliefGrid;
-use crate::graph::edge_check::segment_is_free;
+use crate::graph::edge_check::segment_is_passable;
 use fare_sim::Point2;
 use rand::Rng;
 
@@ -69,7 +69,7 @@ impl Rrt {
             let from = vertices[near].pos;
             let t = (step_m / d).min(1.0);
             let new = Point2::new(from.x + (q.x - from.x) * t, from.y + (q.y - from.y) * t);
-            if segment_is_free(belief, from, new) {
+            if segment_is_passable(belief, from, new) {
                 vertices.push(Vertex {
                     pos: new,
                     parent: Some(near),
