@@ -177,6 +177,9 @@ pub struct WorldArgs {
     /// Override of `episode.max_steps`: the decision cap, at least 1.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub max_steps: Option<u32>,
+    /// Start `X,Y` in metres (map frame) on a map file, overriding the map's own start.
+    #[arg(long, value_parser = crate::scenario::parse_start, allow_hyphen_values = true)]
+    pub start: Option<fare_sim::Point2>,
 }
 
 impl WorldArgs {
@@ -190,6 +193,7 @@ impl WorldArgs {
             world: WorldSource::parse(&self.world, self.size, self.seed)?,
             config: self.config.clone(),
             max_steps: self.max_steps,
+            start: self.start,
         })
     }
 }

@@ -99,6 +99,22 @@ pub enum Error {
         /// The folder.
         path: PathBuf,
     },
+    /// `--start` given for a generated world (it applies to map files).
+    #[error("--start applies to map files; {world} is a generated world with its own start")]
+    StartNeedsMap {
+        /// The world given.
+        world: String,
+    },
+    /// `bench --maps` on a folder that mixes DungeonMaps PNGs and map_server YAMLs without
+    /// `--protocol` saying which rules to run.
+    #[error(
+        "maps folder {}: mixes DungeonMaps .png and map_server .yaml maps; give --protocol native (or bench each format on its own)",
+        path.display()
+    )]
+    MixedMapFormats {
+        /// The folder.
+        path: PathBuf,
+    },
     /// `bench --protocol ariadne` on worlds that are not all DungeonMaps PNGs.
     #[error("--protocol ariadne runs on DungeonMaps PNGs only: give --maps a folder of .png maps")]
     AriadneNeedsDungeonMaps,
@@ -252,7 +268,7 @@ mod tests {
             if let Some(b) = bytes {
                 std::fs::write(&path, b).unwrap();
             }
-            let e = anyhow::Error::new(Error::from(fare_sim::World::from_path(&path).unwrap_err()));
+            let e = anyhow::Error::new(Error::from(fare_sim::World::from_path(&path, &Default::default()).unwrap_err()));
             let line = one_line(e.chain());
             let root = e.chain().last().unwrap().to_string();
             assert_eq!(line.matches(root.as_str()).count(), 1, "{line}");
