@@ -268,7 +268,9 @@ mod tests {
             if let Some(b) = bytes {
                 std::fs::write(&path, b).unwrap();
             }
-            let e = anyhow::Error::new(Error::from(fare_sim::World::from_path(&path, &Default::default()).unwrap_err()));
+            let e = anyhow::Error::new(Error::from(
+                fare_sim::World::from_path(&path, &Default::default()).unwrap_err(),
+            ));
             let line = one_line(e.chain());
             let root = e.chain().last().unwrap().to_string();
             assert_eq!(line.matches(root.as_str()).count(), 1, "{line}");

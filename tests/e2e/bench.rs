@@ -207,3 +207,45 @@ fn the_ariadne_protocol_needs_dungeon_maps() {
         assert!(!dir.path().join("b/results.csv").exists());
     }
 }
+
+/// Issue 19: one map_server map among DungeonMaps PNGs used to switch the whole folder to the
+/// native rules silently; under `--protocol auto` it is an error, and `native` runs them all.
+#[test]
+fn a_folder_mixing_map_formats_needs_an_explicit_protocol() {
+    use fare_sim::generate::{WorldKind, WorldSize, generate};
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write_dungeon_maps(&d.join("maps"));
+    let world = generate(WorldKind::Forest, WorldSize::Custom { width_m: 24.0, height_m: 18.0 }, 2)
+        .unwrap();
+    fare_sim::mapfile::ros::save(&world, &d.join("maps/forest.yaml")).unwrap();
+    let run = robot_agent(
+        &["bench", "--quiet", "--maps", "maps", "--planners", "greedy", "--out", "b"],
+        d,
+    );
+    assert!(!run.ok(), "a mixed folder ran under auto:\n{}", run.stdout());
+    assert!(
+        run.stderr().contains("mixes DungeonMaps .png and map_server .yaml"),
+        "{}",
+        run.stderr()
+    );
+    assert!(!d.join("b/results.csv").exists());
+    let native = robot_agent(
+        &[
+            "bench",
+            "--quiet",
+            "--maps",
+            "maps",
+            "--planners",
+            "greedy",
+            "--protocol",
+            "native",
+            "--out",
+            "n",
+        ],
+        d,
+    );
+    assert!(native.ok(), "{}", native.stderr());
+    let csv = std::fs::read_to_string(d.join("n/results.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 3, "{csv}");
+}
