@@ -188,7 +188,7 @@ pub fn map_files(dir: &Path) -> Result<Vec<PathBuf>> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(|source| Error::MapFolder { path: dir.into(), source })?
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter_map(|p| if p.is_dir() { Some(p.join("map.yaml")) } else { Some(p) })
+        .map(|p| if p.is_dir() { p.join("map.yaml") } else { p })
         .filter(|p| is_map_file(p))
         .filter(|p| p.to_str().is_some())
         .collect();

@@ -34,7 +34,8 @@ fn two_rooms_pgm() -> Vec<u8> {
     let mut px = vec![205u8; (w * h) as usize];
     for y in 20..220 {
         for x in 20..420 {
-            let wall = y < 22 || y >= 218 || x < 22 || x >= 418 || (260..262).contains(&x);
+            let wall =
+                !(22..218).contains(&y) || !(22..418).contains(&x) || (260..262).contains(&x);
             let door = (260..262).contains(&x) && (100..118).contains(&y);
             px[(y * w + x) as usize] = if wall && !door { 0 } else { 254 };
         }

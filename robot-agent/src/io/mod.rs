@@ -105,6 +105,26 @@ pub struct IoReport {
     pub ros2: Option<ros2::Ros2Counters>,
 }
 
+/// The robot's body as the decision loop sees it.
+pub trait RobotIo {
+    /// The next observation to decide on, waiting up to `timeout`; `None` when the robot
+    /// stayed silent (or sent nothing usable) that long.
+    fn next(&mut self, timeout: Duration) -> Option<Observation>;
+
+    /// Sends the robot to viewpoint `node` at (x, y) metres in the map frame, answering the
+    /// observation whose map carried `seq`.
+    fn send_goal(&mut self, seq: u64, node: u32, x: f64, y: f64) -> Result<()>;
+
+    /// Shows the agent's state after a decision (RViz markers, the planned path, status);
+    /// nothing by default.
+    fn show(&mut self, _agent: &Agent) -> Result<()> {
+        Ok(())
+    }
+
+    /// What the face counted.
+    fn report(&self) -> IoReport;
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -140,24 +160,4 @@ mod tests {
         let coarse = MapUpdateMsg { resolution_m: 0.4, ..map.clone() };
         assert_eq!(pooled(&coarse, 0.4), coarse);
     }
-}
-
-/// The robot's body as the decision loop sees it.
-pub trait RobotIo {
-    /// The next observation to decide on, waiting up to `timeout`; `None` when the robot
-    /// stayed silent (or sent nothing usable) that long.
-    fn next(&mut self, timeout: Duration) -> Option<Observation>;
-
-    /// Sends the robot to viewpoint `node` at (x, y) metres in the map frame, answering the
-    /// observation whose map carried `seq`.
-    fn send_goal(&mut self, seq: u64, node: u32, x: f64, y: f64) -> Result<()>;
-
-    /// Shows the agent's state after a decision (RViz markers, the planned path, status);
-    /// nothing by default.
-    fn show(&mut self, _agent: &Agent) -> Result<()> {
-        Ok(())
-    }
-
-    /// What the face counted.
-    fn report(&self) -> IoReport;
 }
