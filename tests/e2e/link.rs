@@ -7,7 +7,7 @@ use fare_e2e::{
     start_reasoner, start_zenohd,
 };
 use serde_json::Value;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 fn robot(dir: &Path, cfg: &Path, id: &str, world: &str, hz: &str) -> Proc {
@@ -190,42 +190,8 @@ fn one_reasoner_serves_two_robots() {
 fn agent_runs_a_zenoh_robot_played_by_sim() {
     let mut net = Net::up();
     let (d, cfg) = (net.dir.path(), net.cfg.clone());
-    let c = cfg.to_str().unwrap();
-    let body_out = d.join("body");
-    let mind_out = d.join("mind");
-    let mut body = Proc::start(
-        "sim",
-        &binary("sim"),
-        &[
-            "--world",
-            "indoor",
-            "--size",
-            "small",
-            "--robot-id",
-            "hw",
-            "--zenoh-config",
-            c,
-            "--out",
-            body_out.to_str().unwrap(),
-        ],
-        d,
-    );
-    let mut mind = Proc::start(
-        "agent",
-        &binary("robot-agent"),
-        &[
-            "run",
-            "--robot-id",
-            "hw",
-            "--zenoh-config",
-            c,
-            "--timeout-s",
-            "3",
-            "--out",
-            mind_out.to_str().unwrap(),
-        ],
-        d,
-    );
+    let (mut body, mut mind, body_out, mind_out) =
+        body_and_mind(d, &cfg, "hw", &["--world", "indoor", "--size", "small"], &[], "3");
     let s = body.wait_for(Duration::from_secs(200)).expect("sim finished");
     assert!(s.success(), "sim did not complete:\n{}", log(d, "sim"));
     assert!(
@@ -249,46 +215,12 @@ fn agent_runs_a_zenoh_robot_played_by_sim() {
 fn issue_12_run_pools_a_0_05_m_map_served_by_sim() {
     let mut net = Net::up();
     let (d, cfg) = (net.dir.path(), net.cfg.clone());
-    let c = cfg.to_str().unwrap();
     let fine = d.join("fine.toml");
     std::fs::write(&fine, "[graph]\nmap_cell_m = 0.05\n").unwrap();
     let map = Path::new(env!("CARGO_MANIFEST_DIR")).join("../maps/real/small_house/map.yaml");
-    let (body_out, mind_out) = (d.join("body"), d.join("mind"));
-    let mut body = Proc::start(
-        "sim",
-        &binary("sim"),
-        &[
-            "--world",
-            map.to_str().unwrap(),
-            "--config",
-            fine.to_str().unwrap(),
-            "--robot-id",
-            "fine",
-            "--zenoh-config",
-            c,
-            "--out",
-            body_out.to_str().unwrap(),
-        ],
-        d,
-    );
-    let mut mind = Proc::start(
-        "agent",
-        &binary("robot-agent"),
-        &[
-            "run",
-            "--robot-id",
-            "fine",
-            "--reasoner",
-            "none",
-            "--zenoh-config",
-            c,
-            "--timeout-s",
-            "10",
-            "--out",
-            mind_out.to_str().unwrap(),
-        ],
-        d,
-    );
+    let world = ["--world", map.to_str().unwrap(), "--config", fine.to_str().unwrap()];
+    let (mut body, mut mind, body_out, mind_out) =
+        body_and_mind(d, &cfg, "fine", &world, &["--reasoner", "none"], "10");
     body.wait_for(Duration::from_secs(240)).expect("sim finished");
     let st = mind.wait_for(Duration::from_secs(60)).expect("agent finished");
     assert!(st.success(), "{}", log(d, "agent"));
@@ -299,4 +231,30 @@ fn issue_12_run_pools_a_0_05_m_map_served_by_sim() {
     assert_eq!(b["blocked_moves"], 0, "the agent sent a waypoint through a wall: {b}");
     assert!(m["decisions"].as_u64().unwrap() > 10, "{m}");
     assert!(b["coverage"].as_f64().unwrap() >= 0.9, "{b}\n{m}");
+}
+
+/// Starts the `sim` binary as the Zenoh robot `id` (its world from `sim_args`) and
+/// `robot-agent run` as its mind (`agent_args` added, stopping `timeout_s` after the robot goes
+/// quiet); returns both processes and their output folders.
+fn body_and_mind(
+    d: &Path,
+    cfg: &Path,
+    id: &str,
+    sim_args: &[&str],
+    agent_args: &[&str],
+    timeout_s: &str,
+) -> (Proc, Proc, PathBuf, PathBuf) {
+    let c = cfg.to_str().unwrap();
+    let (body_out, mind_out) = (d.join("body"), d.join("mind"));
+    let body_tail = ["--robot-id", id, "--zenoh-config", c, "--out", body_out.to_str().unwrap()];
+    let body = Proc::start("sim", &binary("sim"), &[sim_args, &body_tail].concat(), d);
+    let mind_tail =
+        ["--zenoh-config", c, "--timeout-s", timeout_s, "--out", mind_out.to_str().unwrap()];
+    let mind = Proc::start(
+        "agent",
+        &binary("robot-agent"),
+        &[&["run", "--robot-id", id][..], agent_args, &mind_tail].concat(),
+        d,
+    );
+    (body, mind, body_out, mind_out)
 }
