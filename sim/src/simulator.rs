@@ -63,9 +63,7 @@ pub struct Simulator {
 impl Simulator {
     /// Puts the robot at the world's start. No scan is taken yet.
     pub fn new(world: World, cfg: SimConfig) -> Self {
-        let footprint = Footprint::new(cfg.robot_radius_m, world.grid.spec.resolution_m);
-        let reachable = world.reachable(&footprint);
-        let observable = observable_from(&world.grid, &reachable, cfg.lidar.range_m);
+        let (reachable, observable) = target_area(&world, &cfg);
         let count = |m: &[bool]| m.iter().filter(|r| **r).count();
         let observable_count = count(&observable);
         let area = world.grid.spec.cell_area_m2();
@@ -223,6 +221,16 @@ impl Simulator {
             coverage,
         });
     }
+}
+
+/// What an episode on `world` is measured against: the cells the robot's footprint can reach
+/// from the start, and the free cells observable from them ([`observable_from`]), as
+/// row-major masks.
+pub fn target_area(world: &World, cfg: &SimConfig) -> (Vec<bool>, Vec<bool>) {
+    let footprint = Footprint::new(cfg.robot_radius_m, world.grid.spec.resolution_m);
+    let reachable = world.reachable(&footprint);
+    let observable = observable_from(&world.grid, &reachable, cfg.lidar.range_m);
+    (reachable, observable)
 }
 
 /// Reachable cells tried as viewpoints per candidate cell, nearest first.

@@ -24,6 +24,27 @@ pub enum Truth {
     Unknown = 2,
 }
 
+impl Truth {
+    /// A ROS `nav_msgs/OccupancyGrid` value read with map_server's thresholds: below 25 free,
+    /// above 65 occupied, anything else (−1, 25–65) unknown.
+    pub fn from_occupancy(v: i8) -> Self {
+        match v {
+            0..25 => Truth::Free,
+            66..=100 => Truth::Occupied,
+            _ => Truth::Unknown,
+        }
+    }
+
+    /// This state as an OccupancyGrid value: 0, 100 or −1.
+    pub fn occupancy(self) -> i8 {
+        match self {
+            Truth::Free => 0,
+            Truth::Occupied => 100,
+            Truth::Unknown => -1,
+        }
+    }
+}
+
 /// A ground-truth grid: every cell is [`Truth::Free`], [`Truth::Occupied`] or (map files
 /// only) [`Truth::Unknown`].
 #[derive(Debug, Clone, PartialEq)]
@@ -215,6 +236,25 @@ impl World {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn occupancy_values_follow_map_servers_thresholds() {
+        for (v, want) in
+            [(0, Truth::Free), (24, Truth::Free), (25, Truth::Unknown), (65, Truth::Unknown)]
+                .into_iter()
+                .chain([
+                    (66, Truth::Occupied),
+                    (100, Truth::Occupied),
+                    (-1, Truth::Unknown),
+                    (101, Truth::Unknown),
+                ])
+        {
+            assert_eq!(Truth::from_occupancy(v), want, "{v}");
+        }
+        for t in [Truth::Free, Truth::Occupied, Truth::Unknown] {
+            assert_eq!(Truth::from_occupancy(t.occupancy()), t);
+        }
+    }
 
     #[test]
     fn reachable_does_not_leak_through_walls() {

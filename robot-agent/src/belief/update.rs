@@ -46,12 +46,13 @@ pub struct MapMismatch {
     pub want: String,
 }
 
-/// ROS OccupancyGrid value → belief state (map_server's thresholds: < 25 free, > 65 occupied).
+/// ROS OccupancyGrid value → belief state, by map_server's thresholds
+/// ([`fare_sim::Truth::from_occupancy`]).
 fn occupancy_state(v: i8) -> CellState {
-    match v {
-        0..25 => CellState::Free,
-        66..=100 => CellState::Occupied,
-        _ => CellState::Unknown,
+    match fare_sim::Truth::from_occupancy(v) {
+        fare_sim::Truth::Free => CellState::Free,
+        fare_sim::Truth::Occupied => CellState::Occupied,
+        fare_sim::Truth::Unknown => CellState::Unknown,
     }
 }
 

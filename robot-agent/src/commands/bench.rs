@@ -93,8 +93,9 @@ impl Protocol {
         cfg.max_steps = ARIADNE_MAX_DECISIONS;
         cfg.node_resolution_m = ARIADNE_NODE_SPACING_PX * px;
         // Coverage is of the observable area (what the simulator measures against).
-        let sim = fare_sim::Simulator::new(world.clone(), cfg.sim);
-        let observable_m2 = sim.metrics().observable_m2;
+        let (_, observable) = fare_sim::simulator::target_area(world, &cfg.sim);
+        let observable_m2 =
+            observable.iter().filter(|o| **o).count() as f64 * world.grid.spec.cell_area_m2();
         let done_m2 = ARIADNE_DONE_UNKNOWN_PX * px * px;
         cfg.complete_coverage = (1.0 - done_m2 / observable_m2.max(done_m2)).max(f64::EPSILON);
     }

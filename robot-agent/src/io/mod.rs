@@ -50,8 +50,8 @@ pub struct Observation {
 /// `map` pooled to planning cells of `cell_m` metres by the map files' rule
 /// ([`fare_sim::mapfile::pool`]: occupied if any cell is, unknown if most are, free
 /// otherwise), so a 0.05 m SLAM grid is planned on as the same map file would be. Values are
-/// read with map_server's thresholds (below 25 free, above 65 occupied, else unknown) and
-/// written back as 0, 100 and −1. A map as coarse as `cell_m` or coarser comes back unchanged.
+/// read with map_server's thresholds ([`fare_sim::Truth::from_occupancy`]) and written back as 0, 100
+/// and −1. A map as coarse as `cell_m` or coarser comes back unchanged.
 /// The geometry was checked where the map came in (the protocol's and the ROS 2 face's limits).
 pub fn pooled(map: &MapUpdateMsg, cell_m: f64) -> MapUpdateMsg {
     use fare_sim::mapfile::pool::{Raster, pool};
@@ -65,15 +65,7 @@ pub fn pooled(map: &MapUpdateMsg, cell_m: f64) -> MapUpdateMsg {
     if spec.resolution_m >= cell_m - 1e-9 || map.cells.len() != spec.len() {
         return map.clone();
     }
-    let cells = map
-        .cells
-        .iter()
-        .map(|&v| match v {
-            0..25 => Truth::Free,
-            66..=100 => Truth::Occupied,
-            _ => Truth::Unknown,
-        })
-        .collect();
+    let cells = map.cells.iter().map(|&v| Truth::from_occupancy(v)).collect();
     let g = pool(&Raster { spec, cells }, cell_m);
     MapUpdateMsg {
         header: map.header.clone(),
@@ -81,15 +73,7 @@ pub fn pooled(map: &MapUpdateMsg, cell_m: f64) -> MapUpdateMsg {
         origin: map.origin,
         width: g.spec.width,
         height: g.spec.height,
-        cells: g
-            .cells
-            .iter()
-            .map(|t| match t {
-                Truth::Free => 0,
-                Truth::Occupied => 100,
-                Truth::Unknown => -1,
-            })
-            .collect(),
+        cells: g.cells.iter().map(|t| t.occupancy()).collect(),
     }
 }
 
