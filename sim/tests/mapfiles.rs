@@ -192,3 +192,74 @@ fn issue_19_the_same_map_at_two_origins_gives_identical_scans_and_moves() {
         assert!((r.1 - runs[0].1).abs() < 1e-9, "{} vs {}", r.1, runs[0].1);
     }
 }
+
+/// A 0.4 m map (kept as it is, no pooling) whose left 8 × 8 cells are the floor and whose
+/// column x = 9 holds one probe pixel per row, `probes[row]` (row 0 = top of the image);
+/// returns the probes' cells as the loader read them, top row first.
+fn read_probes(
+    dir: &Path,
+    mode: &str,
+    negate: u8,
+    floor: [u8; 4],
+    probes: &[[u8; 4]],
+) -> Vec<fare_sim::Truth> {
+    let (w, h) = (10u32, probes.len().max(8) as u32);
+    let mut img = image::RgbaImage::from_pixel(w, h, [0, 0, 0, 255].into());
+    for y in 0..8.min(h) {
+        for x in 0..8 {
+            img.put_pixel(x, y, floor.into());
+        }
+    }
+    for (y, p) in probes.iter().enumerate() {
+        img.put_pixel(9, y as u32, (*p).into());
+    }
+    img.save(dir.join("m.png")).unwrap();
+    let p = dir.join("map.yaml");
+    std::fs::write(
+        &p,
+        format!(
+            "image: m.png\nmode: {mode}\nresolution: 0.4\norigin: [0.0, 0.0, 0.0]\nnegate: {negate}\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"
+        ),
+    )
+    .unwrap();
+    let world = World::from_path(&p, &MapOptions::default()).unwrap();
+    assert_eq!(world.grid.spec.resolution_m, 0.4);
+    (0..probes.len())
+        .map(|row| world.grid.state(fare_sim::CellIndex::new(9, (h as usize - 1 - row) as i64)))
+        .collect()
+}
+
+#[test]
+fn issue_12_scale_and_raw_modes_read_the_pixels_as_map_server_does() {
+    use fare_sim::Truth::{Free, Occupied, Unknown};
+    let dir = tempfile::tempdir().unwrap();
+    let grey = |v: u8, a: u8| [v, v, v, a];
+    // scale: occupancy (255 − v)/255 against the thresholds; any transparency is unknown.
+    let scale = read_probes(
+        dir.path(),
+        "scale",
+        0,
+        grey(254, 255),
+        &[grey(0, 255), grey(254, 255), grey(128, 255), grey(254, 100), grey(0, 0)],
+    );
+    assert_eq!(scale, [Occupied, Free, Unknown, Unknown, Unknown]);
+    // trinary ignores alpha (only scale reads it); negate flips the occupancy.
+    let trinary = read_probes(dir.path(), "trinary", 1, grey(0, 255), &[grey(254, 100)]);
+    assert_eq!(trinary, [Occupied]);
+    // raw: the value is the occupancy in percent, negate does not apply, > 100 is unknown.
+    let raw = read_probes(
+        dir.path(),
+        "raw",
+        1,
+        grey(0, 255),
+        &[
+            grey(100, 255),
+            grey(0, 255),
+            grey(50, 255),
+            grey(66, 255),
+            grey(19, 255),
+            grey(255, 255),
+        ],
+    );
+    assert_eq!(raw, [Occupied, Free, Unknown, Occupied, Free, Unknown]);
+}
