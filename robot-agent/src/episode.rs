@@ -125,10 +125,16 @@ impl Episode {
             match d.choice {
                 None => self.done = Some(DoneReason::NoUtility),
                 Some(c) => {
-                    let to = self.agent.model.graph.node(c.waypoint).pos;
+                    // The oracle drives its own route on the ground truth; every explorer
+                    // moves to a neighbouring viewpoint.
+                    let planned = self.agent.route_point();
+                    let to = planned.unwrap_or_else(|| self.agent.model.graph.node(c.waypoint).pos);
                     let from = self.sim.pose();
                     self.pending = self.sim.move_along(&[to])?;
-                    self.agent.arrive(c.waypoint);
+                    match planned {
+                        Some(p) => self.agent.relocate(p),
+                        None => self.agent.arrive(c.waypoint),
+                    }
                     self.trajectory.push(to);
                     self.record_move(from, to);
                 }

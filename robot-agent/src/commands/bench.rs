@@ -1,7 +1,8 @@
 //! `robot-agent bench`: every planner on the same worlds and start poses, several seeds,
 //! in parallel across cores; writes `results.csv` (one row per episode, failures included)
 //! and `table.md` (mean ± std of distance and time per world and planner, success rate,
-//! decision time and its per-stage split), `coverage_<world>.png` (explored fraction against
+//! decision time and its per-stage split, and — when `oracle` is among the planners — each
+//! planner's distance as a multiple of the oracle's on the same episodes, "× oracle"), `coverage_<world>.png` (explored fraction against
 //! distance, mean and min–max band per planner) and one trajectory picture per world and
 //! planner (first seed, or first map).
 //!
@@ -360,8 +361,8 @@ fn episode(
     let spec = ScenarioSpec { config: args.config.clone(), ..ScenarioSpec::new(job.world.clone()) };
     let Scenario { world, config: mut cfg } = spec.build()?;
     protocol.apply(&mut cfg, &world);
-    let mut ep =
-        Episode::new(world, &cfg, job.planner.build_with(&cfg.planner, args.model.as_deref())?);
+    let planner = job.planner.build_for(&world, &cfg, args.model.as_deref())?;
+    let mut ep = Episode::new(world, &cfg, planner);
     let done = ep.run_planned(|_| {})?;
     let summary = RunSummary::from_episode(&ep, job.seed, done, cfg.node_resolution_m);
     let first = match first_world {
@@ -444,7 +445,8 @@ fn mean_std(v: &[f64]) -> (f64, f64) {
 }
 
 /// The paper-style table: one row per world (or maps folder) and planner, in the order
-/// given; distance and time over successful runs, success over all runs.
+/// given; distance and time over successful runs, success over all runs; "× oracle" (only
+/// when the oracle ran) from [`oracle_ratio`].
 fn table(
     jobs: &[Job],
     runs: &[(Job, RunSummary)],
@@ -484,15 +486,24 @@ fn table(
         t,
         "Distance and time: mean ± std over successful runs: {success}. Retraced: mean distance travelled along edges the robot had already travelled (either way), and its mean share of the distance. Success: successful runs / runs (failures and errors count against it). Decision time per stage, mean ms: graph = viewpoint graph + utility + shortest paths; policy = the planner's choice.\n"
     );
+    let oracle = planners.contains(&PlannerKind::Oracle);
+    if oracle {
+        let _ = writeln!(
+            t,
+            "× oracle: the planner's mean distance ÷ the oracle's on the same episodes (the worlds and seeds, or maps, where both succeeded; — where there are none). The oracle is no explorer: it is given the whole map in advance and drives a set cover of the observable area toured by path length, the limit the other rows are measured against.\n"
+        );
+    }
     let px_head = if pixels { " distance (px) |" } else { "" };
+    let oracle_head = if oracle { " × oracle |" } else { "" };
     let _ = writeln!(
         t,
-        "| world | planner | distance (m) |{px_head} retraced (m, share) | time (s) | success | steps | decision ms | mapping | graph | communities | guidance | policy |"
+        "| world | planner | distance (m) |{px_head}{oracle_head} retraced (m, share) | time (s) | success | steps | decision ms | mapping | graph | communities | guidance | policy |"
     );
     let _ = writeln!(
         t,
-        "|---|---|---|{}---|---|---|---|---|---|---|---|---|---|",
-        if pixels { "---|" } else { "" }
+        "|---|---|---|{}{}---|---|---|---|---|---|---|---|---|---|",
+        if pixels { "---|" } else { "" },
+        if oracle { "---|" } else { "" }
     );
     for g in groups {
         for &p in planners {
@@ -521,9 +532,17 @@ fn table(
             } else {
                 String::new()
             };
+            let times_oracle = if oracle {
+                match oracle_ratio(runs, g, p, protocol) {
+                    Some(r) => format!(" {r:.2} |"),
+                    None => " — |".to_string(),
+                }
+            } else {
+                String::new()
+            };
             let _ = writeln!(
                 t,
-                "| {g} | {p} | {d:.1} ± {ds:.1} |{px} {rt:.1} ({:.0} %) | {tm:.1} ± {ts:.1} | {}/{n} | {st:.0} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |",
+                "| {g} | {p} | {d:.1} ± {ds:.1} |{px}{times_oracle} {rt:.1} ({:.0} %) | {tm:.1} ± {ts:.1} | {}/{n} | {st:.0} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |",
                 rs_share * 100.0,
                 ok.len(),
                 all(|r| r.decision_ms_mean),
@@ -536,6 +555,33 @@ fn table(
         }
     }
     t
+}
+
+/// Mean distance of `planner` ÷ mean distance of the oracle in group `g`, over the episodes
+/// (world and seed, or map) where both succeeded; `None` where there are none.
+fn oracle_ratio(
+    runs: &[(Job, RunSummary)],
+    g: &str,
+    planner: PlannerKind,
+    protocol: Protocol,
+) -> Option<f64> {
+    let ok = |p: PlannerKind| {
+        runs.iter().filter(move |(j, s)| {
+            j.group == g && j.planner == p && protocol.succeeded(s.done_reason)
+        })
+    };
+    let (mut mine, mut theirs) = (0.0, 0.0);
+    let mut n = 0;
+    for (j, s) in ok(planner) {
+        if let Some((_, o)) =
+            ok(PlannerKind::Oracle).find(|(o, _)| o.world == j.world && o.seed == j.seed)
+        {
+            mine += s.distance_m;
+            theirs += o.distance_m;
+            n += 1;
+        }
+    }
+    (n > 0 && theirs > 0.0).then(|| mine / theirs)
 }
 
 #[cfg(test)]
@@ -576,5 +622,73 @@ mod tests {
         let planners = PlannerKind::ALL.to_vec();
         check_args(&a, &planners).unwrap();
         assert_eq!(plan(&a, &planners).unwrap().1[0].seed, u64::MAX);
+    }
+
+    /// Issue 13: "× oracle" is the ratio of the mean distances in results.csv (every run
+    /// succeeds here, so the same episodes are the table's), and the oracle's own row is 1.
+    #[test]
+    fn issue_13_times_oracle_is_the_ratio_of_the_csv_means() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("b");
+        let a = args(&[
+            "--quiet",
+            "--worlds",
+            "forest",
+            "--size",
+            "small",
+            "--runs",
+            "2",
+            "--planners",
+            "greedy,oracle",
+            "--jobs",
+            "2",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        run(&a).unwrap();
+        let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+        let mean = |planner: &str| {
+            let d: Vec<f64> = csv
+                .lines()
+                .skip(1)
+                .map(|l| l.split(',').collect::<Vec<_>>())
+                .filter(|f| f[2] == planner)
+                .map(|f| {
+                    assert_eq!(f[10], "complete", "{f:?}");
+                    f[3].parse::<f64>().unwrap()
+                })
+                .collect();
+            assert_eq!(d.len(), 2);
+            d.iter().sum::<f64>() / 2.0
+        };
+        let (g, o) = (mean("greedy"), mean("oracle"));
+        assert!(o < g, "oracle {o} m, greedy {g} m");
+        let table = std::fs::read_to_string(out.join("table.md")).unwrap();
+        let rows: Vec<Vec<&str>> = table
+            .lines()
+            .filter(|l| l.starts_with('|'))
+            .map(|l| l.split('|').map(str::trim).collect())
+            .collect();
+        let col = rows[0].iter().position(|c| *c == "× oracle").expect("a × oracle column");
+        let cell = |planner: &str| rows.iter().find(|r| r[2] == planner).unwrap()[col];
+        assert_eq!(cell("greedy"), format!("{:.2}", g / o));
+        assert_eq!(cell("oracle"), "1.00");
+        // Without the oracle there is no column.
+        let out2 = dir.path().join("c");
+        let a = args(&[
+            "--quiet",
+            "--worlds",
+            "forest",
+            "--size",
+            "small",
+            "--runs",
+            "1",
+            "--planners",
+            "greedy",
+            "--out",
+            out2.to_str().unwrap(),
+        ]);
+        run(&a).unwrap();
+        assert!(!std::fs::read_to_string(out2.join("table.md")).unwrap().contains("oracle"));
     }
 }

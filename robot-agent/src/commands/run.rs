@@ -91,6 +91,8 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
         if args.reasoner == RunReasoner::None { PlannerKind::Greedy } else { PlannerKind::Guided };
     let planner = args.planner.unwrap_or(default_planner);
     let cfg = AgentConfig::load(ConfigBase::Map, args.config.as_deref())?;
+    // Built before anything goes on the network, so a planner that cannot run here fails first.
+    let planner_box = planner.build_with(&cfg.planner, None)?;
     // Every file is checked before anything is declared on the network.
     let ros2_cfg = (args.io == IoKind::Ros2)
         .then(|| Ros2Config::load(args.ros2_config.as_deref()))
@@ -136,12 +138,7 @@ pub fn run(args: &RunArgs) -> Result<RunReport> {
         resolution_m: map.resolution_m,
         origin: Point2::new(map.origin.x, map.origin.y),
     };
-    let mut agent = Agent::new(
-        spec,
-        Point2::new(pose.x, pose.y),
-        &cfg,
-        planner.build_with(&cfg.planner, None)?,
-    );
+    let mut agent = Agent::new(spec, Point2::new(pose.x, pose.y), &cfg, planner_box);
     tracing::info!(robot = %args.robot_id, width = map.width, height = map.height, "robot connected");
     let guidance = link.as_mut().map(|l| l as &mut dyn GuidanceSource);
     let done_reason =

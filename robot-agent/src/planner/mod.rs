@@ -16,7 +16,10 @@
 //!   tree in a local horizon picks the branch with the best gain per metre; when local gain is
 //!   exhausted, the robot relocates along the viewpoint graph to the best remaining frontier;
 //! - [`rl`]: the attention policy (`rl` on local guidance only, `fare` steered by the
-//!   reasoner's global path).
+//!   reasoner's global path);
+//! - [`oracle`]: no explorer but the known-map limit: given the whole ground-truth map, it
+//!   drives a set cover of the observable area toured by path length (the "× oracle" of the
+//!   benchmark table).
 //!
 //! Helpers shared by planners: [`tour`] (open travelling-salesman tours) and [`visibility`]
 //! (which frontier points a position sees).
@@ -26,15 +29,18 @@ pub mod greedy;
 pub mod guided;
 pub mod loop_guard;
 pub mod nearest;
+pub mod oracle;
 pub mod rl;
 pub mod tare;
 pub mod tour;
 pub mod visibility;
 
-use crate::error::Result;
+use crate::config::AgentConfig;
+use crate::error::{Error, Result};
 use crate::graph::NodeId;
 use crate::policy::Policy;
 use crate::world_model::PlanView;
+use fare_sim::{Point2, World};
 use std::fmt;
 use std::path::Path;
 
@@ -59,6 +65,13 @@ pub trait Planner: Send {
     /// reasoner, and `explore` defaults to one).
     fn follows_reasoner(&self) -> bool {
         false
+    }
+
+    /// For a planner that plans on the ground truth instead of the viewpoint graph (only
+    /// [`oracle`]): the point to move to in a straight line for the choice just made, taken
+    /// off its route. `None` (the default, every explorer): move to the chosen waypoint.
+    fn route_point(&mut self) -> Option<Point2> {
+        None
     }
 
     /// A boxed copy (planners may keep state between decisions).
@@ -96,6 +109,10 @@ pub enum PlannerKind {
     Rl,
     /// The attention policy steered by the reasoner's path (`rl::RlPlanner`).
     Fare,
+    /// No explorer: the known-map limit. Given the whole ground-truth map in advance, it
+    /// drives a set cover of the observable area toured by path length (`oracle::Oracle`);
+    /// the simulator only (explore, bench).
+    Oracle,
 }
 
 /// Parameters of the planners that have any (`[planner.*]` in the planner TOML).
@@ -110,7 +127,7 @@ pub struct PlannerParams {
 
 impl PlannerKind {
     /// All planners, in a fixed order (the order of tables and chart colours).
-    pub const ALL: [PlannerKind; 7] = [
+    pub const ALL: [PlannerKind; 8] = [
         PlannerKind::Nearest,
         PlannerKind::Greedy,
         PlannerKind::Guided,
@@ -118,6 +135,7 @@ impl PlannerKind {
         PlannerKind::Dsvp,
         PlannerKind::Rl,
         PlannerKind::Fare,
+        PlannerKind::Oracle,
     ];
 
     /// Name on the command line.
@@ -130,6 +148,7 @@ impl PlannerKind {
             PlannerKind::Dsvp => "dsvp",
             PlannerKind::Rl => "rl",
             PlannerKind::Fare => "fare",
+            PlannerKind::Oracle => "oracle",
         }
     }
 
@@ -144,8 +163,30 @@ impl PlannerKind {
         self.build_with(&PlannerParams::default(), None)
     }
 
+    /// A fresh planner of this kind for an episode on `world` under `cfg` (its planner
+    /// parameters, sensor and episode rules); learned planners load `model` (or the shipped
+    /// one). Only the oracle reads `world`: the ground truth reaches no other planner.
+    ///
+    /// # Errors
+    /// A model that cannot be loaded.
+    pub fn build_for(
+        self,
+        world: &World,
+        cfg: &AgentConfig,
+        model: Option<&Path>,
+    ) -> Result<Box<dyn Planner>> {
+        match self {
+            PlannerKind::Oracle => Ok(Box::new(oracle::Oracle::plan(world, cfg))),
+            _ => self.build_with(&cfg.planner, model),
+        }
+    }
+
     /// A fresh planner of this kind with the given parameters (from the planner TOML);
     /// learned planners load `model` (or the shipped one).
+    ///
+    /// # Errors
+    /// A model that cannot be loaded; [`Error::Argument`] for the oracle, which needs the
+    /// ground-truth map ([`build_for`](Self::build_for)).
     pub fn build_with(
         self,
         params: &PlannerParams,
@@ -163,6 +204,14 @@ impl PlannerKind {
             PlannerKind::Dsvp => Box::new(dsvp::DsvpLike::new(params.dsvp)),
             PlannerKind::Rl => Box::new(rl::RlPlanner::new(policy()?, false)),
             PlannerKind::Fare => Box::new(rl::RlPlanner::new(policy()?, true)),
+            PlannerKind::Oracle => {
+                return Err(Error::Argument {
+                    flag: "--planner",
+                    problem: "oracle plans on the ground-truth map, so it runs only in the \
+                          simulator (explore, bench)"
+                        .into(),
+                });
+            }
         })
     }
 }

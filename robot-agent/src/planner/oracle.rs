@@ -1,0 +1,553 @@
+//! `oracle`: the known-map limit every planner is measured against. **It is no explorer**: it
+//! is handed the whole ground-truth map before the episode starts, which no robot has.
+//!
+//! From the map it plans, once, a route that sees everything the episode asks to be seen,
+//! under the rules every planner lives by (the same sensor, range and line of sight —
+//! [`fare_sim::lidar`]'s beams —, the same footprint, the same observable area,
+//! [`fare_sim::simulator::target_area`]):
+//!
+//! 1. **viewpoints** by a greedy set cover of the observable cells: candidates on a lattice of
+//!    reachable cells ([`CANDIDATE_SPACING_M`]; every reachable cell if the lattice cannot
+//!    reach the target), each seeing exactly what a scan from it reveals; the cover stops at
+//!    the episode's `complete_coverage` (the stop rule), counting the start's scan as seen;
+//! 2. **tour** from the start by path length ([`super::tour`]: nearest neighbour, 2-opt,
+//!    Or-opt), on path lengths over the reachable cells (8-connected Dijkstra, no corner
+//!    cutting), legs drawn straight where the footprint fits (string pulling);
+//! 3. **prune and repeat**: the route is driven in a copy of the simulator; viewpoints whose
+//!    own scan adds nothing that the rest of the route does not also see, and viewpoints
+//!    after the point where the episode would end, are dropped, the cover is topped up with
+//!    what the drive missed, and the rest re-toured, for [`ROUNDS`] rounds; the route that
+//!    completes in the shortest distance is kept.
+//!
+//! The episode then drives that route like any other ([`Planner::route_point`]): one straight
+//! segment per decision, at most the longest viewpoint-graph edge (2√2 lattice steps) long,
+//! measured, stopped (complete, decision cap) and scored by the same episode code as every
+//! planner. It never looks at the [`PlanView`] it is given; the ground truth reaches it only
+//! through [`Oracle::plan`], which `bench` and `explore` call with the scenario's world
+//! ([`super::PlannerKind::build_for`]), so no other planner can see it.
+
+use super::tour::{TourCosts, open_tour};
+use super::{Choice, Planner};
+use crate::config::AgentConfig;
+use crate::world_model::PlanView;
+use fare_sim::grid::trace_segment;
+use fare_sim::lidar::cast_scan;
+use fare_sim::{CellIndex, GridSpec, Point2, Simulator, World};
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, HashMap, VecDeque};
+
+/// Spacing of the candidate viewpoints, metres (rounded to whole cells, at least one).
+pub const CANDIDATE_SPACING_M: f64 = 0.8;
+
+/// Rounds of drive, prune, top up and re-tour after the first tour.
+pub const ROUNDS: usize = 4;
+
+/// What the plan looked like (for tests and logs).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlanStats {
+    /// Viewpoints on the kept route.
+    pub viewpoints: usize,
+    /// Straight moves on the kept route (decisions it takes at most).
+    pub moves: usize,
+    /// Distance the kept route takes to end the episode in the planning simulator, metres.
+    pub distance_m: f64,
+    /// Whether the kept route reaches `complete_coverage` within the decision cap.
+    pub completes: bool,
+}
+
+/// The known-map limit (see the module docs): a planned route, driven one move per decision.
+#[derive(Debug, Clone)]
+pub struct Oracle {
+    moves: VecDeque<Point2>,
+    stats: PlanStats,
+}
+
+impl Oracle {
+    /// Plans the route on the ground truth `world` under the episode rules of `cfg` (sensor,
+    /// footprint, `complete_coverage`, decision cap, viewpoint spacing).
+    pub fn plan(world: &World, cfg: &AgentConfig) -> Self {
+        let p = Problem::new(world, cfg);
+        let mut viewpoints = p.cover(&p.start_seen(), &[]);
+        let mut best: Option<Drive> = None;
+        for round in 0..=ROUNDS {
+            let order = p.tour(&viewpoints);
+            viewpoints = order.iter().map(|&k| viewpoints[k]).collect();
+            let drive = p.drive(&viewpoints);
+            let better = best.as_ref().is_none_or(|b| drive.better_than(b));
+            let next = p.revise(&viewpoints, &drive);
+            if better {
+                best = Some(drive);
+            }
+            if round == ROUNDS || next == viewpoints {
+                break;
+            }
+            viewpoints = next;
+        }
+        let best = best.unwrap_or_default();
+        let stats = PlanStats {
+            viewpoints: best.viewpoints,
+            moves: best.moves.len(),
+            distance_m: best.distance_m,
+            completes: best.completes,
+        };
+        tracing::debug!(?stats, "oracle route planned");
+        Self { moves: best.moves.into(), stats }
+    }
+
+    /// What the plan looked like.
+    pub fn stats(&self) -> PlanStats {
+        self.stats
+    }
+}
+
+impl Planner for Oracle {
+    fn name(&self) -> &'static str {
+        "oracle"
+    }
+
+    /// Stays on the robot's node while moves are left (the episode drives
+    /// [`route_point`](Planner::route_point)); `None` once the route is driven.
+    fn choose(&mut self, view: &PlanView<'_>) -> Option<Choice> {
+        self.moves.front().map(|_| Choice { waypoint: view.robot, goal: view.robot })
+    }
+
+    fn route_point(&mut self) -> Option<Point2> {
+        self.moves.pop_front()
+    }
+
+    fn clone_box(&self) -> Box<dyn Planner> {
+        Box::new(self.clone())
+    }
+}
+
+/// The planning problem: the ground truth, the target area and the rules.
+struct Problem {
+    sim: Simulator,
+    spec: GridSpec,
+    reachable: Vec<bool>,
+    observable: Vec<bool>,
+    /// Observable cells that must be seen (the episode's `complete_coverage`).
+    need: usize,
+    start: Point2,
+    complete: f64,
+    max_steps: u32,
+    /// The longest move per decision, metres.
+    max_move_m: f64,
+    /// Candidate viewpoints (cell indices) and what each one's scan reveals, sorted.
+    candidates: Vec<(usize, Vec<u32>)>,
+    /// Whether `candidates` holds every reachable cell yet.
+    all_candidates: std::cell::Cell<bool>,
+    extra: std::cell::RefCell<Vec<(usize, Vec<u32>)>>,
+    /// Path lengths to every cell, per viewpoint cell (filled as needed).
+    dist: std::cell::RefCell<HashMap<usize, Vec<f32>>>,
+}
+
+/// A route driven in the planning simulator.
+#[derive(Debug, Clone, Default)]
+struct Drive {
+    /// The moves up to the end of the episode.
+    moves: Vec<Point2>,
+    viewpoints: usize,
+    distance_m: f64,
+    completes: bool,
+    /// Per viewpoint of the route, what its own scan (on arrival) revealed; `None` for one
+    /// not reached before the episode ended.
+    own: Vec<Option<Vec<u32>>>,
+    /// Per cell, how many scans of the drive revealed it.
+    times: Vec<u16>,
+}
+
+impl Drive {
+    fn better_than(&self, other: &Drive) -> bool {
+        (self.completes, Reverse(ordered(self.distance_m)))
+            > (other.completes, Reverse(ordered(other.distance_m)))
+    }
+}
+
+/// A non-negative finite length as an orderable key.
+fn ordered(x: f64) -> u64 {
+    x.max(0.0).to_bits()
+}
+
+impl Problem {
+    fn new(world: &World, cfg: &AgentConfig) -> Self {
+        let sim = Simulator::new(world.clone(), cfg.sim);
+        let spec = world.grid.spec;
+        let reachable = sim.reachable().to_vec();
+        let observable = sim.observable().to_vec();
+        let count = observable.iter().filter(|o| **o).count();
+        let need = (cfg.complete_coverage * count as f64).ceil() as usize;
+        let stride = (CANDIDATE_SPACING_M / spec.resolution_m).round().max(1.0) as i64;
+        let mut p = Self {
+            sim,
+            spec,
+            reachable,
+            observable,
+            need: need.min(count),
+            start: world.start,
+            complete: cfg.complete_coverage,
+            max_steps: cfg.max_steps,
+            max_move_m: 2.0 * std::f64::consts::SQRT_2 * cfg.node_resolution_m,
+            candidates: Vec::new(),
+            all_candidates: std::cell::Cell::new(false),
+            extra: Default::default(),
+            dist: Default::default(),
+        };
+        p.candidates = (0..spec.len())
+            .filter(|&i| {
+                let c = spec.cell_of_index(i);
+                p.reachable[i] && c.x % stride == 0 && c.y % stride == 0
+            })
+            .map(|i| (i, p.sees(spec.center(spec.cell_of_index(i)))))
+            .collect();
+        p
+    }
+
+    /// The observable cells a scan from `at` reveals, sorted.
+    fn sees(&self, at: Point2) -> Vec<u32> {
+        let scan = cast_scan(&self.sim.world().grid, at, &self.sim.config().lidar);
+        self.revealed(&scan)
+    }
+
+    fn revealed(&self, scan: &fare_sim::Scan) -> Vec<u32> {
+        let mut v: Vec<u32> = scan
+            .beams
+            .iter()
+            .flat_map(|b| b.revealed_cells(&self.spec, scan.origin))
+            .filter_map(|(c, _)| self.spec.index(c))
+            .filter(|&i| self.observable[i])
+            .map(|i| i as u32)
+            .collect();
+        v.sort_unstable();
+        v.dedup();
+        v
+    }
+
+    /// Observable cells the first scan (at the start) reveals.
+    fn start_seen(&self) -> Vec<bool> {
+        let mut seen = vec![false; self.spec.len()];
+        for i in self.sees(self.start) {
+            seen[i as usize] = true;
+        }
+        seen
+    }
+
+    /// `keep` plus a greedy set cover (lazy gains) of what `seen` and `keep` leave unseen,
+    /// until `need` observable cells are seen; falls back to every reachable cell as a
+    /// candidate when the lattice runs out.
+    fn cover(&self, seen: &[bool], keep: &[usize]) -> Vec<usize> {
+        let mut covered = seen.to_vec();
+        let mut have = covered.iter().filter(|c| **c).count();
+        let mut chosen: Vec<usize> = keep.to_vec();
+        let vis_of = |cell: usize| -> Vec<u32> {
+            self.candidates
+                .iter()
+                .chain(self.extra.borrow().iter())
+                .find(|(c, _)| *c == cell)
+                .map_or_else(
+                    || self.sees(self.spec.center(self.spec.cell_of_index(cell))),
+                    |x| x.1.clone(),
+                )
+        };
+        for &k in keep {
+            for i in vis_of(k) {
+                if !std::mem::replace(&mut covered[i as usize], true) {
+                    have += 1;
+                }
+            }
+        }
+        for pass in 0..2 {
+            if have >= self.need {
+                break;
+            }
+            if pass == 1 {
+                self.add_all_candidates();
+            }
+            let extra = self.extra.borrow();
+            let pool: Vec<&(usize, Vec<u32>)> =
+                self.candidates.iter().chain(extra.iter()).collect();
+            let gain =
+                |v: &[u32], covered: &[bool]| v.iter().filter(|&&i| !covered[i as usize]).count();
+            let mut heap: BinaryHeap<(usize, Reverse<usize>)> = pool
+                .iter()
+                .enumerate()
+                .map(|(k, (_, v))| (gain(v, &covered), Reverse(k)))
+                .filter(|(g, _)| *g > 0)
+                .collect();
+            while have < self.need {
+                let Some((g, Reverse(k))) = heap.pop() else { break };
+                let now = gain(&pool[k].1, &covered);
+                if now == 0 {
+                    continue;
+                }
+                if now < g && heap.peek().is_some_and(|&(top, _)| top > now) {
+                    heap.push((now, Reverse(k)));
+                    continue;
+                }
+                for &i in &pool[k].1 {
+                    covered[i as usize] = true;
+                }
+                have += now;
+                chosen.push(pool[k].0);
+            }
+        }
+        chosen
+    }
+
+    /// Adds every reachable cell not on the lattice as a candidate (once).
+    fn add_all_candidates(&self) {
+        if self.all_candidates.replace(true) {
+            return;
+        }
+        let on_lattice: std::collections::HashSet<usize> =
+            self.candidates.iter().map(|(c, _)| *c).collect();
+        let more: Vec<(usize, Vec<u32>)> = (0..self.spec.len())
+            .filter(|i| self.reachable[*i] && !on_lattice.contains(i))
+            .map(|i| (i, self.sees(self.spec.center(self.spec.cell_of_index(i)))))
+            .collect();
+        self.extra.borrow_mut().extend(more);
+    }
+
+    /// Path lengths from `cell` to every cell over reachable cells, metres (infinite where
+    /// unreachable): 8-connected, a diagonal step only between two reachable orthogonal
+    /// neighbours.
+    fn dist_from(&self, cell: usize) -> Vec<f32> {
+        if let Some(d) = self.dist.borrow().get(&cell) {
+            return d.clone();
+        }
+        let (w, h) = (self.spec.width as i64, self.spec.height as i64);
+        let mut d = vec![f32::INFINITY; self.spec.len()];
+        let mut heap = BinaryHeap::new();
+        d[cell] = 0.0;
+        heap.push(Reverse((0u32, cell)));
+        let res = self.spec.resolution_m as f32;
+        let ok = |x: i64, y: i64| {
+            x >= 0 && y >= 0 && x < w && y < h && self.reachable[(y * w + x) as usize]
+        };
+        while let Some(Reverse((bits, i))) = heap.pop() {
+            let di = f32::from_bits(bits);
+            if di > d[i] {
+                continue;
+            }
+            let (x, y) = ((i as i64) % w, (i as i64) / w);
+            for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)] {
+                let (nx, ny) = (x + dx, y + dy);
+                if !ok(nx, ny) || (dx != 0 && dy != 0 && !(ok(x + dx, y) && ok(x, y + dy))) {
+                    continue;
+                }
+                let step = if dx != 0 && dy != 0 { std::f32::consts::SQRT_2 } else { 1.0 };
+                let n = (ny * w + nx) as usize;
+                let nd = di + step * res;
+                if nd < d[n] {
+                    d[n] = nd;
+                    heap.push(Reverse((nd.to_bits(), n)));
+                }
+            }
+        }
+        self.dist.borrow_mut().insert(cell, d.clone());
+        d
+    }
+
+    fn start_cell(&self) -> usize {
+        self.spec.index(self.spec.cell_at(self.start)).unwrap_or(0)
+    }
+
+    /// An open tour of `viewpoints` from the start by path length (indices into it).
+    fn tour(&self, viewpoints: &[usize]) -> Vec<usize> {
+        let dists: Vec<Vec<f32>> = viewpoints.iter().map(|&v| self.dist_from(v)).collect();
+        let from_start = dists.iter().map(|d| d[self.start_cell()] as f64).collect();
+        let costs = TourCosts::new(from_start, |i, j| dists[i][viewpoints[j]] as f64, None);
+        open_tour(&costs)
+    }
+
+    /// Whether the straight segment `a`–`b` stays on reachable cells.
+    fn clear(&self, a: Point2, b: Point2) -> bool {
+        trace_segment(&self.spec, a, b)
+            .all(|s| self.spec.index(s.cell).is_some_and(|i| self.reachable[i]))
+    }
+
+    /// The shortest path from `from` to the centre of cell `to` over reachable cells, pulled
+    /// straight where the footprint fits: the points after `from`.
+    fn leg(&self, from: Point2, to: usize) -> Vec<Point2> {
+        let d = self.dist_from(to);
+        let w = self.spec.width as i64;
+        let mut cells = vec![];
+        let mut at = self.spec.index(self.spec.cell_at(from)).unwrap_or(to);
+        if !d[at].is_finite() {
+            return vec![];
+        }
+        // Walk down the distance field towards `to`.
+        while at != to {
+            let (x, y) = ((at as i64) % w, (at as i64) / w);
+            let next = [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)]
+                .iter()
+                .filter_map(|&(dx, dy)| {
+                    let c = CellIndex::new(x + dx, y + dy);
+                    let n = self.spec.index(c)?;
+                    let diag = dx != 0 && dy != 0;
+                    let side = |cx, cy| {
+                        self.spec.index(CellIndex::new(cx, cy)).is_some_and(|k| self.reachable[k])
+                    };
+                    if !self.reachable[n] || (diag && !(side(x + dx, y) && side(x, y + dy))) {
+                        return None;
+                    }
+                    let step = if diag { std::f32::consts::SQRT_2 } else { 1.0 };
+                    Some((d[n] + step * self.spec.resolution_m as f32, n))
+                })
+                .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            match next {
+                Some((_, n)) if d[n] < d[at] => at = n,
+                _ => break,
+            }
+            cells.push(at);
+        }
+        let pts: Vec<Point2> =
+            cells.iter().map(|&i| self.spec.center(self.spec.cell_of_index(i))).collect();
+        // String pulling: from each anchor, straight to the last point still in sight.
+        let mut out = Vec::new();
+        let mut anchor = from;
+        let mut k = 0;
+        while k < pts.len() {
+            let mut j = k;
+            while j + 1 < pts.len() && self.clear(anchor, pts[j + 1]) {
+                j += 1;
+            }
+            out.push(pts[j]);
+            anchor = pts[j];
+            k = j + 1;
+        }
+        out
+    }
+
+    /// Drives the route through `viewpoints` (in order) in a copy of the simulator, as the
+    /// episode will: a scan at the start, one straight move per decision, stopping at
+    /// `complete_coverage` or the decision cap.
+    fn drive(&self, viewpoints: &[usize]) -> Drive {
+        let mut sim = self.sim.clone();
+        let mut scans: Vec<(Option<usize>, fare_sim::Scan)> = vec![(None, sim.scan())];
+        let mut out = Drive { viewpoints: 0, ..Drive::default() };
+        let mut pos = self.start;
+        let done = |sim: &Simulator| {
+            sim.coverage() >= self.complete || sim.metrics().steps >= self.max_steps
+        };
+        'route: for (k, &v) in viewpoints.iter().enumerate() {
+            if done(&sim) {
+                break;
+            }
+            let leg = self.leg(pos, v);
+            for (n, &p) in leg.iter().enumerate() {
+                let pieces = (pos.distance(p) / self.max_move_m).ceil().max(1.0) as usize;
+                for s in 1..=pieces {
+                    if done(&sim) {
+                        break 'route;
+                    }
+                    let q = if s == pieces { p } else { pos.lerp(p, s as f64 / pieces as f64) };
+                    let Ok(taken) = sim.move_along(&[q]) else { break 'route };
+                    out.moves.push(q);
+                    let last = n + 1 == leg.len() && s == pieces;
+                    let count = taken.len();
+                    for (m, scan) in taken.into_iter().enumerate() {
+                        scans.push(((last && m + 1 == count).then_some(k), scan));
+                    }
+                }
+                pos = p;
+            }
+            out.viewpoints = k + 1;
+        }
+        out.completes = sim.coverage() >= self.complete;
+        out.distance_m = sim.metrics().distance_m;
+        // How many scans revealed each observable cell.
+        let mut times = vec![0u16; self.spec.len()];
+        let revealed: Vec<(Option<usize>, Vec<u32>)> =
+            scans.iter().map(|(k, s)| (*k, self.revealed(s))).collect();
+        for (_, cells) in &revealed {
+            for &i in cells {
+                times[i as usize] = times[i as usize].saturating_add(1);
+            }
+        }
+        out.own = vec![None; viewpoints.len()];
+        for (k, cells) in revealed.into_iter().filter_map(|(k, c)| k.map(|k| (k, c))) {
+            out.own[k] = Some(cells);
+        }
+        out.times = times;
+        out
+    }
+
+    /// The next round's viewpoints: the drive's without those not reached before the episode
+    /// ended and those whose own scan saw nothing that another scan of the drive did not also
+    /// see (dropped one at a time, later first, each drop taking its scan's sightings off the
+    /// count, so two that only see each other's cells do not both go), topped up by a cover of
+    /// what is then left unseen when the drive did not complete.
+    fn revise(&self, viewpoints: &[usize], drive: &Drive) -> Vec<usize> {
+        let mut times = drive.times.clone();
+        let mut keep = vec![false; viewpoints.len()];
+        for k in (0..viewpoints.len()).rev() {
+            let Some(own) = &drive.own[k] else { continue };
+            if own.iter().all(|&i| times[i as usize] >= 2) {
+                for &i in own {
+                    times[i as usize] -= 1;
+                }
+            } else {
+                keep[k] = true;
+            }
+        }
+        let kept: Vec<usize> =
+            viewpoints.iter().zip(&keep).filter(|(_, k)| **k).map(|(&v, _)| v).collect();
+        if drive.completes {
+            return kept;
+        }
+        let seen: Vec<bool> = times.iter().map(|&t| t > 0).collect();
+        self.cover(&seen, &kept)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::episode::{DoneReason, Episode};
+    use crate::planner::PlannerKind;
+    use crate::scenario::{ScenarioSpec, WorldSource};
+    use fare_sim::generate::WorldSize;
+
+    /// Runs `planner` on `world` as bench does; returns the episode's end and distance.
+    fn run(world: &WorldSource, planner: PlannerKind) -> (DoneReason, f64, Option<PlanStats>) {
+        let s = ScenarioSpec::new(world.clone()).build().unwrap();
+        let stats =
+            (planner == PlannerKind::Oracle).then(|| Oracle::plan(&s.world, &s.config).stats());
+        let p = planner.build_for(&s.world, &s.config, None).unwrap();
+        let mut ep = Episode::new(s.world, &s.config, p);
+        let done = ep.run_planned(|_| {}).unwrap();
+        (done, ep.sim.metrics().distance_m, stats)
+    }
+
+    fn oracle_beats_greedy(world: WorldSource) {
+        let (done, d, stats) = run(&world, PlannerKind::Oracle);
+        let stats = stats.unwrap();
+        assert_eq!(done, DoneReason::Complete, "{world}: {stats:?}");
+        assert!(stats.completes, "{world}: {stats:?}");
+        // The episode drives exactly the planned route, by the same simulator code.
+        assert!((d - stats.distance_m).abs() < 1e-6, "{world}: {d} vs {stats:?}");
+        let (g_done, g, _) = run(&world, PlannerKind::Greedy);
+        assert_eq!(g_done, DoneReason::Complete);
+        assert!(d <= g, "{world}: oracle {d:.1} m, greedy {g:.1} m");
+    }
+
+    #[test]
+    fn issue_13_the_oracle_completes_small_worlds_no_longer_than_greedy() {
+        for kind in ["indoor", "forest", "warehouse"] {
+            oracle_beats_greedy(WorldSource::parse(kind, WorldSize::Small, 1).unwrap());
+        }
+    }
+
+    #[test]
+    fn issue_13_the_oracle_completes_a_real_map_no_longer_than_greedy() {
+        let map = concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/real/stata_basement/map.yaml");
+        oracle_beats_greedy(WorldSource::MapFile(map.into()));
+    }
+
+    #[test]
+    fn the_oracle_needs_the_ground_truth() {
+        let e = PlannerKind::Oracle.build().unwrap_err().to_string();
+        assert!(e.starts_with("--planner: oracle plans on the ground-truth map"), "{e}");
+    }
+}
