@@ -20,9 +20,42 @@ pub struct Cli {
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
-    /// Log filter (tracing env-filter syntax), e.g. `info` or `fare_agent=debug`.
-    #[arg(long, global = true, default_value = "info", env = "FARE_LOG")]
-    pub log: String,
+    /// Log filter (tracing env-filter syntax), e.g. `info` or `fare_agent=debug`; beats `-v`
+    /// and `RUST_LOG`. Default: `info` for `run` (a robot's service log), else warnings only
+    /// (`explore` and `bench` show a progress bar and their summary).
+    #[arg(long, global = true, env = "FARE_LOG")]
+    pub log: Option<String>,
+    /// More log on stderr: `-v` info (e.g. every guidance switch), `-vv` debug, `-vvv` trace.
+    /// Beats `RUST_LOG`; `--log` beats it.
+    #[arg(short, long, global = true, action = clap::ArgAction::Count)]
+    pub verbose: u8,
+}
+
+impl Cli {
+    /// The log filter this command line asks for: `--log` (or `FARE_LOG`), else the level of
+    /// `-v`, else `RUST_LOG`, else the command's default (see [`Cli::log`]).
+    pub fn log_filter(&self) -> String {
+        self.log_filter_with(std::env::var("RUST_LOG").ok())
+    }
+
+    fn log_filter_with(&self, rust_log: Option<String>) -> String {
+        if let Some(f) = &self.log {
+            return f.clone();
+        }
+        match self.verbose {
+            0 => {}
+            1 => return "info".into(),
+            2 => return "debug".into(),
+            _ => return "trace".into(),
+        }
+        if let Some(f) = rust_log.filter(|f| !f.trim().is_empty()) {
+            return f;
+        }
+        match self.command {
+            Command::Run(_) => "info".into(),
+            _ => "warn".into(),
+        }
+    }
 }
 
 /// Logs to stderr with a tracing env-filter (`info` when the filter does not parse).
@@ -360,4 +393,28 @@ pub struct BenchArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn filter(argv: &[&str], rust_log: Option<&str>) -> String {
+        let cli = Cli::try_parse_from(["robot-agent"].iter().chain(argv)).unwrap();
+        cli.log_filter_with(rust_log.map(String::from))
+    }
+
+    #[cfg(feature = "lab")]
+    #[test]
+    fn issue_13_logs_are_quiet_by_default_and_come_back_with_v_or_rust_log() {
+        let explore = ["explore", "--quiet"];
+        assert_eq!(filter(&explore, None), "warn");
+        assert_eq!(filter(&["run"], None), "info");
+        assert_eq!(filter(&["-v", "explore"], None), "info");
+        assert_eq!(filter(&["explore", "-vv"], None), "debug");
+        assert_eq!(filter(&explore, Some("fare_agent=debug")), "fare_agent=debug");
+        assert_eq!(filter(&explore, Some(" ")), "warn");
+        assert_eq!(filter(&["-v", "explore"], Some("error")), "info");
+        assert_eq!(filter(&["--log", "error", "-v", "explore"], Some("debug")), "error");
+    }
 }

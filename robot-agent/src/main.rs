@@ -9,7 +9,7 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    fare_agent::cli::init_logging(&cli.log);
+    fare_agent::cli::init_logging(&cli.log_filter());
     match run(cli.command) {
         Ok(code) => code,
         Err(e) => {

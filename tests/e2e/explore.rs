@@ -261,3 +261,35 @@ fn the_readme_demo_command_names_one_binary() {
     );
     assert!(readme.contains("./scripts/test.sh"));
 }
+
+/// Issue 13: a newcomer's first run shows its progress and the summary, not a screen of INFO
+/// logs (stderr is not a terminal here, so progress comes as plain lines); `-v` brings the
+/// logs back.
+#[test]
+fn issue_13_explore_shows_progress_and_its_summary_not_info_logs() {
+    let dir = tempfile::tempdir().unwrap();
+    let explore = |extra: &[&str]| {
+        let out = std::process::Command::new(fare_e2e::binary("robot-agent"))
+            .args(["explore", "--world", "forest", "--size", "small", "--planner", "guided"])
+            .args(["--out", "out"])
+            .args(extra)
+            .current_dir(dir.path())
+            .env_remove("FARE_LOG")
+            .env_remove("RUST_LOG")
+            .output()
+            .expect("spawn robot-agent");
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
+        (text(&out.stdout), text(&out.stderr))
+    };
+    let (stdout, stderr) = explore(&[]);
+    assert!(!stderr.contains("INFO"), "{stderr}");
+    let progress: Vec<&str> = stderr.lines().filter(|l| l.starts_with("explored ")).collect();
+    assert!(progress.len() >= 3, "{stderr}");
+    assert_eq!(progress.len(), stderr.lines().count(), "nothing but progress: {stderr}");
+    assert!(stdout.starts_with("forest seed 1 guided: complete at "), "{stdout}");
+    let (_, verbose) = explore(&["-v"]);
+    assert!(verbose.contains("INFO"), "{verbose}");
+    let (_, quiet) = explore(&["--quiet"]);
+    assert!(quiet.is_empty(), "{quiet}");
+}

@@ -1,5 +1,10 @@
 //! `robot-agent explore`: one exploration with a progress bar, then the three output files.
 //!
+//! On a terminal the progress is an indicatif bar; when stderr is not a terminal (a log file,
+//! CI) it is a plain line each time another tenth of the area is explored. Logs stay at
+//! warnings unless asked for (`-v`, `--log`, `RUST_LOG`: see [`crate::cli::Cli::log`]), so a
+//! first run shows the bar and `main`'s one-line summary.
+//!
 //! Every argument is checked before anything starts (the world, the config, the model, the
 //! robot id and description, the Zenoh config), so a bad one fails with its own message and
 //! leaves no reasoner thread or session behind. An episode that hits the decision cap is
@@ -15,6 +20,7 @@ use crate::planner::PlannerKind;
 use crate::report::{RunSummary, draw_trajectory, write_coverage_csv};
 use crate::scenario::Scenario;
 use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
 use std::time::{Duration, Instant};
 
 /// Runs the exploration described by `args` and writes its outputs.
@@ -46,8 +52,8 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
     let Scenario { world, config: cfg } = spec.build()?;
     tracing::info!(world = %world.name, planner = %planner, node_resolution_m = cfg.node_resolution_m, "exploring");
 
-    let mut ep =
-        Episode::new(world, &cfg, planner.build_with(&cfg.planner, args.model.as_deref())?);
+    let planner = planner.build_for(&world, &cfg, args.model.as_deref())?;
+    let mut ep = Episode::new(world, &cfg, planner);
     if let Some(p) = period {
         ep = ep.paced(p);
     }
@@ -149,7 +155,8 @@ impl ReasonerLink {
     }
 }
 
-/// Steps `ep` to its end with a progress bar, pacing each decision to `period` if given.
+/// Steps `ep` to its end with a progress bar (plain lines off a terminal, nothing when
+/// `quiet`), pacing each decision to `period` if given.
 fn explore(
     ep: &mut Episode,
     mut source: Option<&mut dyn GuidanceSource>,
@@ -157,7 +164,9 @@ fn explore(
     quiet: bool,
     mut recorder: Option<&mut RunRecorder>,
 ) -> Result<DoneReason> {
-    let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new(1000) };
+    let plain = !quiet && !std::io::stderr().is_terminal();
+    let bar = if quiet || plain { ProgressBar::hidden() } else { ProgressBar::new(1000) };
+    let mut tenths_shown = 0;
     bar.set_style(
         ProgressStyle::with_template(
             "{spinner} {elapsed_precise} [{bar:40}] {percent:>3}% explored  {msg}",
@@ -179,6 +188,16 @@ fn explore(
             m.distance_m,
             ep.agent.guidance.mode()
         ));
+        let tenths = (ep.sim.coverage() * 10.0).floor() as u32;
+        if plain && tenths > tenths_shown {
+            tenths_shown = tenths;
+            eprintln!(
+                "explored {:>3.0} %: step {}, {:.0} m",
+                ep.sim.coverage() * 100.0,
+                m.steps,
+                m.distance_m
+            );
+        }
         if let Some(rec) = recorder.as_deref_mut() {
             record_step(rec, ep)?;
         }
