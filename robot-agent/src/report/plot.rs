@@ -1,4 +1,5 @@
-//! Pictures of a run: `trajectory.png` (ground truth, explored area, path, start, end) and
+//! Pictures of a run: `trajectory.png` (ground truth, explored area, path, start, end; a
+//! caption above the map, a legend and a scale bar in metres below it) and
 //! `communities.png` (viewpoints coloured by community, the global graph on top).
 //!
 //! Cells are filled straight into an RGB buffer ([`Canvas`]); plotters draws lines and
@@ -19,66 +20,142 @@ const OCCUPIED: [u8; 3] = [45, 45, 52];
 const UNEXPLORED: [u8; 3] = [190, 190, 190];
 const EXPLORED: [u8; 3] = [250, 250, 246];
 const OBSERVED_WALL: [u8; 3] = [20, 20, 90];
+const PATH: [u8; 3] = [220, 30, 30];
+const START: [u8; 3] = [20, 170, 60];
+const END: [u8; 3] = [30, 90, 230];
 
-/// World metres → image pixels: `scale` pixels per cell, image y down.
+/// World metres → image pixels: `scale` pixels per cell, image y down, the map's top edge
+/// `top` pixels below the image's.
 #[derive(Clone, Copy)]
 struct PixelMap {
     spec: GridSpec,
     scale: u32,
+    /// Height of the map area, pixels.
     h: u32,
+    /// Rows above the map area (the caption).
+    top: u32,
 }
 
 impl PixelMap {
     fn px(&self, p: Point2) -> (i32, i32) {
         let s = self.scale as f64;
         let x = (p.x - self.spec.origin.x) / self.spec.resolution_m * s;
-        let y = self.h as f64 - (p.y - self.spec.origin.y) / self.spec.resolution_m * s;
+        let y =
+            (self.top + self.h) as f64 - (p.y - self.spec.origin.y) / self.spec.resolution_m * s;
         (x.round() as i32, y.round() as i32)
     }
 }
 
-/// A picture of a grid, about 1000 px on its long side.
+/// One entry of a picture's legend: a swatch and what it stands for.
+struct Key {
+    color: [u8; 3],
+    label: &'static str,
+}
+
+const TEXT: [u8; 3] = [20, 20, 20];
+/// Least picture width, pixels, so that a caption and legend fit beside a narrow map.
+const MIN_WIDTH: u32 = 640;
+
+/// A picture of a grid, about 1000 px on its long side, with an optional caption above the
+/// map and a legend and scale bar below it, both outside the map area.
 struct Canvas {
     map: PixelMap,
     w: u32,
+    /// Height of the whole picture, pixels.
+    total_h: u32,
     buf: Vec<u8>,
+    caption: Vec<String>,
+    legend: Vec<Key>,
+    text_scale: i32,
 }
 
 impl Canvas {
-    /// A canvas with each cell filled by `color(row-major index)`; about 1000 px on its long side.
-    fn new(spec: GridSpec, color: impl Fn(usize) -> [u8; 3]) -> Self {
+    /// A canvas with each cell filled by `color(row-major index)`; about 1000 px on its long
+    /// side (the map area), `caption` lines above it and `legend` entries and a scale bar
+    /// below it (none when both are empty).
+    fn new(
+        spec: GridSpec,
+        caption: Vec<String>,
+        legend: Vec<Key>,
+        color: impl Fn(usize) -> [u8; 3],
+    ) -> Self {
         let scale = (1000 / spec.width.max(spec.height)).clamp(1, 6);
-        let (w, h) = (spec.width * scale, spec.height * scale);
-        let mut buf = vec![0u8; (w * h * 3) as usize];
+        let (map_w, h) = (spec.width * scale, spec.height * scale);
+        let framed = !caption.is_empty() || !legend.is_empty();
+        let w = if framed { map_w.max(MIN_WIDTH) } else { map_w };
+        let widest = |ts| caption.iter().map(|l| text_width(l, ts)).max().unwrap_or(0);
+        // Large type where it fits, small where the picture is narrow.
+        let text_scale = if widest(2) + 12 <= w as i32 { 2 } else { 1 };
+        let line = 10 * text_scale as u32;
+        let top = if caption.is_empty() { 0 } else { caption.len() as u32 * line + line / 2 };
+        let bottom = if framed { legend_rows(&legend, w, text_scale) * line + 3 * line } else { 0 };
+        let total_h = top + h + bottom;
+        let mut buf = vec![255u8; (w * total_h * 3) as usize];
         for py in 0..h {
-            for px in 0..w {
+            for px in 0..map_w {
                 let i = ((spec.height - 1 - py / scale) * spec.width + px / scale) as usize;
-                let o = ((py * w + px) * 3) as usize;
+                let o = (((top + py) * w + px) * 3) as usize;
                 buf[o..o + 3].copy_from_slice(&color(i));
             }
         }
-        Self { map: PixelMap { spec, scale, h }, w, buf }
+        Self { map: PixelMap { spec, scale, h, top }, w, total_h, buf, caption, legend, text_scale }
     }
 
-    /// Writes `lines` in the top-left corner on a white panel, so the picture says what it
-    /// shows.
-    fn caption(&mut self, lines: &[String]) {
-        let (w, h) = (self.w, self.map.h);
-        let widest = |scale| lines.iter().map(|l| text_width(l, scale)).max().unwrap_or(0);
-        // Large type where it fits, small where the picture is narrow.
-        let scale = if widest(2) + 12 <= w as i32 { 2 } else { 1 };
-        let (pad, step) = (3 * scale, 10 * scale);
-        let width = widest(scale) + 2 * pad;
-        let height = lines.len() as i32 * step + pad;
-        for y in 0..height.min(h as i32) {
-            for x in 0..width.min(w as i32) {
-                let o = ((y as u32 * w + x as u32) * 3) as usize;
-                self.buf[o..o + 3].copy_from_slice(&[255, 255, 255]);
+    fn fill(&mut self, x0: i32, y0: i32, x1: i32, y1: i32, color: [u8; 3]) {
+        for y in y0.max(0)..y1.min(self.total_h as i32) {
+            for x in x0.max(0)..x1.min(self.w as i32) {
+                let o = ((y as u32 * self.w + x as u32) * 3) as usize;
+                self.buf[o..o + 3].copy_from_slice(&color);
             }
         }
-        for (i, l) in lines.iter().enumerate() {
-            draw_text(&mut self.buf, (w, h), (pad, pad + i as i32 * step), l, scale, [20, 20, 20]);
+    }
+
+    fn text(&mut self, at: (i32, i32), s: &str) {
+        draw_text(&mut self.buf, (self.w, self.total_h), at, s, self.text_scale, TEXT);
+    }
+
+    /// Writes the caption above the map, then the legend (swatches in a row, wrapping) and a
+    /// scale bar in metres below it.
+    fn frame(&mut self) {
+        let ts = self.text_scale;
+        let (pad, line) = (3 * ts, 10 * ts);
+        for (i, l) in std::mem::take(&mut self.caption).iter().enumerate() {
+            self.text((pad, pad + i as i32 * line), l);
         }
+        let mut y = (self.map.top + self.map.h) as i32 + line / 2;
+        let mut x = pad;
+        let legend = std::mem::take(&mut self.legend);
+        for k in &legend {
+            let width = legend_entry_width(k, ts);
+            if x > pad && x + width > self.w as i32 {
+                x = pad;
+                y += line;
+            }
+            let box_ = 7 * ts;
+            self.fill(x, y, x + box_, y + box_, TEXT);
+            self.fill(x + 1, y + 1, x + box_ - 1, y + box_ - 1, k.color);
+            self.text((x + box_ + 2 * ts, y), k.label);
+            x += width;
+        }
+        if !legend.is_empty() {
+            y += line;
+        }
+        self.scale_bar(pad, y + line / 2);
+    }
+
+    /// A bar of a round number of metres (1, 2 or 5 × 10ⁿ, about a fifth of the map's width)
+    /// with its length written beside it, top-left corner at `(x, y)`.
+    fn scale_bar(&mut self, x: i32, y: i32) {
+        let spec = self.map.spec;
+        let px_per_m = self.map.scale as f64 / spec.resolution_m;
+        let metres = nice_length(spec.width as f64 * spec.resolution_m / 5.0);
+        let len = (metres * px_per_m).round() as i32;
+        let ts = self.text_scale;
+        self.fill(x, y + 3 * ts, x + len, y + 5 * ts, TEXT);
+        self.fill(x, y, x + ts, y + 8 * ts, TEXT);
+        self.fill(x + len - ts, y, x + len, y + 8 * ts, TEXT);
+        let label = if metres >= 1.0 { format!("{metres:.0} m") } else { format!("{metres} m") };
+        self.text((x + len + 4 * ts, y), &label);
     }
 
     /// Draws with plotters, then writes the PNG.
@@ -92,13 +169,21 @@ impl Canvas {
         ) -> Result<(), String>,
     ) -> Result<()> {
         let err = |m: String| Error::write(path, m);
-        let (map, w, h) = (self.map, self.w, self.map.h);
+        let (map, w, h) = (self.map, self.w, self.total_h);
         let px = move |p: Point2| map.px(p);
         {
             let root = BitMapBackend::with_buffer(&mut self.buf, (w, h)).into_drawing_area();
-            draw(&root, &px, map.scale as i32).map_err(err)?;
+            // Only the map area: a path never spills onto the caption or legend.
+            let area = root.margin(map.top, h - map.top - map.h, 0, w - map.spec.width * map.scale);
+            let (dx, dy) = area.get_base_pixel();
+            let shifted = move |p: Point2| {
+                let (x, y) = px(p);
+                (x - dx, y - dy)
+            };
+            draw(&area, &shifted, map.scale as i32).map_err(err)?;
             root.present().map_err(|e| err(e.to_string()))?;
         }
+        self.frame();
         image::RgbImage::from_raw(w, h, self.buf)
             .ok_or_else(|| err("buffer size mismatch".into()))?
             .save(path)
@@ -106,13 +191,60 @@ impl Canvas {
     }
 }
 
-/// Draws the episode to `path`, captioned with the world, planner, distance, decisions and
-/// explored fraction.
+/// Width of one legend entry: swatch, gap, label, gap.
+fn legend_entry_width(k: &Key, ts: i32) -> i32 {
+    7 * ts + 2 * ts + text_width(k.label, ts) + 6 * ts
+}
+
+/// Rows the legend wraps to in a picture `w` pixels wide.
+fn legend_rows(legend: &[Key], w: u32, ts: i32) -> u32 {
+    if legend.is_empty() {
+        return 0;
+    }
+    let (mut rows, mut x) = (1, 3 * ts);
+    for k in legend {
+        let width = legend_entry_width(k, ts);
+        if x > 3 * ts && x + width > w as i32 {
+            rows += 1;
+            x = 3 * ts;
+        }
+        x += width;
+    }
+    rows
+}
+
+/// The largest 1, 2 or 5 × 10ⁿ metres not above `m` (at least 0.1 m).
+fn nice_length(m: f64) -> f64 {
+    let m = m.max(0.1);
+    let p = 10f64.powf(m.log10().floor());
+    [5.0, 2.0, 1.0].into_iter().map(|k| k * p).find(|&v| v <= m + 1e-9).unwrap_or(p)
+}
+
+/// Draws the episode to `path`: the map with what was explored and the path, a caption
+/// above it (world, planner, distance, decisions, explored fraction) and a legend and scale
+/// bar below it.
 pub fn draw_trajectory(ep: &Episode, path: &Path) -> Result<()> {
     let world = ep.sim.world();
     let observed = ep.sim.observed();
     let m = ep.sim.metrics();
-    let mut canvas = Canvas::new(world.grid.spec, |i| {
+    let caption = vec![format!(
+        "{} - {}: {:.0} m, {} decisions, {:.1}% explored",
+        world.name,
+        ep.agent.planner_name(),
+        m.distance_m,
+        m.steps,
+        ep.sim.coverage() * 100.0
+    )];
+    let legend = vec![
+        Key { color: PATH, label: "path" },
+        Key { color: START, label: "start" },
+        Key { color: END, label: "end" },
+        Key { color: EXPLORED, label: "explored" },
+        Key { color: UNEXPLORED, label: "unexplored" },
+        Key { color: OBSERVED_WALL, label: "wall seen" },
+        Key { color: OCCUPIED, label: "wall unseen" },
+    ];
+    let canvas = Canvas::new(world.grid.spec, caption, legend, |i| {
         match (!world.grid.is_free(world.grid.spec.cell_of_index(i)), observed[i]) {
             (true, true) => OBSERVED_WALL,
             (true, false) => OCCUPIED,
@@ -120,17 +252,7 @@ pub fn draw_trajectory(ep: &Episode, path: &Path) -> Result<()> {
             (false, false) => UNEXPLORED,
         }
     });
-    canvas.caption(&[
-        format!(
-            "{} - {}: {:.0} m, {} decisions, {:.1}% explored",
-            world.name,
-            ep.agent.planner_name(),
-            m.distance_m,
-            m.steps,
-            ep.sim.coverage() * 100.0
-        ),
-        "path red, start green, end blue".to_string(),
-    ]);
+    let rgb = |c: [u8; 3]| RGBColor(c[0], c[1], c[2]);
     canvas.finish(path, |root, px, scale| {
         let pts: Vec<(i32, i32)> = ep.trajectory.iter().map(|&p| px(p)).collect();
         // A thick path as shifted one-pixel polylines (a square brush): plotters' wide
@@ -139,16 +261,13 @@ pub fn draw_trajectory(ep: &Episode, path: &Path) -> Result<()> {
         for dy in -half..=half {
             for dx in -half..=half {
                 let shifted: Vec<(i32, i32)> = pts.iter().map(|&(x, y)| (x + dx, y + dy)).collect();
-                root.draw(&PathElement::new(shifted, RGBColor(220, 30, 30)))
-                    .map_err(|e| e.to_string())?;
+                root.draw(&PathElement::new(shifted, rgb(PATH))).map_err(|e| e.to_string())?;
             }
         }
         let r = (scale * 3).max(5);
         if let (Some(&s), Some(&e)) = (pts.first(), pts.last()) {
-            root.draw(&Circle::new(e, r, RGBColor(30, 90, 230).filled()))
-                .map_err(|e| e.to_string())?;
-            root.draw(&Circle::new(s, r, RGBColor(20, 170, 60).filled()))
-                .map_err(|e| e.to_string())?;
+            root.draw(&Circle::new(e, r, rgb(END).filled())).map_err(|e| e.to_string())?;
+            root.draw(&Circle::new(s, r, rgb(START).filled())).map_err(|e| e.to_string())?;
         }
         Ok(())
     })
@@ -166,7 +285,7 @@ fn community_color(k: usize) -> RGBColor {
 /// ringed in red).
 pub fn draw_communities(agent: &Agent, global: &GlobalGraph, path: &Path) -> Result<()> {
     let cells = agent.model.belief.cells();
-    let canvas = Canvas::new(*agent.model.belief.spec(), |i| match cells[i] {
+    let canvas = Canvas::new(*agent.model.belief.spec(), vec![], vec![], |i| match cells[i] {
         CellState::Free => EXPLORED,
         CellState::Occupied => OCCUPIED,
         CellState::Unknown => UNEXPLORED,
