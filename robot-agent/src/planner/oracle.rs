@@ -17,7 +17,9 @@
 //!    own scan adds nothing that the rest of the route does not also see, and viewpoints
 //!    after the point where the episode would end, are dropped, the cover is topped up with
 //!    what the drive missed, and the rest re-toured, for [`ROUNDS`] rounds; the route that
-//!    completes in the shortest distance is kept.
+//!    completes in the shortest distance is kept;
+//! 4. **drop**: single viewpoints are taken off that route while the driven route still
+//!    completes and gets shorter ([`DROP_PASSES`]).
 //!
 //! The episode then drives that route like any other ([`Planner::route_point`]): one straight
 //! segment per decision, at most the longest viewpoint-graph edge (2√2 lattice steps) long,
@@ -26,7 +28,7 @@
 //! through [`Oracle::plan`], which `bench` and `explore` call with the scenario's world
 //! ([`super::PlannerKind::build_for`]), so no other planner can see it.
 
-use super::tour::{TourCosts, open_tour};
+use super::tour::{TourCosts, improve, open_tour};
 use super::{Choice, Planner};
 use crate::config::AgentConfig;
 use crate::world_model::PlanView;
@@ -41,6 +43,9 @@ pub const CANDIDATE_SPACING_M: f64 = 0.8;
 
 /// Rounds of drive, prune, top up and re-tour after the first tour.
 pub const ROUNDS: usize = 4;
+
+/// Passes of the last step, dropping single viewpoints while the driven route gets shorter.
+pub const DROP_PASSES: usize = 2;
 
 /// What the plan looked like (for tests and logs).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -68,22 +73,22 @@ impl Oracle {
     pub fn plan(world: &World, cfg: &AgentConfig) -> Self {
         let p = Problem::new(world, cfg);
         let mut viewpoints = p.cover(&p.start_seen(), &[]);
-        let mut best: Option<Drive> = None;
+        let mut best: Option<(Vec<usize>, Drive)> = None;
         for round in 0..=ROUNDS {
             let order = p.tour(&viewpoints);
             viewpoints = order.iter().map(|&k| viewpoints[k]).collect();
             let drive = p.drive(&viewpoints);
-            let better = best.as_ref().is_none_or(|b| drive.better_than(b));
             let next = p.revise(&viewpoints, &drive);
-            if better {
-                best = Some(drive);
+            if best.as_ref().is_none_or(|(_, b)| drive.better_than(b)) {
+                best = Some((viewpoints[..drive.viewpoints].to_vec(), drive));
             }
             if round == ROUNDS || next == viewpoints {
                 break;
             }
             viewpoints = next;
         }
-        let best = best.unwrap_or_default();
+        let (order, best) = best.unwrap_or_default();
+        let best = p.drop_viewpoints(order, best);
         let stats = PlanStats {
             viewpoints: best.viewpoints,
             moves: best.moves.len(),
@@ -147,14 +152,13 @@ struct Problem {
 struct Drive {
     /// The moves up to the end of the episode.
     moves: Vec<Point2>,
+    /// Viewpoints of the route whose leg was started before the episode ended.
     viewpoints: usize,
     distance_m: f64,
     completes: bool,
-    /// Per viewpoint of the route, what its own scan (on arrival) revealed; `None` for one
-    /// not reached before the episode ended.
-    own: Vec<Option<Vec<u32>>>,
-    /// Per cell, how many scans of the drive revealed it.
-    times: Vec<u16>,
+    /// Every scan of the drive, with the route index of the viewpoint it was taken at, if it
+    /// was a viewpoint's own scan (on arrival).
+    scans: Vec<(Option<usize>, fare_sim::Scan)>,
 }
 
 impl Drive {
@@ -354,10 +358,14 @@ impl Problem {
 
     /// An open tour of `viewpoints` from the start by path length (indices into it).
     fn tour(&self, viewpoints: &[usize]) -> Vec<usize> {
+        open_tour(&self.costs(viewpoints))
+    }
+
+    /// Path lengths between `viewpoints` and from the start, for a tour.
+    fn costs(&self, viewpoints: &[usize]) -> TourCosts {
         let dists: Vec<Vec<f32>> = viewpoints.iter().map(|&v| self.dist_from(v)).collect();
         let from_start = dists.iter().map(|d| d[self.start_cell()] as f64).collect();
-        let costs = TourCosts::new(from_start, |i, j| dists[i][viewpoints[j]] as f64, None);
-        open_tour(&costs)
+        TourCosts::new(from_start, |i, j| dists[i][viewpoints[j]] as f64, None)
     }
 
     /// Whether the straight segment `a`–`b` stays on reachable cells.
@@ -434,6 +442,8 @@ impl Problem {
             if done(&sim) {
                 break;
             }
+            // Counted once its leg starts: the episode may end on the way there.
+            out.viewpoints = k + 1;
             let leg = self.leg(pos, v);
             for (n, &p) in leg.iter().enumerate() {
                 let pieces = (pos.distance(p) / self.max_move_m).ceil().max(1.0) as usize;
@@ -452,25 +462,50 @@ impl Problem {
                 }
                 pos = p;
             }
-            out.viewpoints = k + 1;
         }
         out.completes = sim.coverage() >= self.complete;
         out.distance_m = sim.metrics().distance_m;
-        // How many scans revealed each observable cell.
-        let mut times = vec![0u16; self.spec.len()];
-        let revealed: Vec<(Option<usize>, Vec<u32>)> =
-            scans.iter().map(|(k, s)| (*k, self.revealed(s))).collect();
-        for (_, cells) in &revealed {
-            for &i in cells {
-                times[i as usize] = times[i as usize].saturating_add(1);
+        out.scans = scans;
+        out
+    }
+
+    /// Local search on what is measured: drops one viewpoint of the route at a time (the
+    /// latest first) and keeps the drop when the driven route still completes and is
+    /// shorter; after each pass that dropped any, the tour is improved again (2-opt, Or-opt
+    /// from the current order). At most [`DROP_PASSES`] passes.
+    fn drop_viewpoints(&self, mut order: Vec<usize>, mut best: Drive) -> Drive {
+        if !best.completes {
+            return best;
+        }
+        for _ in 0..DROP_PASSES {
+            let mut dropped = false;
+            let mut k = order.len();
+            while k > 0 {
+                k -= 1;
+                let mut cand = order.clone();
+                cand.remove(k);
+                let d = self.drive(&cand);
+                if d.completes && d.distance_m + 1e-9 < best.distance_m {
+                    cand.truncate(d.viewpoints);
+                    order = cand;
+                    best = d;
+                    dropped = true;
+                    k = k.min(order.len());
+                }
+            }
+            if !dropped {
+                break;
+            }
+            let costs = self.costs(&order);
+            let again: Vec<usize> =
+                improve(&costs, (0..order.len()).collect()).into_iter().map(|i| order[i]).collect();
+            let d = self.drive(&again);
+            if d.completes && d.distance_m + 1e-9 < best.distance_m {
+                order = again[..d.viewpoints].to_vec();
+                best = d;
             }
         }
-        out.own = vec![None; viewpoints.len()];
-        for (k, cells) in revealed.into_iter().filter_map(|(k, c)| k.map(|k| (k, c))) {
-            out.own[k] = Some(cells);
-        }
-        out.times = times;
-        out
+        best
     }
 
     /// The next round's viewpoints: the drive's without those not reached before the episode
@@ -479,10 +514,21 @@ impl Problem {
     /// count, so two that only see each other's cells do not both go), topped up by a cover of
     /// what is then left unseen when the drive did not complete.
     fn revise(&self, viewpoints: &[usize], drive: &Drive) -> Vec<usize> {
-        let mut times = drive.times.clone();
+        // How many scans revealed each observable cell; what each viewpoint's own scan did.
+        let mut times = vec![0u16; self.spec.len()];
+        let mut own: Vec<Option<Vec<u32>>> = vec![None; viewpoints.len()];
+        for (k, scan) in &drive.scans {
+            let cells = self.revealed(scan);
+            for &i in &cells {
+                times[i as usize] = times[i as usize].saturating_add(1);
+            }
+            if let Some(k) = k {
+                own[*k] = Some(cells);
+            }
+        }
         let mut keep = vec![false; viewpoints.len()];
         for k in (0..viewpoints.len()).rev() {
-            let Some(own) = &drive.own[k] else { continue };
+            let Some(own) = &own[k] else { continue };
             if own.iter().all(|&i| times[i as usize] >= 2) {
                 for &i in own {
                     times[i as usize] -= 1;
