@@ -77,7 +77,7 @@ impl Oracle {
         for round in 0..=ROUNDS {
             let order = p.tour(&viewpoints);
             viewpoints = order.iter().map(|&k| viewpoints[k]).collect();
-            let drive = p.drive(&viewpoints);
+            let drive = p.drive(&viewpoints, None);
             let next = p.revise(&viewpoints, &drive);
             if best.as_ref().is_none_or(|(_, b)| drive.better_than(b)) {
                 best = Some((viewpoints[..drive.viewpoints].to_vec(), drive));
@@ -145,6 +145,15 @@ struct Problem {
     extra: std::cell::RefCell<Vec<(usize, Vec<u32>)>>,
     /// Path lengths to every cell, per viewpoint cell (filled as needed).
     dist: std::cell::RefCell<HashMap<usize, Vec<f32>>>,
+    /// Legs by (where they start: a cell, or `usize::MAX` for the start; viewpoint cell).
+    legs: std::cell::RefCell<HashMap<(usize, usize), Vec<Point2>>>,
+}
+
+/// The robot in the planning simulator, between legs.
+#[derive(Debug, Clone)]
+struct Driver {
+    sim: Simulator,
+    pos: Point2,
 }
 
 /// A route driven in the planning simulator.
@@ -196,6 +205,7 @@ impl Problem {
             all_candidates: std::cell::Cell::new(false),
             extra: Default::default(),
             dist: Default::default(),
+            legs: Default::default(),
         };
         p.candidates = (0..spec.len())
             .filter(|&i| {
@@ -377,6 +387,21 @@ impl Problem {
     /// The shortest path from `from` to the centre of cell `to` over reachable cells, pulled
     /// straight where the footprint fits: the points after `from`.
     fn leg(&self, from: Point2, to: usize) -> Vec<Point2> {
+        // Legs start at the start or on a viewpoint's centre: one key per starting point.
+        let key = if from == self.start {
+            usize::MAX
+        } else {
+            self.spec.index(self.spec.cell_at(from)).unwrap_or(usize::MAX - 1)
+        };
+        if let Some(l) = self.legs.borrow().get(&(key, to)) {
+            return l.clone();
+        }
+        let l = self.pulled_path(from, to);
+        self.legs.borrow_mut().insert((key, to), l.clone());
+        l
+    }
+
+    fn pulled_path(&self, from: Point2, to: usize) -> Vec<Point2> {
         let d = self.dist_from(to);
         let w = self.spec.width as i64;
         let mut cells = vec![];
@@ -427,68 +452,115 @@ impl Problem {
         out
     }
 
+    /// Whether the episode is over for the robot in `sim` (the episode's stop rules).
+    fn done(&self, sim: &Simulator) -> bool {
+        sim.coverage() >= self.complete || sim.metrics().steps >= self.max_steps
+    }
+
+    /// Drives the leg from `at` to viewpoint cell `v` as the episode will: one straight move
+    /// per decision, none once it is over. Calls `on_move` with each move and its scans;
+    /// returns whether the leg was driven to its end.
+    fn drive_leg(
+        &self,
+        at: &mut Driver,
+        v: usize,
+        mut on_move: impl FnMut(Point2, Vec<fare_sim::Scan>),
+    ) -> bool {
+        for p in self.leg(at.pos, v) {
+            let pieces = (at.pos.distance(p) / self.max_move_m).ceil().max(1.0) as usize;
+            let from = at.pos;
+            for s in 1..=pieces {
+                if self.done(&at.sim) {
+                    return false;
+                }
+                let q = if s == pieces { p } else { from.lerp(p, s as f64 / pieces as f64) };
+                let Ok(scans) = at.sim.move_along(&[q]) else { return false };
+                on_move(q, scans);
+            }
+            at.pos = p;
+        }
+        true
+    }
+
     /// Drives the route through `viewpoints` (in order) in a copy of the simulator, as the
     /// episode will: a scan at the start, one straight move per decision, stopping at
-    /// `complete_coverage` or the decision cap.
-    fn drive(&self, viewpoints: &[usize]) -> Drive {
-        let mut sim = self.sim.clone();
-        let mut scans: Vec<(Option<usize>, fare_sim::Scan)> = vec![(None, sim.scan())];
-        let mut out = Drive { viewpoints: 0, ..Drive::default() };
-        let mut pos = self.start;
-        let done = |sim: &Simulator| {
-            sim.coverage() >= self.complete || sim.metrics().steps >= self.max_steps
-        };
-        'route: for (k, &v) in viewpoints.iter().enumerate() {
-            if done(&sim) {
+    /// `complete_coverage` or the decision cap. With `checkpoints`, leaves there the state
+    /// at the start of each leg.
+    fn drive(&self, viewpoints: &[usize], mut checkpoints: Option<&mut Vec<Driver>>) -> Drive {
+        let mut at = Driver { sim: self.sim.clone(), pos: self.start };
+        let mut scans: Vec<(Option<usize>, fare_sim::Scan)> = vec![(None, at.sim.scan())];
+        let mut out = Drive::default();
+        if let Some(c) = checkpoints.as_deref_mut() {
+            c.clear();
+        }
+        for (k, &v) in viewpoints.iter().enumerate() {
+            if self.done(&at.sim) {
                 break;
+            }
+            if let Some(c) = checkpoints.as_deref_mut() {
+                c.push(at.clone());
             }
             // Counted once its leg starts: the episode may end on the way there.
             out.viewpoints = k + 1;
-            let leg = self.leg(pos, v);
-            for (n, &p) in leg.iter().enumerate() {
-                let pieces = (pos.distance(p) / self.max_move_m).ceil().max(1.0) as usize;
-                for s in 1..=pieces {
-                    if done(&sim) {
-                        break 'route;
-                    }
-                    let q = if s == pieces { p } else { pos.lerp(p, s as f64 / pieces as f64) };
-                    let Ok(taken) = sim.move_along(&[q]) else { break 'route };
-                    out.moves.push(q);
-                    let last = n + 1 == leg.len() && s == pieces;
-                    let count = taken.len();
-                    for (m, scan) in taken.into_iter().enumerate() {
-                        scans.push(((last && m + 1 == count).then_some(k), scan));
-                    }
-                }
-                pos = p;
+            let before = scans.len();
+            let arrived = self.drive_leg(&mut at, v, |q, taken| {
+                out.moves.push(q);
+                scans.extend(taken.into_iter().map(|s| (None, s)));
+            });
+            // The leg's last scan is taken on the viewpoint: its own.
+            if arrived
+                && scans.len() > before
+                && let Some(last) = scans.last_mut()
+            {
+                last.0 = Some(k);
+            }
+            if !arrived {
+                break;
             }
         }
-        out.completes = sim.coverage() >= self.complete;
-        out.distance_m = sim.metrics().distance_m;
+        out.completes = at.sim.coverage() >= self.complete;
+        out.distance_m = at.sim.metrics().distance_m;
         out.scans = scans;
         out
+    }
+
+    /// Whether driving on from `at` through `rest` completes, and the distance at the end.
+    fn drive_on(&self, mut at: Driver, rest: &[usize]) -> (bool, f64) {
+        for &v in rest {
+            if self.done(&at.sim) || !self.drive_leg(&mut at, v, |_, _| {}) {
+                break;
+            }
+        }
+        (at.sim.coverage() >= self.complete, at.sim.metrics().distance_m)
     }
 
     /// Local search on what is measured: drops one viewpoint of the route at a time (the
     /// latest first) and keeps the drop when the driven route still completes and is
     /// shorter; after each pass that dropped any, the tour is improved again (2-opt, Or-opt
-    /// from the current order). At most [`DROP_PASSES`] passes.
+    /// from the current order). At most [`DROP_PASSES`] passes. A candidate is driven from
+    /// the state at the start of the dropped viewpoint's leg (the route before it is the
+    /// same, and the simulator deterministic).
     fn drop_viewpoints(&self, mut order: Vec<usize>, mut best: Drive) -> Drive {
         if !best.completes {
             return best;
         }
+        let mut checkpoints = Vec::new();
+        let refresh = |order: &mut Vec<usize>, checkpoints: &mut Vec<Driver>| {
+            let d = self.drive(order, Some(checkpoints));
+            order.truncate(d.viewpoints);
+            d
+        };
+        best = refresh(&mut order, &mut checkpoints);
         for _ in 0..DROP_PASSES {
             let mut dropped = false;
             let mut k = order.len();
             while k > 0 {
                 k -= 1;
-                let mut cand = order.clone();
-                cand.remove(k);
-                let d = self.drive(&cand);
-                if d.completes && d.distance_m + 1e-9 < best.distance_m {
-                    cand.truncate(d.viewpoints);
-                    order = cand;
-                    best = d;
+                let Some(at) = checkpoints.get(k) else { continue };
+                let (completes, distance_m) = self.drive_on(at.clone(), &order[k + 1..]);
+                if completes && distance_m + 1e-9 < best.distance_m {
+                    order.remove(k);
+                    best = refresh(&mut order, &mut checkpoints);
                     dropped = true;
                     k = k.min(order.len());
                 }
@@ -497,12 +569,12 @@ impl Problem {
                 break;
             }
             let costs = self.costs(&order);
-            let again: Vec<usize> =
+            let mut again: Vec<usize> =
                 improve(&costs, (0..order.len()).collect()).into_iter().map(|i| order[i]).collect();
-            let d = self.drive(&again);
+            let d = self.drive(&again, None);
             if d.completes && d.distance_m + 1e-9 < best.distance_m {
-                order = again[..d.viewpoints].to_vec();
-                best = d;
+                order = std::mem::take(&mut again);
+                best = refresh(&mut order, &mut checkpoints);
             }
         }
         best

@@ -314,3 +314,63 @@ pub fn draw_communities(agent: &Agent, global: &GlobalGraph, path: &Path) -> Res
         Ok(())
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn issue_13_caption_legend_and_scale_bar_sit_outside_the_map() {
+        // 100 × 50 cells of 0.4 m: 6 px per cell, a 600 × 300 px map area.
+        let spec =
+            GridSpec { width: 100, height: 50, resolution_m: 0.4, origin: Point2::default() };
+        let map_color = [1, 2, 3];
+        let legend = vec![Key { color: PATH, label: "path" }, Key { color: START, label: "start" }];
+        let canvas = Canvas::new(spec, vec!["a caption".into()], legend, |_| map_color);
+        let (top, h, scale) = (canvas.map.top, canvas.map.h, canvas.map.scale);
+        assert_eq!((scale, h), (6, 300));
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.png");
+        canvas.finish(&path, |_, _, _| Ok(())).unwrap();
+        let img = image::open(&path).unwrap().to_rgb8();
+        assert_eq!(img.width(), MIN_WIDTH);
+        assert!(top > 0 && img.height() > top + h);
+        // Nothing was written over the map area...
+        for y in top..top + h {
+            for x in 0..600 {
+                assert_eq!(img.get_pixel(x, y).0, map_color, "({x}, {y})");
+            }
+        }
+        // ...the caption is above it, the legend and the scale bar below it.
+        let ink = |rows: std::ops::Range<u32>| {
+            rows.flat_map(|y| (0..img.width()).map(move |x| (x, y)))
+                .filter(|&(x, y)| img.get_pixel(x, y).0 == TEXT)
+                .count()
+        };
+        assert!(ink(0..top) > 0 && ink(top + h..img.height()) > 0);
+        assert!(img.pixels().any(|p| p.0 == PATH) && img.pixels().any(|p| p.0 == START));
+        // The bar: 100 cells × 0.4 m / 5 = 8 m → a 5 m bar, 5 / 0.4 × 6 = 75 px of ink in a row.
+        let longest_run = (top + h..img.height())
+            .map(|y| {
+                let mut best = 0;
+                let mut run = 0;
+                for x in 0..img.width() {
+                    run = if img.get_pixel(x, y).0 == TEXT { run + 1 } else { 0 };
+                    best = best.max(run);
+                }
+                best
+            })
+            .max()
+            .unwrap();
+        assert_eq!(longest_run, 75);
+    }
+
+    #[test]
+    fn scale_bars_are_round_lengths() {
+        for (m, want) in
+            [(8.0, 5.0), (19.9, 10.0), (20.0, 20.0), (0.3, 0.2), (1.0, 1.0), (0.0, 0.1)]
+        {
+            assert!((nice_length(m) - want).abs() < 1e-9, "{m}: {}", nice_length(m));
+        }
+    }
+}
