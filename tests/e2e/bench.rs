@@ -117,12 +117,13 @@ fn the_default_planners_are_every_planner() {
     let run = robot_agent(&[&args[..], &["--out", "b"]].concat(), d);
     assert!(run.ok(), "{}", run.stderr());
     let table = std::fs::read_to_string(d.join("b/table.md")).unwrap();
-    for p in ["nearest", "greedy", "guided", "tare", "dsvp", "rl", "fare"] {
+    for p in ["nearest", "greedy", "guided", "tare", "dsvp", "rl", "fare", "oracle"] {
         assert!(table.contains(&format!("| warehouse | {p} |")), "{p} missing:\n{table}");
     }
     assert!(table.contains("| mapping | graph | communities | guidance | policy |"), "{table}");
     let csv = std::fs::read_to_string(d.join("b/results.csv")).unwrap();
-    assert_eq!(csv.lines().filter(|l| l.contains(",complete,")).count(), 7, "{csv}");
+    assert_eq!(csv.lines().filter(|l| l.contains(",complete,")).count(), 8, "{csv}");
+    assert!(table.contains("| × oracle |"), "{table}");
 }
 
 /// Writes two small generated worlds as DungeonMaps PNGs (the sim's own writer).
