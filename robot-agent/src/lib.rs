@@ -16,7 +16,8 @@
 //!    over Zenoh (or runs the reasoner's core inline); the time it is judged on is passed in
 //!    ([`clock`]);
 //! 7. [`planner`] — the next waypoint (`nearest`, `greedy`, `guided`, `tare`, `dsvp`, and the
-//!    attention [`policy`] as `rl` and `fare`);
+//!    attention [`policy`] as `rl` and `fare`; `oracle`, no explorer, drives a route planned
+//!    on the ground-truth map: the benchmark's known-map limit);
 //! 8. motion — the simulator moves along the chosen edge, sensing on the way.
 //!
 //! [`scenario`] turns a world spec (a generated kind, size and seed, or a map file) into a
