@@ -77,7 +77,7 @@ impl Oracle {
         for round in 0..=ROUNDS {
             let order = p.tour(&viewpoints);
             viewpoints = order.iter().map(|&k| viewpoints[k]).collect();
-            let drive = p.drive(&viewpoints, None);
+            let drive = p.drive(&viewpoints);
             let next = p.revise(&viewpoints, &drive);
             if best.as_ref().is_none_or(|(_, b)| drive.better_than(b)) {
                 best = Some((viewpoints[..drive.viewpoints].to_vec(), drive));
@@ -484,21 +484,14 @@ impl Problem {
 
     /// Drives the route through `viewpoints` (in order) in a copy of the simulator, as the
     /// episode will: a scan at the start, one straight move per decision, stopping at
-    /// `complete_coverage` or the decision cap. With `checkpoints`, leaves there the state
-    /// at the start of each leg.
-    fn drive(&self, viewpoints: &[usize], mut checkpoints: Option<&mut Vec<Driver>>) -> Drive {
+    /// `complete_coverage` or the decision cap.
+    fn drive(&self, viewpoints: &[usize]) -> Drive {
         let mut at = Driver { sim: self.sim.clone(), pos: self.start };
         let mut scans: Vec<(Option<usize>, fare_sim::Scan)> = vec![(None, at.sim.scan())];
         let mut out = Drive::default();
-        if let Some(c) = checkpoints.as_deref_mut() {
-            c.clear();
-        }
         for (k, &v) in viewpoints.iter().enumerate() {
             if self.done(&at.sim) {
                 break;
-            }
-            if let Some(c) = checkpoints.as_deref_mut() {
-                c.push(at.clone());
             }
             // Counted once its leg starts: the episode may end on the way there.
             out.viewpoints = k + 1;
@@ -524,43 +517,68 @@ impl Problem {
         out
     }
 
-    /// Whether driving on from `at` through `rest` completes, and the distance at the end.
-    fn drive_on(&self, mut at: Driver, rest: &[usize]) -> (bool, f64) {
+    /// Drives on from `at` through `rest`: whether that completes, the distance at the end,
+    /// and how many legs were started. With `checkpoints`, pushes there the state at the start
+    /// of each leg started.
+    fn drive_on(
+        &self,
+        mut at: Driver,
+        rest: &[usize],
+        mut checkpoints: Option<&mut Vec<Driver>>,
+    ) -> (bool, f64, usize) {
+        let mut started = 0;
         for &v in rest {
-            if self.done(&at.sim) || !self.drive_leg(&mut at, v, |_, _| {}) {
+            if self.done(&at.sim) {
+                break;
+            }
+            if let Some(c) = checkpoints.as_deref_mut() {
+                c.push(at.clone());
+            }
+            started += 1;
+            if !self.drive_leg(&mut at, v, |_, _| {}) {
                 break;
             }
         }
-        (at.sim.coverage() >= self.complete, at.sim.metrics().distance_m)
+        (at.sim.coverage() >= self.complete, at.sim.metrics().distance_m, started)
+    }
+
+    /// The robot at the start, after the episode's first scan.
+    fn at_start(&self) -> Driver {
+        let mut sim = self.sim.clone();
+        sim.scan();
+        Driver { sim, pos: self.start }
     }
 
     /// Local search on what is measured: drops one viewpoint of the route at a time (the
     /// latest first) and keeps the drop when the driven route still completes and is
     /// shorter; after each pass that dropped any, the tour is improved again (2-opt, Or-opt
-    /// from the current order). At most [`DROP_PASSES`] passes. A candidate is driven from
-    /// the state at the start of the dropped viewpoint's leg (the route before it is the
-    /// same, and the simulator deterministic).
-    fn drop_viewpoints(&self, mut order: Vec<usize>, mut best: Drive) -> Drive {
+    /// from the current order). At most [`DROP_PASSES`] passes. A candidate is driven on
+    /// from the state at the start of the dropped viewpoint's leg, where it first differs
+    /// (the route before it is the same, and the simulator deterministic).
+    fn drop_viewpoints(&self, mut order: Vec<usize>, best: Drive) -> Drive {
         if !best.completes {
             return best;
         }
+        // checkpoints[k]: the robot at the start of the leg to order[k].
         let mut checkpoints = Vec::new();
-        let refresh = |order: &mut Vec<usize>, checkpoints: &mut Vec<Driver>| {
-            let d = self.drive(order, Some(checkpoints));
-            order.truncate(d.viewpoints);
-            d
-        };
-        best = refresh(&mut order, &mut checkpoints);
+        let (_, mut distance_m, started) =
+            self.drive_on(self.at_start(), &order, Some(&mut checkpoints));
+        order.truncate(started);
         for _ in 0..DROP_PASSES {
             let mut dropped = false;
             let mut k = order.len();
             while k > 0 {
                 k -= 1;
                 let Some(at) = checkpoints.get(k) else { continue };
-                let (completes, distance_m) = self.drive_on(at.clone(), &order[k + 1..]);
-                if completes && distance_m + 1e-9 < best.distance_m {
+                let (completes, d, _) = self.drive_on(at.clone(), &order[k + 1..], None);
+                if completes && d + 1e-9 < distance_m {
                     order.remove(k);
-                    best = refresh(&mut order, &mut checkpoints);
+                    // Legs before k are unchanged; record the new ones from k on.
+                    checkpoints.truncate(k + 1);
+                    let Some(at) = checkpoints.pop() else { break };
+                    let (_, d, started) = self.drive_on(at, &order[k..], Some(&mut checkpoints));
+                    order.truncate(k + started);
+                    distance_m = d;
                     dropped = true;
                     k = k.min(order.len());
                 }
@@ -569,15 +587,19 @@ impl Problem {
                 break;
             }
             let costs = self.costs(&order);
-            let mut again: Vec<usize> =
+            let again: Vec<usize> =
                 improve(&costs, (0..order.len()).collect()).into_iter().map(|i| order[i]).collect();
-            let d = self.drive(&again, None);
-            if d.completes && d.distance_m + 1e-9 < best.distance_m {
-                order = std::mem::take(&mut again);
-                best = refresh(&mut order, &mut checkpoints);
+            let (completes, d, _) = self.drive_on(self.at_start(), &again, None);
+            if completes && d + 1e-9 < distance_m {
+                order = again;
+                checkpoints.clear();
+                let (_, d, started) =
+                    self.drive_on(self.at_start(), &order, Some(&mut checkpoints));
+                order.truncate(started);
+                distance_m = d;
             }
         }
-        best
+        self.drive(&order)
     }
 
     /// The next round's viewpoints: the drive's without those not reached before the episode
