@@ -287,6 +287,12 @@ impl ConfigFile {
             "between 1 and 10000",
             t.min_cover_points as f64,
         )?;
+        for (key, v) in [
+            ("planner.tare.cover_samples", t.cover_samples),
+            ("planner.tare.cover_top_k", t.cover_top_k),
+        ] {
+            c.check((1..=100).contains(&v), key, "between 1 and 100", v as f64)?;
+        }
         c.check(
             (1..=100_000).contains(&d.rrt_samples),
             "planner.dsvp.rrt_samples",
@@ -298,7 +304,9 @@ impl ConfigFile {
             "planner.dsvp.rrt_step_m",
             "at least 0.1 metres and at most planner.dsvp.horizon_m",
             d.rrt_step_m,
-        )
+        )?;
+        c.within(d.frontier_bias, 0.0, 1.0, "planner.dsvp.frontier_bias", "between 0 and 1")?;
+        c.within(d.direction_coeff, 0.0, 100.0, "planner.dsvp.direction_coeff", "between 0 and 100")
     }
 
     /// The checked values, with units resolved into the components' parameters.
@@ -455,8 +463,10 @@ mod tests {
             ),
             ("[episode]\ncomplete_coverage = 1.5\n", "episode.complete_coverage"),
             ("[planner.tare]\nhorizon_m = 0.0\n", "planner.tare.horizon_m must be"),
+            ("[planner.tare]\ncover_samples = 0\n", "planner.tare.cover_samples must be"),
             ("[planner.dsvp]\nrrt_step_m = 50.0\n", "planner.dsvp.rrt_step_m must be"),
             ("[planner.dsvp]\nbranches = 3\n", "unknown key planner.dsvp.branches"),
+            ("[planner.dsvp]\nfrontier_bias = 1.5\n", "planner.dsvp.frontier_bias must be"),
             ("[graph\n", "my.toml"),
             ("graph = 3\n", "graph must be a table"),
         ];

@@ -134,6 +134,42 @@ pub fn open_tour(costs: &TourCosts) -> Vec<usize> {
     improve(costs, nearest_neighbour(costs))
 }
 
+/// `order` (points of `costs`, kept in that order) with every other point inserted where it
+/// lengthens the tour least, one at a time in index order: a warm start that keeps an
+/// earlier plan's sequence (then [`improve`] it). Indices in `order` that are out of range or
+/// repeated are dropped.
+pub fn insert_cheapest(costs: &TourCosts, order: &[usize]) -> Vec<usize> {
+    let mut tour: Vec<usize> = Vec::with_capacity(costs.len());
+    for &i in order {
+        if i < costs.len() && !tour.contains(&i) {
+            tour.push(i);
+        }
+    }
+    for p in 0..costs.len() {
+        if tour.contains(&p) {
+            continue;
+        }
+        let best = (0..=tour.len())
+            .map(|at| {
+                let mut cand = tour.clone();
+                cand.insert(at, p);
+                (at, costs.length(&cand))
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+            .map_or(0, |b| b.0);
+        tour.insert(best, p);
+    }
+    tour
+}
+
+/// The shorter of the warm start from `previous` ([`insert_cheapest`], then [`improve`]) and
+/// a fresh [`open_tour`]; the warm one on a tie, so an unchanged problem keeps its order.
+pub fn open_tour_from(costs: &TourCosts, previous: &[usize]) -> Vec<usize> {
+    let warm = improve(costs, insert_cheapest(costs, previous));
+    let fresh = open_tour(costs);
+    if costs.length(&fresh) + 1e-9 < costs.length(&warm) { fresh } else { warm }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -196,6 +232,31 @@ mod tests {
         assert_eq!(open_tour(&euclid(o, &pts, Some(Point2::new(10.0, 0.0)))), vec![0, 1]);
         assert_eq!(open_tour(&euclid(o, &pts, Some(Point2::new(-10.0, 0.0)))), vec![1, 0]);
         assert!(open_tour(&euclid(o, &[], None)).is_empty());
+    }
+
+    #[test]
+    fn a_warm_start_keeps_an_equally_good_earlier_order() {
+        // Four points on a square around the start: both directions round are equally long.
+        let pts = [
+            Point2::new(1.0, 0.0),
+            Point2::new(1.0, 1.0),
+            Point2::new(-1.0, 1.0),
+            Point2::new(-1.0, 0.0),
+        ];
+        let c = euclid(Point2::new(0.0, 0.0), &pts, None);
+        let fresh = open_tour(&c);
+        let reversed: Vec<usize> = fresh.iter().rev().copied().collect();
+        assert!((c.length(&fresh) - c.length(&reversed)).abs() < 1e-9);
+        assert_ne!(fresh, reversed);
+        assert_eq!(open_tour_from(&c, &reversed), reversed, "the earlier order is kept");
+        assert_eq!(open_tour_from(&c, &fresh), fresh);
+        // A point left out of the earlier order is inserted where it costs least.
+        let three: Vec<usize> = reversed.iter().copied().filter(|&i| i != reversed[1]).collect();
+        assert_eq!(insert_cheapest(&c, &three), reversed);
+        // A worse earlier order does not survive: the fresh tour is shorter.
+        let bad = vec![0, 2, 1, 3];
+        let got = open_tour_from(&c, &bad);
+        assert!(c.length(&got) < c.length(&bad) - 1e-9);
     }
 
     #[test]
