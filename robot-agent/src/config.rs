@@ -287,6 +287,7 @@ impl ConfigFile {
             "between 1 and 10000",
             t.min_cover_points as f64,
         )?;
+        c.within(t.switch_margin, 0.0, 1.0, "planner.tare.switch_margin", "between 0 and 1")?;
         for (key, v) in [
             ("planner.tare.cover_samples", t.cover_samples),
             ("planner.tare.cover_top_k", t.cover_top_k),

@@ -162,14 +162,6 @@ pub fn insert_cheapest(costs: &TourCosts, order: &[usize]) -> Vec<usize> {
     tour
 }
 
-/// The shorter of the warm start from `previous` ([`insert_cheapest`], then [`improve`]) and
-/// a fresh [`open_tour`]; the warm one on a tie, so an unchanged problem keeps its order.
-pub fn open_tour_from(costs: &TourCosts, previous: &[usize]) -> Vec<usize> {
-    let warm = improve(costs, insert_cheapest(costs, previous));
-    let fresh = open_tour(costs);
-    if costs.length(&fresh) + 1e-9 < costs.length(&warm) { fresh } else { warm }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -248,14 +240,15 @@ mod tests {
         let reversed: Vec<usize> = fresh.iter().rev().copied().collect();
         assert!((c.length(&fresh) - c.length(&reversed)).abs() < 1e-9);
         assert_ne!(fresh, reversed);
-        assert_eq!(open_tour_from(&c, &reversed), reversed, "the earlier order is kept");
-        assert_eq!(open_tour_from(&c, &fresh), fresh);
+        let warm = |order: &[usize]| improve(&c, insert_cheapest(&c, order));
+        assert_eq!(warm(&reversed), reversed, "the earlier order is kept");
+        assert_eq!(warm(&fresh), fresh);
         // A point left out of the earlier order is inserted where it costs least.
         let three: Vec<usize> = reversed.iter().copied().filter(|&i| i != reversed[1]).collect();
         assert_eq!(insert_cheapest(&c, &three), reversed);
-        // A worse earlier order does not survive: the fresh tour is shorter.
+        // A worse earlier order does not survive improvement.
         let bad = vec![0, 2, 1, 3];
-        let got = open_tour_from(&c, &bad);
+        let got = warm(&bad);
         assert!(c.length(&got) < c.length(&bad) - 1e-9);
     }
 

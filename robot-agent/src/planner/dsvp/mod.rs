@@ -83,11 +83,11 @@ impl Default for DsvpParams {
             rrt_samples: 200,
             rrt_step_m: 2.0,
             seed: 0,
-            keep_tree: false,
-            frontier_bias: 0.0,
-            path_gain: false,
-            direction_coeff: 0.0,
-            relocation: Relocation::Greedy,
+            keep_tree: true,
+            frontier_bias: 0.25,
+            path_gain: true,
+            direction_coeff: 0.2,
+            relocation: Relocation::Dsvp,
         }
     }
 }

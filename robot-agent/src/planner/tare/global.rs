@@ -10,21 +10,22 @@ use crate::graph::NodeId;
 use crate::graph::paths::distances_within;
 use crate::planner::tour::{TourCosts, open_tour};
 use crate::world_model::PlanView;
+use fare_sim::Point2;
 use std::collections::BTreeMap;
 
 /// Representatives of the cells of side `cell_m` (grid anchored at the world origin) that hold
-/// frontier viewpoints outside the horizon square of side `horizon_m` around the robot, with
-/// their path length from the robot, in cell order.
+/// frontier viewpoints outside the horizon square of side `horizon_m` centred on `centre`,
+/// with their path length from the robot, in cell order.
 pub fn cell_representatives(
     view: &PlanView<'_>,
+    centre: Point2,
     horizon_m: f64,
     cell_m: f64,
 ) -> Vec<(NodeId, f64)> {
-    let robot = view.graph.node(view.robot).pos;
     let mut cells: BTreeMap<(i64, i64), (NodeId, f64)> = BTreeMap::new();
     for (n, _, d) in view.frontier_nodes() {
         let p = view.graph.node(n).pos;
-        if in_square(robot, horizon_m, p) {
+        if in_square(centre, horizon_m, p) {
             continue;
         }
         let key = ((p.x / cell_m).floor() as i64, (p.y / cell_m).floor() as i64);

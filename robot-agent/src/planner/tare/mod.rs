@@ -31,7 +31,7 @@
 pub mod global;
 pub mod set_cover;
 
-use super::tour::{TourCosts, open_tour, open_tour_from};
+use super::tour::{TourCosts, improve, insert_cheapest, open_tour};
 use super::visibility::visible_frontier;
 use super::{Choice, Planner, keep_goal, towards};
 use crate::belief::CellBox;
@@ -62,6 +62,9 @@ pub struct TareParams {
     /// Replan at every decision, reusing the previous tour's viewpoints and order (`true`,
     /// TARE's cadence), or follow each plan's first viewpoint until reached.
     pub replan_every_decision: bool,
+    /// With `replan_every_decision`, the previous tour's first viewpoint stays first unless a
+    /// tour starting elsewhere is shorter by more than this fraction (0–1).
+    pub switch_margin: f64,
     /// Local covers drawn per plan; the one with the shortest tour is kept (TARE: 10).
     pub cover_samples: usize,
     /// Each randomised cover picks uniformly among this many best viewpoints (TARE: 3).
@@ -79,6 +82,7 @@ impl Default for TareParams {
             min_cover_points: 8,
             path_costs: false,
             replan_every_decision: false,
+            switch_margin: 0.1,
             cover_samples: 1,
             cover_top_k: 3,
             seed: 0,
@@ -138,10 +142,10 @@ fn graph_distances(
 impl TareLike {
     /// Candidate viewpoints of the horizon and what each sees.
     fn candidates(&self, view: &PlanView<'_>) -> LocalCandidates {
-        let robot = view.graph.node(view.robot).pos;
+        let centre = view.graph.node(view.robot).pos;
         let nodes: Vec<(NodeId, f64)> = view
             .frontier_nodes()
-            .filter(|f| in_square(robot, self.params.horizon_m, view.graph.node(f.0).pos))
+            .filter(|f| in_square(centre, self.params.horizon_m, view.graph.node(f.0).pos))
             .map(|f| (f.0, f.2))
             .collect();
         let mut index: HashMap<CellIndex, usize> = HashMap::new();
@@ -184,7 +188,9 @@ impl TareLike {
 
     /// The global tour's first cell, as its representative viewpoint.
     fn global_first(&self, view: &PlanView<'_>) -> Option<NodeId> {
-        let reps = global::cell_representatives(view, self.params.horizon_m, self.params.cell_m);
+        let centre = view.graph.node(view.robot).pos;
+        let reps =
+            global::cell_representatives(view, centre, self.params.horizon_m, self.params.cell_m);
         global::global_tour(view, &reps, self.params.path_costs).first().map(|&i| reps[i].0)
     }
 
@@ -224,27 +230,51 @@ impl TareLike {
                 vps.iter().map(|&v| view.graph.node(v).pos.distance(ep)).collect()
             }
         });
-        let mut best: Option<(f64, Vec<NodeId>)> = None;
+        // Continuity (TARE's robot→lookahead edge and reuse, in 2D): the kept tour follows the
+        // previous order, its first viewpoint first while a cover still holds it; a fresh tour
+        // replaces it only when shorter by more than `switch_margin`.
+        let first = previous.first().copied();
+        let mut fresh: Option<(f64, Vec<NodeId>)> = None;
+        let mut kept: Option<(f64, Vec<NodeId>)> = None;
+        let better = |best: &Option<(f64, Vec<NodeId>)>, l: f64| {
+            best.as_ref().is_none_or(|b| l + 1e-9 < b.0)
+        };
         for cover in &covers {
             let k: Vec<usize> = cover.iter().map(|i| slot[i]).collect();
-            let costs = TourCosts::new(
-                k.iter().map(|&a| c.nodes[union[a]].1).collect(),
-                |i, j| legs[k[i]][k[j]],
-                to_exit.as_ref().map(|e| k.iter().map(|&a| e[a]).collect()),
-            );
-            let order = if momentum {
-                let before: Vec<usize> =
-                    previous.iter().filter_map(|p| cover.iter().position(|q| q == p)).collect();
-                open_tour_from(&costs, &before)
-            } else {
-                open_tour(&costs)
+            let from_robot: Vec<f64> = k.iter().map(|&a| c.nodes[union[a]].1).collect();
+            let to_end: Option<Vec<f64>> =
+                to_exit.as_ref().map(|e| k.iter().map(|&a| e[a]).collect());
+            let costs = TourCosts::new(from_robot.clone(), |i, j| legs[k[i]][k[j]], to_end.clone());
+            let nodes = |order: &[usize]| order.iter().map(|&i| vps[k[i]]).collect::<Vec<_>>();
+            let order = open_tour(&costs);
+            let length = costs.length(&order);
+            if better(&fresh, length) {
+                fresh = Some((length, nodes(&order)));
+            }
+            if !momentum {
+                continue;
+            }
+            let before: Vec<usize> =
+                previous.iter().filter_map(|p| cover.iter().position(|q| q == p)).collect();
+            let order = match first.and_then(|f| cover.iter().position(|&q| q == f)) {
+                Some(k0) => {
+                    let start: Vec<f64> = (0..k.len())
+                        .map(|i| if i == k0 { from_robot[i] } else { f64::INFINITY })
+                        .collect();
+                    let forced = TourCosts::new(start, |i, j| legs[k[i]][k[j]], to_end);
+                    improve(&forced, insert_cheapest(&forced, &before))
+                }
+                None => improve(&costs, insert_cheapest(&costs, &before)),
             };
             let length = costs.length(&order);
-            if best.as_ref().is_none_or(|b| length + 1e-9 < b.0) {
-                best = Some((length, order.iter().map(|&i| vps[k[i]]).collect()));
+            if better(&kept, length) {
+                kept = Some((length, nodes(&order)));
             }
         }
-        best.map(|b| b.1).unwrap_or_default()
+        match (fresh, kept) {
+            (Some(f), Some(k)) if f.0 >= (1.0 - self.params.switch_margin) * k.0 => k.1,
+            (f, _) => f.map(|b| b.1).unwrap_or_default(),
+        }
     }
 
     /// Symmetric path lengths between `vps`: Dijkstra bounded to the horizon plus the utility
@@ -323,7 +353,7 @@ mod tests {
             assert!(covered.iter().all(|&b| b), "{kind}: a point is left uncovered");
             // Independently: every frontier point seen by any reachable frontier node in the
             // horizon is seen by a chosen viewpoint.
-            let robot = view.graph.node(view.robot).pos;
+            let centre = view.graph.node(view.robot).pos;
             let range = view.utility.range_m();
             let seen_by = |n: NodeId| -> Vec<CellIndex> {
                 visible_frontier(view.belief, view.frontiers, view.graph.node(n).pos, range)
@@ -332,7 +362,7 @@ mod tests {
             let chosen: Vec<CellIndex> =
                 picks.iter().flat_map(|&i| seen_by(c.nodes[i].0)).collect();
             for (n, _, _) in view.frontier_nodes() {
-                if in_square(robot, tare.params.horizon_m, view.graph.node(n).pos) {
+                if in_square(centre, tare.params.horizon_m, view.graph.node(n).pos) {
                     assert!(seen_by(n).iter().all(|c| chosen.contains(c)), "{kind}: node {n:?}");
                 }
             }
@@ -362,7 +392,8 @@ mod tests {
         for (kind, steps) in [("indoor", 60), ("warehouse", 60), ("indoor", 120)] {
             let x = explored_episode(kind, steps);
             let view = plan_view(&x);
-            let reps = global::cell_representatives(&view, 8.0, 6.4);
+            let centre = view.graph.node(view.robot).pos;
+            let reps = global::cell_representatives(&view, centre, 8.0, 6.4);
             assert!(reps.len() >= 3, "{kind}: cells to tour ({})", reps.len());
             let nodes: Vec<NodeId> = reps.iter().map(|r| r.0).collect();
             let path = global::global_legs(&view, &nodes, true);
