@@ -13,8 +13,9 @@
 //!   viewpoints, toured by path length inside a horizon, and a global tour of coarse
 //!   unexplored cells beyond it;
 //! - [`dsvp`]: a DSVP-like dual stage (Zhu et al. 2021): a seeded rapidly-exploring random
-//!   tree in a local horizon picks the branch with the best gain per metre; when local gain is
-//!   exhausted, the robot relocates along the viewpoint graph to the best remaining frontier;
+//!   tree, kept between plans, in a local horizon picks the goal with the best gain per metre
+//!   of driven path; when local gain is exhausted, the robot relocates to the frontier near
+//!   the most recent place it stood that has some;
 //! - [`rl`]: the attention policy (`rl` on local guidance only, `fare` steered by the
 //!   reasoner's global path).
 //!

@@ -13,16 +13,19 @@
 //!   `cover_top_k` best viewpoints at each step) and the one with the shortest whole tour,
 //!   pull to the global tour included, is kept.
 //! - **Global level**, outside the horizon ([`global`]): cells of `cell_m` holding frontier
-//!   viewpoints, toured from the robot by path length on the viewpoint graph.
-//! - The local tour is pulled to end towards the global tour's first cell (by path length),
-//!   so the robot sweeps what is near in an order that leads on to the rest; with nothing
-//!   left locally it heads for that first cell.
+//!   viewpoints, toured from the robot, legs by path length on the viewpoint graph with
+//!   `path_costs` (as TARE), else by straight line.
+//! - The local tour is pulled to end towards the global tour's first cell (by path length or
+//!   straight line, as the global legs), so the robot sweeps what is near in an order that
+//!   leads on to the rest; with nothing left locally it heads for that first cell.
 //!
 //! With `replan_every_decision` (TARE's cadence) the whole plan is recomputed at every
 //! decision, and it stays consistent the way TARE's does: the previous local tour's
-//! viewpoints that still add enough are reused before the cover is drawn, and the new tour
-//! is warm-started from the previous order, replaced only by a strictly shorter one.
-//! Without it, the tour's first viewpoint is followed until reached or exhausted.
+//! viewpoints that still add enough are reused before the cover is drawn, the new tour is
+//! warm-started from the previous order with its first viewpoint kept first (TARE's
+//! robot→lookahead edge), and a fresh tour replaces it only when shorter by more than
+//! `switch_margin`. Without it (the default; replanning every decision measured worse, see
+//! the README), the tour's first viewpoint is followed until reached or exhausted.
 //!
 //! Deviations from TARE kept on purpose: open tours (TARE's global tour is a closed loop with
 //! two boundary points), no covered-cell hysteresis (the bench asks for 99 % coverage), and
@@ -83,7 +86,7 @@ impl Default for TareParams {
             path_costs: false,
             replan_every_decision: false,
             switch_margin: 0.1,
-            cover_samples: 1,
+            cover_samples: 10,
             cover_top_k: 3,
             seed: 0,
         }
