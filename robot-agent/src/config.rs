@@ -468,6 +468,8 @@ mod tests {
             ("[planner.dsvp]\nrrt_step_m = 50.0\n", "planner.dsvp.rrt_step_m must be"),
             ("[planner.dsvp]\nbranches = 3\n", "unknown key planner.dsvp.branches"),
             ("[planner.dsvp]\nfrontier_bias = 1.5\n", "planner.dsvp.frontier_bias must be"),
+            ("[planner.dsvp]\nrelocation = \"nearest\"\n", "planner.dsvp.relocation is not valid"),
+            ("[planner.tare]\nswitch_margin = -0.1\n", "planner.tare.switch_margin must be"),
             ("[graph\n", "my.toml"),
             ("graph = 3\n", "graph must be a table"),
         ];
