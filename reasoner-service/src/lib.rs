@@ -4,10 +4,11 @@
 //! The pure core, always built (no Zenoh, no async runtime, no HTTP), is what the robot agent
 //! runs inline in its own decision loop:
 //!
-//! - [`heuristic`]: the built-in reasoner (strategy-conditioned ordering of unexplored global
-//!   nodes, shortest path to the first) and the episode [`Memory`](heuristic::Memory);
+//! - [`heuristic`]: the built-in reasoner (strategy-conditioned tour over the unexplored global
+//!   nodes, shortest path to its first stop) and the episode [`Memory`](heuristic::Memory);
 //! - [`strategy`]: environment characterisation and exploration strategy (the paper's
 //!   schema), the deterministic rule table, and the heuristic weights a strategy sets;
+//! - [`tour`]: open tours over a few stops (the order the heuristic finishes them in);
 //! - [`reply`]: a path as a checked path message — the heuristic's whole answer to a graph;
 //! - [`error`]: [`Error`] (a bad config, a Zenoh failure) and
 //!   [`LlmError`](error::LlmError), why an LLM answer was lost or refused.
@@ -56,6 +57,7 @@ pub mod service;
 pub mod strategy;
 #[cfg(feature = "service")]
 pub mod telemetry;
+pub mod tour;
 
 pub use error::{Error, Result};
 

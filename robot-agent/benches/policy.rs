@@ -5,7 +5,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use fare_agent::config::{AgentConfig, ConfigBase};
 use fare_agent::episode::Episode;
-use fare_agent::guidance::guideposts::guideposts;
+use fare_agent::guidance::guideposts::{Follow, guideposts};
 use fare_agent::link::InlineReasoner;
 use fare_agent::planner::PlannerKind;
 use fare_agent::policy::{Policy, observe};
@@ -29,7 +29,7 @@ fn bench(c: &mut Criterion) {
     let policy = Policy::shipped().unwrap();
     let (ep, _) = half_explored(PlannerKind::Fare);
     let view = ep.agent.model.view(Steer::LOCAL);
-    let gp = guideposts(&view, false);
+    let gp = guideposts(&view, Follow::Local);
     let obs = observe(&view, &gp.path, policy.meta().window_m).unwrap();
     c.bench_function("policy_forward_130x100", |b| b.iter(|| policy.probabilities(&obs)));
     c.bench_function("observation_130x100", |b| {

@@ -115,6 +115,11 @@ impl Agent {
         self.planner.follows_reasoner()
     }
 
+    /// Whether the reasoner the planner follows is told the environment's description.
+    pub fn uses_strategy(&self) -> bool {
+        self.planner.uses_strategy()
+    }
+
     /// Integrates `scans` (taken since the last decision) and picks the next waypoint, at
     /// `now` on the robot's clock.
     pub fn decide(&mut self, scans: &[Scan], now: Duration) -> Decision {

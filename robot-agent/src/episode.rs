@@ -176,9 +176,10 @@ impl Episode {
 
     /// Steps until done; a planner that follows the reasoner gets the deterministic
     /// [`InlineReasoner`], its strategy from the world's description (as in bench and
-    /// training; the default heuristic for a map file).
+    /// training; the default heuristic for a map file, or for a planner that does not use the
+    /// strategy).
     pub fn run_planned(&mut self, on_step: impl FnMut(&Episode)) -> Result<DoneReason> {
-        let description = self.sim.world().description();
+        let description = self.sim.world().description().filter(|_| self.agent.uses_strategy());
         let mut inline =
             self.agent.follows_reasoner().then(|| InlineReasoner::for_environment(description));
         self.run_with(inline.as_mut().map(|r| r as &mut dyn GuidanceSource), on_step)

@@ -117,12 +117,56 @@ fn the_default_planners_are_every_planner() {
     let run = robot_agent(&[&args[..], &["--out", "b"]].concat(), d);
     assert!(run.ok(), "{}", run.stderr());
     let table = std::fs::read_to_string(d.join("b/table.md")).unwrap();
-    for p in ["nearest", "greedy", "guided", "tare", "dsvp", "rl", "fare"] {
+    let planners = [
+        "nearest",
+        "greedy",
+        "guided",
+        "tare",
+        "dsvp",
+        "rl",
+        "fare",
+        "fare-nopath",
+        "fare-nostrategy",
+    ];
+    for p in planners {
         assert!(table.contains(&format!("| warehouse | {p} |")), "{p} missing:\n{table}");
     }
     assert!(table.contains("| mapping | graph | communities | guidance | policy |"), "{table}");
     let csv = std::fs::read_to_string(d.join("b/results.csv")).unwrap();
-    assert_eq!(csv.lines().filter(|l| l.contains(",complete,")).count(), 7, "{csv}");
+    assert_eq!(csv.lines().filter(|l| l.contains(",complete,")).count(), planners.len(), "{csv}");
+}
+
+#[test]
+fn issue_14_the_ablation_planners_run_and_differ_where_they_should() {
+    // rl (neither), fare-nopath (strategy only), fare-nostrategy (path only), fare (both).
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let planners = "rl,fare-nopath,fare-nostrategy,fare";
+    let args = ["bench", "--quiet", "--worlds", "indoor", "--runs", "2", "--size", "small"];
+    let run = robot_agent(&[&args[..], &["--planners", planners, "--out", "b"]].concat(), d);
+    assert!(run.ok(), "{}", run.stderr());
+    let csv = std::fs::read_to_string(d.join("b/results.csv")).unwrap();
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 4 * 2, "{csv}");
+    assert!(rows.iter().all(|r| r[col("done_reason")] == "complete"), "{csv}");
+    // The runs of one planner, as (seed, distance) in seed order.
+    let runs = |p: &str| {
+        let mut v: Vec<(String, String)> = rows
+            .iter()
+            .filter(|r| r[col("planner")] == p)
+            .map(|r| (r[col("seed")].to_string(), r[col("distance_m")].to_string()))
+            .collect();
+        v.sort();
+        v
+    };
+    for p in planners.split(',') {
+        assert_eq!(runs(p).len(), 2, "{p}: {csv}");
+    }
+    // Each ablation changes the route on some seed: the path and the strategy both matter.
+    assert_ne!(runs("fare"), runs("fare-nopath"), "{csv}");
+    assert_ne!(runs("fare"), runs("rl"), "{csv}");
 }
 
 /// Writes two small generated worlds as DungeonMaps PNGs (the sim's own writer).

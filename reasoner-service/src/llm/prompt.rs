@@ -6,9 +6,13 @@
 //! neighbours with costs). The prompt is bounded however large the map grows: the robot
 //! sends a global graph pruned to its top-k communities, and [`path_prompt`] lists at most
 //! [`MAX_PROMPT_NODES`] nodes (the nearest by path cost, a set closed under shortest-path
-//! prefixes), the last [`MAX_VISITED`] visited nodes and the remembered paths.
+//! prefixes), the last [`MAX_VISITED`] visited nodes and the remembered paths. It ends with
+//! the heuristic's plan for the same graph — the order in which it would finish the
+//! unexplored nodes ([`plan_tour`]) and its path to the first — as a hint the LLM may
+//! override; its answer is checked exactly as any other.
 
-use crate::heuristic::{Memory, shortest_paths};
+use crate::heuristic::{HeuristicWeights, Memory, plan_tour, shortest_paths};
+use crate::strategy::weights::weights_for;
 use crate::strategy::{Characterisation, Strategy};
 use fare_protocol::GlobalGraphMsg;
 use serde_json::{Value, json};
@@ -19,6 +23,8 @@ use std::fmt::Write;
 pub const MAX_PROMPT_NODES: usize = 48;
 /// Most visited nodes a path prompt lists.
 pub const MAX_VISITED: usize = 24;
+/// Most stops of the heuristic's tour a path prompt lists.
+pub const MAX_HINT_STOPS: usize = 16;
 
 /// A prompt: (role, content) messages and the schema the answer must follow.
 #[derive(Debug, Clone, PartialEq)]
@@ -55,7 +61,8 @@ impl Prompt {
     }
 }
 
-/// The prompt asking for a global path on `g`.
+/// The prompt asking for a global path on `g`, with the tour the heuristic would take under
+/// `strategy`'s weights (the default weights without one) as a hint.
 pub fn path_prompt(g: &GlobalGraphMsg, memory: &Memory, strategy: Option<&Strategy>) -> Prompt {
     let dist = shortest_paths(g, g.robot_node);
     let mut near: Vec<(f64, u32)> = dist.iter().map(|(&id, &(d, _))| (d, id)).collect();
@@ -69,7 +76,9 @@ pub fn path_prompt(g: &GlobalGraphMsg, memory: &Memory, strategy: Option<&Strate
          still unseen there) and whether it is explored. Choose where the robot goes next: a \
          path of node ids that starts at the robot's node, moves only between adjacent nodes \
          and ends at an unexplored node. Prefer high utility reached at low cost; avoid \
-         going back and forth between targets.\n",
+         going back and forth between targets; finish an area before leaving it. A suggested \
+         order of the unexplored nodes (a tour by path cost under the strategy) is given; \
+         follow it unless you see a better one.\n",
     );
     if let Some(s) = strategy {
         system.push_str("Exploration strategy:\n");
@@ -109,6 +118,14 @@ pub fn path_prompt(g: &GlobalGraphMsg, memory: &Memory, strategy: Option<&Strate
     for p in &memory.recent_paths {
         let ids: Vec<String> = p.iter().take(16).map(u32::to_string).collect();
         let _ = writeln!(user, "Earlier path: [{}]", ids.join(", "));
+    }
+    let weights = strategy.map_or_else(HeuristicWeights::default, weights_for);
+    if let Some(plan) = plan_tour(g, memory, &weights) {
+        let ids = |v: &[u32]| v.iter().map(u32::to_string).collect::<Vec<_>>().join(", ");
+        let stops: Vec<u32> = plan.tour.iter().copied().take(MAX_HINT_STOPS).collect();
+        let path: Vec<u32> = plan.path.iter().copied().take(16).collect();
+        let _ = writeln!(user, "Suggested order: [{}]", ids(&stops));
+        let _ = writeln!(user, "Suggested path: [{}]", ids(&path));
     }
     let _ = write!(user, "Give the path from node {}. /no_think", g.robot_node);
 
@@ -205,6 +222,9 @@ mod tests {
         assert!(user.contains("1: 0(3), 2(3)"), "{user}");
         assert!(user.contains("Visited nodes: [0]") && user.contains("Earlier path: [0, 1, 2]"));
         assert!(p.messages[0].1.contains("backtrack_tolerance=moderate"));
+        // Unexplored 1..=4 on a chain from 0: the heuristic's tour walks it out in order.
+        assert!(user.contains("Suggested order: [1, 2, 3, 4]"), "{user}");
+        assert!(user.contains("Suggested path: [0, 1]"), "{user}");
         assert_eq!(p.schema["properties"]["path"]["items"]["enum"], json!([0, 1, 2, 3, 4]));
     }
 

@@ -16,13 +16,17 @@
 //! |---|---|
 //! | `information_priority` large areas | `utility_exponent` 2 (chase large unknown areas; the small shadows behind obstacles are seen on the way) |
 //! | `information_priority` structure, `quality_vs_speed` balanced or speed | `min_utility` 5 (map rooms and corridors first, their last specks when nothing bigger is left) |
-//! | every rule-table strategy | `target_bonus` 0 |
+//! | every rule-table strategy | `target_bonus` 0.25 |
 //!
 //! The guidepost weights were chosen on seeds 201–220 of the generated worlds (20 episodes
 //! each, `robot-agent bench`), never on the seeds 1–10 the benchmark reports: against the
 //! frontier rule (1, 0, 0), exponent 2 shortened forest runs by a third, a minimum of 5 indoor
-//! runs by a tenth (but lengthened warehouse runs, whose quality-first strategy keeps 0), and any pull to the reasoner's target node (0.25, 0.5) lengthened runs in
-//! all three worlds, so the rule table sets none (the default, with no strategy, keeps 0.25).
+//! runs by a tenth (but lengthened warehouse runs, whose quality-first strategy keeps 0). The
+//! pull to the reasoner's target (issue 14), with the target the first stop of the heuristic's
+//! tour: `guided` against the same strategy without the path (`fare-nopath`, 538.2 / 908.6 /
+//! 727.2 m in forest / indoor / warehouse) travelled 528.9 / 893.9 / 712.1 m at 0.25,
+//! 520.4 / 897.9 / 741.8 at 0.5, 545.9 / 963.1 / 723.4 at 1 and 610.0 / 978.8 / 802.4 at 2
+//! (a larger pull walks past rich frontier again), so every strategy sets 0.25.
 
 use super::types::*;
 use crate::heuristic::HeuristicWeights;
@@ -75,7 +79,8 @@ pub fn weights_for(s: &Strategy) -> HeuristicWeights {
             (InformationPriority::Structure, QualityVsSpeed::Speed | QualityVsSpeed::Balanced) => 5,
             _ => 0,
         },
-        target_bonus: 0.0,
+        // A small pull to the tour's first stop (see the table above).
+        target_bonus: 0.25,
     };
     HeuristicWeights {
         utility,
@@ -90,7 +95,7 @@ pub fn weights_for(s: &Strategy) -> HeuristicWeights {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::heuristic::{Memory, plan};
+    use crate::heuristic::{Memory, plan, plan_tour};
     use crate::strategy::{keywords::characterise, rules::strategy_for};
     use fare_protocol::{GlobalGraphMsg, GraphEdge, GraphNode, Header};
 
@@ -155,7 +160,10 @@ mod tests {
         assert_eq!(office.guideposts.utility_exponent, 1.0);
         assert_eq!(forest.guideposts.utility_exponent, 2.0, "large unknown areas first");
         assert_eq!(forest.guideposts.min_utility, 0);
-        assert_eq!(warehouse.guideposts, GuidepostWeights::FRONTIER);
+        assert_eq!(
+            warehouse.guideposts,
+            GuidepostWeights { target_bonus: 0.25, ..GuidepostWeights::FRONTIER }
+        );
         for w in [office, forest, warehouse] {
             assert!(w.guideposts.check().is_ok());
         }
@@ -168,15 +176,16 @@ mod tests {
         // Dead ends cleared while near (office rules) → the leaf 1 first.
         let office = weights("modern indoor office building with long corridors, meeting rooms");
         assert_eq!(plan(&g, &m, &office).unwrap(), vec![0, 1]);
-        // Dead ends avoided, utility sharpened → the far rich node 3 through 2.
+        // Dead ends avoided → the leaf 1 is left for the end of the tour.
         let mut s = strategy_for(&characterise("open field"));
         s.safety.dead_end_handling = DeadEndHandling::Avoid;
         s.spatial.depth_strategy = DepthStrategy::DepthFirst;
-        assert_eq!(plan(&g, &m, &weights_for(&s)).unwrap(), vec![0, 2, 3]);
-        // Breadth first: the nearest, and of 1 and 2 the non-leaf.
+        let tour = plan_tour(&g, &m, &weights_for(&s)).unwrap().tour;
+        assert_eq!((tour.len(), tour.last()), (3, Some(&1)), "{tour:?}");
+        // Breadth first: one of the two near nodes first, never the far rich one.
         s.spatial.depth_strategy = DepthStrategy::BreadthFirst;
         s.spatial.coverage_strategy = CoverageStrategy::Systematic;
         s.task.information_priority = InformationPriority::Coverage;
-        assert_eq!(plan(&g, &m, &weights_for(&s)).unwrap(), vec![0, 2]);
+        assert_eq!(plan(&g, &m, &weights_for(&s)).unwrap().len(), 2);
     }
 }

@@ -55,6 +55,8 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
     // strategy sets the heuristic's weights directly.
     let description =
         args.env_description.as_deref().or(ep.sim.world().description()).map(String::from);
+    // `fare-nostrategy` runs its reasoner without the description (the default weights).
+    let description = description.filter(|_| ep.agent.uses_strategy());
     if reasoner == ReasonerMode::None && args.env_description.is_some() {
         tracing::warn!(
             "--env-description has no effect without a reasoner (--reasoner inline|embedded|remote)"

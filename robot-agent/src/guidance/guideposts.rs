@@ -4,15 +4,22 @@
 //!
 //! - [`best_frontier`] is the scoring rule: utility to the strategy's exponent per metre of
 //!   path, the specks below its minimum utility left for last, those in the reasoner's target
-//!   global node weighted up;
+//!   global node weighted up by `1 + target_bonus`;
 //! - [`local_goal`] is that rule with [`GuidepostWeights::FRONTIER`] and no target — local
 //!   frontier guidance, the greedy choice;
 //! - [`guided_goal`] applies the view's [`Steer`](crate::world_model::Steer): the reasoner's
-//!   target and weights while its path is followed, local guidance otherwise;
-//! - [`guideposts`] is the path to that goal, whose first node is the guidepost waypoint w_t*.
+//!   target and weights while its path is followed, local guidance otherwise. The target is
+//!   the first stop of the reasoner's tour over the unexplored global nodes — the robot's own
+//!   global node while it has frontier left, else the next one the tour finishes — so the
+//!   bonus means "finish here, then go there": the robot still takes the best frontier per
+//!   metre, but among near equals the one in the area being finished. A small bonus is what
+//!   measured shorter (0.25; 0.5 and more walked past rich frontier again, see
+//!   `fare_reasoner::strategy::weights`);
+//! - [`guideposts`] is the path to that goal, whose first node is the guidepost waypoint w_t*,
+//!   for a planner that uses as much of the reasoner's answer as its [`Follow`] says.
 
 use crate::graph::NodeId;
-use crate::world_model::PlanView;
+use crate::world_model::{PlanView, Steer};
 use fare_protocol::GuidepostWeights;
 
 /// The frontier viewpoint with the best `utility^w.utility_exponent / path metres`, the
@@ -55,6 +62,29 @@ pub fn guided_goal(view: &PlanView<'_>) -> Option<NodeId> {
     })
 }
 
+/// How much of the reasoner's answer a planner's guideposts use (the ablation of `bench`'s
+/// `rl`, `fare-nopath` and `fare` planners).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Follow {
+    /// Local frontier guidance only: neither the strategy's weights nor the path.
+    Local,
+    /// The strategy's guidepost weights while a path is followed, not the path's target.
+    Weights,
+    /// The weights and the path's target: [`guided_goal`].
+    Path,
+}
+
+impl Follow {
+    /// `view` as a planner with this much guidance sees it.
+    pub fn apply<'a>(self, view: &PlanView<'a>) -> PlanView<'a> {
+        match self {
+            Follow::Local => view.local(),
+            Follow::Weights => PlanView { steer: Steer { target: None, ..view.steer }, ..*view },
+            Follow::Path => *view,
+        }
+    }
+}
+
 /// The guiding path of one decision.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Guideposts {
@@ -78,11 +108,10 @@ impl Guideposts {
     }
 }
 
-/// The guideposts for `view`: toward [`guided_goal`] when `follow_reasoner`, toward the
-/// local goal otherwise (the reasoner's steering is then ignored).
-pub fn guideposts(view: &PlanView<'_>, follow_reasoner: bool) -> Guideposts {
-    let v = if follow_reasoner { *view } else { view.local() };
-    let Some(goal) = guided_goal(&v) else { return Guideposts::default() };
+/// The guideposts for `view`: toward [`guided_goal`] of the view as `follow` sees it (with
+/// [`Follow::Local`] the local goal: the reasoner's steering is then ignored).
+pub fn guideposts(view: &PlanView<'_>, follow: Follow) -> Guideposts {
+    let Some(goal) = guided_goal(&follow.apply(view)) else { return Guideposts::default() };
     Guideposts::towards(view, goal)
 }
 
@@ -103,8 +132,8 @@ mod tests {
         let (_, u, d) = view.frontier_nodes().find(|n| n.0 == goal).unwrap();
         assert!(view.frontier_nodes().all(|(_, v, e)| score(v, e, 1.0) <= score(u, d, 1.0)));
         assert_eq!(guided_goal(&view), Some(goal), "no path: the local goal");
-        assert_eq!(guideposts(&view, true).path.last(), Some(&goal));
-        assert_eq!(guideposts(&view, true).next(), view.paths.first_hop(goal));
+        assert_eq!(guideposts(&view, Follow::Path).path.last(), Some(&goal));
+        assert_eq!(guideposts(&view, Follow::Path).next(), view.paths.first_hop(goal));
     }
 
     #[test]
@@ -147,5 +176,41 @@ mod tests {
             .map(|(_, v, e)| score(v, e, 2.0))
             .fold(0.0, f64::max);
         assert_eq!(boosted == pick, score(pu, pd, 2.0) * 11.0 >= others_best);
+    }
+
+    #[test]
+    fn issue_14_only_the_path_planners_follow_the_target() {
+        let mut x = explored_episode("indoor", 30);
+        x.ep.agent.model.refresh_global();
+        let view = plan_view(&x);
+        let g = view.global.expect("a global graph after a refresh");
+        // The target: the global node of the best frontier viewpoint outside the global node
+        // of the one the plain rule picks.
+        let plain = local_goal(&view).unwrap();
+        let home = g.node_of(plain).map(|n| n.id);
+        let target = view
+            .frontier_nodes()
+            .filter_map(|(n, u, d)| Some((g.node_of(n)?.id, score(u, d, 1.0))))
+            .filter(|(t, _)| Some(*t) != home && !g.node(*t).unwrap().explored)
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .expect("the fixture needs a second unexplored global node with frontier")
+            .0;
+        let w = GuidepostWeights {
+            target_bonus: GuidepostWeights::MAX_TARGET_BONUS,
+            ..GuidepostWeights::FRONTIER
+        };
+        let steered = PlanView { steer: Steer { target: Some(target), weights: w }, ..view };
+        let members = &g.node(target).unwrap().members;
+        // With the path (guided, fare, fare-nostrategy): a frontier viewpoint of the target,
+        // the best there by the rule, as the bonus is large.
+        let goal = guided_goal(&steered).unwrap();
+        assert!(members.binary_search(&goal).is_ok(), "{goal:?} outside the target");
+        let in_target = |n: NodeId| members.binary_search(&n).is_ok();
+        assert_eq!(Some(goal), best_frontier(&view, &w, in_target));
+        // Without it (fare-nopath, rl): the target is ignored, the plain rule's choice.
+        assert_eq!(guided_goal(&Follow::Weights.apply(&steered)), Some(plain));
+        assert_eq!(guideposts(&steered, Follow::Local).path.last(), Some(&plain));
+        assert_eq!(guideposts(&steered, Follow::Path).path.last(), Some(&goal));
+        assert_eq!(Follow::Weights.apply(&steered).steer.weights, w, "the weights stay");
     }
 }

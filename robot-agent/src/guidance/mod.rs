@@ -16,7 +16,7 @@ pub mod freshness;
 pub mod guideposts;
 
 pub use freshness::{GuidanceConfig, Staleness};
-pub use guideposts::{Guideposts, best_frontier, guided_goal, local_goal};
+pub use guideposts::{Follow, Guideposts, best_frontier, guided_goal, local_goal};
 
 use crate::communities::{GlobalGraph, GlobalId};
 use crate::world_model::Steer;

@@ -5,9 +5,10 @@
 //! [`GuidepostWeights`](fare_protocol::GuidepostWeights) the path carries (the reasoner's
 //! strategy, see [`best_frontier`](crate::guidance::best_frontier)): utility to a power per
 //! metre of path, the specks below a minimum utility left until nothing bigger remains, and
-//! those inside the path's target global node weighted by `1 + target_bonus`, so the robot
-//! heads for the reasoner's target without walking past a rich frontier next to it. It is the
-//! `fare` policy's guidepost rule ([`guided_goal`]), acting directly.
+//! those inside the path's target global node — the first stop of the reasoner's tour, the
+//! area to finish now — weighted by `1 + target_bonus`, so the robot finishes that area
+//! without walking past a rich frontier next to it. It is the `fare` policy's guidepost rule
+//! ([`guided_goal`]), acting directly.
 
 use super::loop_guard::LoopGuard;
 use super::{Choice, Planner, towards};

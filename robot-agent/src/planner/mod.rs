@@ -16,7 +16,7 @@
 //!   tree in a local horizon picks the branch with the best gain per metre; when local gain is
 //!   exhausted, the robot relocates along the viewpoint graph to the best remaining frontier;
 //! - [`rl`]: the attention policy (`rl` on local guidance only, `fare` steered by the
-//!   reasoner's global path).
+//!   reasoner's global path; the ablations `fare-nopath` and `fare-nostrategy`).
 //!
 //! Helpers shared by planners: [`tour`] (open travelling-salesman tours) and [`visibility`]
 //! (which frontier points a position sees).
@@ -33,6 +33,7 @@ pub mod visibility;
 
 use crate::error::Result;
 use crate::graph::NodeId;
+use crate::guidance::Follow;
 use crate::policy::Policy;
 use crate::world_model::PlanView;
 use std::fmt;
@@ -59,6 +60,12 @@ pub trait Planner: Send {
     /// reasoner, and `explore` defaults to one).
     fn follows_reasoner(&self) -> bool {
         false
+    }
+
+    /// Whether the reasoner it follows is told the environment's description (and so runs
+    /// the description's strategy); `false` only for the `fare-nostrategy` ablation.
+    fn uses_strategy(&self) -> bool {
+        true
     }
 
     /// A boxed copy (planners may keep state between decisions).
@@ -94,8 +101,12 @@ pub enum PlannerKind {
     Dsvp,
     /// The attention policy on local frontier guidance (`rl::RlPlanner`).
     Rl,
-    /// The attention policy steered by the reasoner's path (`rl::RlPlanner`).
+    /// The attention policy steered by the reasoner's path and strategy (`rl::RlPlanner`).
     Fare,
+    /// Ablation: `fare` on the strategy's guidepost weights without the path's target.
+    FareNopath,
+    /// Ablation: `fare` on the path of a reasoner not told the environment (default weights).
+    FareNostrategy,
 }
 
 /// Parameters of the planners that have any (`[planner.*]` in the planner TOML).
@@ -110,7 +121,7 @@ pub struct PlannerParams {
 
 impl PlannerKind {
     /// All planners, in a fixed order (the order of tables and chart colours).
-    pub const ALL: [PlannerKind; 7] = [
+    pub const ALL: [PlannerKind; 9] = [
         PlannerKind::Nearest,
         PlannerKind::Greedy,
         PlannerKind::Guided,
@@ -118,6 +129,8 @@ impl PlannerKind {
         PlannerKind::Dsvp,
         PlannerKind::Rl,
         PlannerKind::Fare,
+        PlannerKind::FareNopath,
+        PlannerKind::FareNostrategy,
     ];
 
     /// Name on the command line.
@@ -130,12 +143,20 @@ impl PlannerKind {
             PlannerKind::Dsvp => "dsvp",
             PlannerKind::Rl => "rl",
             PlannerKind::Fare => "fare",
+            PlannerKind::FareNopath => "fare-nopath",
+            PlannerKind::FareNostrategy => "fare-nostrategy",
         }
     }
 
     /// Whether this planner runs the policy (and so reads `--model`).
     pub fn uses_model(self) -> bool {
-        matches!(self, PlannerKind::Rl | PlannerKind::Fare)
+        matches!(
+            self,
+            PlannerKind::Rl
+                | PlannerKind::Fare
+                | PlannerKind::FareNopath
+                | PlannerKind::FareNostrategy
+        )
     }
 
     /// A fresh planner of this kind with the built-in parameters ([`PlannerParams::default`],
@@ -161,8 +182,12 @@ impl PlannerKind {
             PlannerKind::Guided => Box::new(guided::GuidedPlanner::default()),
             PlannerKind::Tare => Box::new(tare::TareLike::new(params.tare)),
             PlannerKind::Dsvp => Box::new(dsvp::DsvpLike::new(params.dsvp)),
-            PlannerKind::Rl => Box::new(rl::RlPlanner::new(policy()?, false)),
-            PlannerKind::Fare => Box::new(rl::RlPlanner::new(policy()?, true)),
+            PlannerKind::Rl => Box::new(rl::RlPlanner::new(policy()?, Follow::Local)),
+            PlannerKind::Fare => Box::new(rl::RlPlanner::new(policy()?, Follow::Path)),
+            PlannerKind::FareNopath => Box::new(rl::RlPlanner::new(policy()?, Follow::Weights)),
+            PlannerKind::FareNostrategy => {
+                Box::new(rl::RlPlanner::new(policy()?, Follow::Path).without_strategy())
+            }
         })
     }
 }

@@ -1,8 +1,11 @@
 //! The learned planners: the attention policy picks the next neighbouring viewpoint.
 //!
 //! - `rl`: guideposts from local frontier guidance only (the policy alone);
-//! - `fare`: guideposts from the reasoner's global path while guidance allows it, local
-//!   frontier guidance otherwise (fast + slow thinking).
+//! - `fare`: guideposts from the reasoner's global path and its strategy's weights while
+//!   guidance allows it, local frontier guidance otherwise (fast + slow thinking);
+//! - the ablations `fare-nopath` (the strategy's guidepost weights, not the path's target)
+//!   and `fare-nostrategy` (the path, from a reasoner without the environment's description:
+//!   default weights).
 //!
 //! Acting is greedy (the most probable slot). The [`LoopGuard`] keeps episodes finite: an
 //! A-B-A-B loop — the policy's, or the guidance's — makes the robot commit to the best local
@@ -11,7 +14,7 @@
 
 use super::loop_guard::LoopGuard;
 use super::{Choice, Planner};
-use crate::guidance::guideposts::{Guideposts, guideposts};
+use crate::guidance::guideposts::{Follow, Guideposts, guideposts};
 use crate::policy::deviation::deviation;
 use crate::policy::{Observation, Policy, argmax, observe};
 use crate::world_model::PlanView;
@@ -39,7 +42,8 @@ pub type Trace = Arc<Mutex<Vec<TraceStep>>>;
 #[derive(Debug, Clone)]
 pub struct RlPlanner {
     policy: Policy,
-    follow_reasoner: bool,
+    follow: Follow,
+    strategy: bool,
     sampling: Option<ChaCha8Rng>,
     trace: Option<Trace>,
     teacher_forcing: bool,
@@ -47,11 +51,13 @@ pub struct RlPlanner {
 }
 
 impl RlPlanner {
-    /// A planner acting greedily with `policy`; `follow_reasoner` makes it `fare`.
-    pub fn new(policy: Policy, follow_reasoner: bool) -> Self {
+    /// A planner acting greedily with `policy` on guideposts that use the reasoner's answer
+    /// as `follow` says (`Local`: `rl`; `Path`: `fare`; `Weights`: `fare-nopath`).
+    pub fn new(policy: Policy, follow: Follow) -> Self {
         Self {
             policy,
-            follow_reasoner,
+            follow,
+            strategy: true,
             sampling: None,
             trace: None,
             teacher_forcing: false,
@@ -66,6 +72,13 @@ impl RlPlanner {
         self
     }
 
+    /// Runs with a reasoner that is not told the environment (its default weights): the
+    /// `fare-nostrategy` ablation.
+    pub fn without_strategy(mut self) -> Self {
+        self.strategy = false;
+        self
+    }
+
     /// Takes the guidepost waypoint instead of the policy's choice (imitation warm-up).
     pub fn teacher_forcing(mut self, on: bool) -> Self {
         self.teacher_forcing = on;
@@ -75,18 +88,27 @@ impl RlPlanner {
 
 impl Planner for RlPlanner {
     fn name(&self) -> &'static str {
-        if self.follow_reasoner { "fare" } else { "rl" }
+        match (self.follow, self.strategy) {
+            (Follow::Local, _) => "rl",
+            (Follow::Weights, _) => "fare-nopath",
+            (Follow::Path, true) => "fare",
+            (Follow::Path, false) => "fare-nostrategy",
+        }
     }
 
     fn follows_reasoner(&self) -> bool {
-        self.follow_reasoner
+        self.follow != Follow::Local
+    }
+
+    fn uses_strategy(&self) -> bool {
+        self.strategy
     }
 
     fn choose(&mut self, view: &PlanView<'_>) -> Option<Choice> {
         let escape = self.guard.escape(view);
         let gp = match escape {
             Some(g) => Guideposts::towards(view, g),
-            None => guideposts(view, self.follow_reasoner),
+            None => guideposts(view, self.follow),
         };
         // With an escape, the guideposts lead to it, so the path's end is the goal either way.
         let mut goal = *gp.path.last()?;

@@ -6,6 +6,7 @@ use super::replay::Transition;
 use crate::config::AgentConfig;
 use crate::episode::{DoneReason, Episode};
 use crate::error::Result;
+use crate::guidance::Follow;
 use crate::planner::rl::{RlPlanner, Trace};
 use crate::policy::Policy;
 use crate::policy::deviation::deviation_reward;
@@ -52,7 +53,9 @@ pub fn rollout(
     reward: &RewardConfig,
 ) -> Result<Rollout> {
     let trace: Trace = Arc::new(Mutex::new(Vec::new()));
-    let planner = RlPlanner::new(policy, follow_reasoner)
+    // The same guideposts as the `fare` and `rl` planners (one definition, `guidance`).
+    let follow = if follow_reasoner { Follow::Path } else { Follow::Local };
+    let planner = RlPlanner::new(policy, follow)
         .for_training(rng, trace.clone())
         .teacher_forcing(acting == Acting::Teacher);
     let mut ep = Episode::new(world, cfg, Box::new(planner));
