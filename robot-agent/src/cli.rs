@@ -208,7 +208,9 @@ pub struct ExploreArgs {
     /// Planner: `fare` (the attention policy steered by the reasoner's path), `rl` (the
     /// policy on local frontier guidance only), `nearest` (nearest frontier), `greedy`
     /// (utility per metre), `guided` (the frontier choice weighted by the reasoner's strategy),
-    /// `tare` (TARE-like) or `dsvp` (DSVP-like). Default: `fare` with a reasoner, `rl` without.
+    /// `tare` (TARE-like), `dsvp` (DSVP-like), or the ablations `fare-nopath` (strategy, no
+    /// path) and `fare-nostrategy` (path, no strategy). Default: `fare` with a reasoner, `rl`
+    /// without.
     #[arg(long, value_enum)]
     pub planner: Option<PlannerKind>,
     /// Global guidance: `inline` (the heuristic reasoner in the decision loop, deterministic),
