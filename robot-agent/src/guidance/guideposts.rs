@@ -13,8 +13,9 @@
 //!   global node while it has frontier left, else the next one the tour finishes — so the
 //!   bonus means "finish here, then go there": the robot still takes the best frontier per
 //!   metre, but among near equals the one in the area being finished. A small bonus is what
-//!   measured shorter (0.25; 0.5 and more walked past rich frontier again, see
-//!   `fare_reasoner::strategy::weights`);
+//!   measured shorter on the tuning seeds (0.25; 0.5 and more walked past rich frontier
+//!   again, see `fare_reasoner::strategy::weights`); on the held-out seeds it measured
+//!   0.3–4.7 % longer (README, *Ablation*);
 //! - [`guideposts`] is the path to that goal, whose first node is the guidepost waypoint w_t*,
 //!   for a planner that uses as much of the reasoner's answer as its [`Follow`] says.
 
