@@ -17,7 +17,7 @@
 //!   of driven path; when local gain is exhausted, the robot relocates to the frontier near
 //!   the most recent place it stood that has some;
 //! - [`rl`]: the attention policy (`rl` on local guidance only, `fare` steered by the
-//!   reasoner's global path);
+//!   reasoner's global path; the ablations `fare-nopath` and `fare-nostrategy`);
 //! - [`oracle`]: no explorer but the known-map limit: given the whole ground-truth map, it
 //!   drives a set cover of the observable area toured by path length (the "× oracle" of the
 //!   benchmark table).
@@ -39,6 +39,7 @@ pub mod visibility;
 use crate::config::AgentConfig;
 use crate::error::{Error, Result};
 use crate::graph::NodeId;
+use crate::guidance::Follow;
 use crate::policy::Policy;
 use crate::world_model::PlanView;
 use fare_sim::{Point2, World};
@@ -75,6 +76,12 @@ pub trait Planner: Send {
         None
     }
 
+    /// Whether the reasoner it follows is told the environment's description (and so runs
+    /// the description's strategy); `false` only for the `fare-nostrategy` ablation.
+    fn uses_strategy(&self) -> bool {
+        true
+    }
+
     /// A boxed copy (planners may keep state between decisions).
     fn clone_box(&self) -> Box<dyn Planner>;
 }
@@ -108,8 +115,12 @@ pub enum PlannerKind {
     Dsvp,
     /// The attention policy on local frontier guidance (`rl::RlPlanner`).
     Rl,
-    /// The attention policy steered by the reasoner's path (`rl::RlPlanner`).
+    /// The attention policy steered by the reasoner's path and strategy (`rl::RlPlanner`).
     Fare,
+    /// Ablation: `fare` on the strategy's guidepost weights without the path's target.
+    FareNopath,
+    /// Ablation: `fare` on the path of a reasoner not told the environment (default weights).
+    FareNostrategy,
     /// No explorer: the known-map limit. Given the whole ground-truth map in advance, it
     /// drives a set cover of the observable area toured by path length (`oracle::Oracle`);
     /// the simulator only (explore, bench).
@@ -128,7 +139,7 @@ pub struct PlannerParams {
 
 impl PlannerKind {
     /// All planners, in a fixed order (the order of tables and chart colours).
-    pub const ALL: [PlannerKind; 8] = [
+    pub const ALL: [PlannerKind; 10] = [
         PlannerKind::Nearest,
         PlannerKind::Greedy,
         PlannerKind::Guided,
@@ -136,6 +147,8 @@ impl PlannerKind {
         PlannerKind::Dsvp,
         PlannerKind::Rl,
         PlannerKind::Fare,
+        PlannerKind::FareNopath,
+        PlannerKind::FareNostrategy,
         PlannerKind::Oracle,
     ];
 
@@ -149,13 +162,21 @@ impl PlannerKind {
             PlannerKind::Dsvp => "dsvp",
             PlannerKind::Rl => "rl",
             PlannerKind::Fare => "fare",
+            PlannerKind::FareNopath => "fare-nopath",
+            PlannerKind::FareNostrategy => "fare-nostrategy",
             PlannerKind::Oracle => "oracle",
         }
     }
 
     /// Whether this planner runs the policy (and so reads `--model`).
     pub fn uses_model(self) -> bool {
-        matches!(self, PlannerKind::Rl | PlannerKind::Fare)
+        matches!(
+            self,
+            PlannerKind::Rl
+                | PlannerKind::Fare
+                | PlannerKind::FareNopath
+                | PlannerKind::FareNostrategy
+        )
     }
 
     /// A fresh planner of this kind with the built-in parameters ([`PlannerParams::default`],
@@ -203,8 +224,12 @@ impl PlannerKind {
             PlannerKind::Guided => Box::new(guided::GuidedPlanner::default()),
             PlannerKind::Tare => Box::new(tare::TareLike::new(params.tare)),
             PlannerKind::Dsvp => Box::new(dsvp::DsvpLike::new(params.dsvp)),
-            PlannerKind::Rl => Box::new(rl::RlPlanner::new(policy()?, false)),
-            PlannerKind::Fare => Box::new(rl::RlPlanner::new(policy()?, true)),
+            PlannerKind::Rl => Box::new(rl::RlPlanner::new(policy()?, Follow::Local)),
+            PlannerKind::Fare => Box::new(rl::RlPlanner::new(policy()?, Follow::Path)),
+            PlannerKind::FareNopath => Box::new(rl::RlPlanner::new(policy()?, Follow::Weights)),
+            PlannerKind::FareNostrategy => {
+                Box::new(rl::RlPlanner::new(policy()?, Follow::Path).without_strategy())
+            }
             PlannerKind::Oracle => {
                 return Err(Error::Argument {
                     flag: "--planner",
