@@ -234,7 +234,7 @@ fn issue_18_the_help_lists_every_choice() {
     assert!(run.ok(), "{}", run.stderr());
     let help = run.stdout();
     for want in [
-        "[possible values: nearest, greedy, guided, tare, dsvp, rl, fare, oracle]",
+        "[possible values: nearest, greedy, guided, tare, dsvp, rl, fare, fare-nopath, fare-nostrategy, oracle]",
         "[possible values: inline, embedded, remote, none]",
     ] {
         assert!(help.contains(want), "{want:?} not in:\n{help}");

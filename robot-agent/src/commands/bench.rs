@@ -629,23 +629,14 @@ mod tests {
     #[test]
     fn issue_13_times_oracle_is_the_ratio_of_the_csv_means() {
         let dir = tempfile::tempdir().unwrap();
+        // Small forests, `runs` seeds of `planners`, into `out`.
+        let forests = |runs: &str, planners: &str, out: &std::path::Path| {
+            let out = out.to_str().unwrap();
+            let a = ["--quiet", "--worlds", "forest", "--size", "small", "--runs", runs];
+            args(&[&a[..], &["--planners", planners, "--jobs", "2", "--out", out]].concat())
+        };
         let out = dir.path().join("b");
-        let a = args(&[
-            "--quiet",
-            "--worlds",
-            "forest",
-            "--size",
-            "small",
-            "--runs",
-            "2",
-            "--planners",
-            "greedy,oracle",
-            "--jobs",
-            "2",
-            "--out",
-            out.to_str().unwrap(),
-        ]);
-        run(&a).unwrap();
+        run(&forests("2", "greedy,oracle", &out)).unwrap();
         let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
         let mean = |planner: &str| {
             let d: Vec<f64> = csv
@@ -675,20 +666,7 @@ mod tests {
         assert_eq!(cell("oracle"), "1.00");
         // Without the oracle there is no column.
         let out2 = dir.path().join("c");
-        let a = args(&[
-            "--quiet",
-            "--worlds",
-            "forest",
-            "--size",
-            "small",
-            "--runs",
-            "1",
-            "--planners",
-            "greedy",
-            "--out",
-            out2.to_str().unwrap(),
-        ]);
-        run(&a).unwrap();
+        run(&forests("1", "greedy", &out2)).unwrap();
         assert!(!std::fs::read_to_string(out2.join("table.md")).unwrap().contains("oracle"));
     }
 }
