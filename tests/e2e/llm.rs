@@ -345,8 +345,10 @@ fn real_smollm2_through_llama_cpp_python_guides_an_exploration() {
                 "96",
             ],
             ("indoor", "small"),
-            // Slow enough that SmolLM2 on two (shared) CPU cores answers a few times per run.
-            "10",
+            // Slow enough that SmolLM2 on two (shared) CPU cores answers a few times per run:
+            // at 10 Hz a small indoor run lasted about 15 s, and under load (or with the
+            // longer prompt that carries the heuristic's tour) no answer came back in time.
+            "4",
             // Without a description: a strategy answer takes SmolLM2 a minute or more here
             // and would hold the endpoint's one slot (`reasoner-service characterize` covers
             // strategy generation against a real model).
