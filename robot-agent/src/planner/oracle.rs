@@ -37,6 +37,7 @@ use fare_sim::lidar::cast_scan;
 use fare_sim::{CellIndex, GridSpec, Point2, Simulator, World};
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap, VecDeque};
+use std::sync::Arc;
 
 /// Spacing of the candidate viewpoints, metres (rounded to whole cells, at least one).
 pub const CANDIDATE_SPACING_M: f64 = 0.8;
@@ -143,8 +144,9 @@ struct Problem {
     /// Whether `candidates` holds every reachable cell yet.
     all_candidates: std::cell::Cell<bool>,
     extra: std::cell::RefCell<Vec<(usize, Vec<u32>)>>,
-    /// Path lengths to every cell, per viewpoint cell (filled as needed).
-    dist: std::cell::RefCell<HashMap<usize, Vec<f32>>>,
+    /// Path lengths to every cell, per viewpoint cell (filled as needed; shared, not copied,
+    /// with every caller).
+    dist: std::cell::RefCell<HashMap<usize, Arc<[f32]>>>,
     /// Legs by (where they start: a cell, or `usize::MAX` for the start; viewpoint cell).
     legs: std::cell::RefCell<HashMap<(usize, usize), Vec<Point2>>>,
 }
@@ -322,43 +324,51 @@ impl Problem {
         self.extra.borrow_mut().extend(more);
     }
 
+    /// The reachable 8-neighbours of cell `i` and the step to each, metres: a diagonal step
+    /// only between two reachable orthogonal neighbours (no corner cutting).
+    fn steps(&self, i: usize) -> impl Iterator<Item = (usize, f32)> + '_ {
+        let w = self.spec.width as i64;
+        let (x, y) = ((i as i64) % w, (i as i64) / w);
+        let ok =
+            move |cx, cy| self.spec.index(CellIndex::new(cx, cy)).filter(|&k| self.reachable[k]);
+        let res = self.spec.resolution_m as f32;
+        [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)]
+            .into_iter()
+            .filter_map(move |(dx, dy)| {
+                let n = ok(x + dx, y + dy)?;
+                let diag = dx != 0 && dy != 0;
+                if diag && (ok(x + dx, y).is_none() || ok(x, y + dy).is_none()) {
+                    return None;
+                }
+                Some((n, if diag { std::f32::consts::SQRT_2 * res } else { res }))
+            })
+    }
+
     /// Path lengths from `cell` to every cell over reachable cells, metres (infinite where
-    /// unreachable): 8-connected, a diagonal step only between two reachable orthogonal
-    /// neighbours.
-    fn dist_from(&self, cell: usize) -> Vec<f32> {
+    /// unreachable), along [`steps`](Self::steps).
+    fn dist_from(&self, cell: usize) -> Arc<[f32]> {
         if let Some(d) = self.dist.borrow().get(&cell) {
-            return d.clone();
+            return Arc::clone(d);
         }
-        let (w, h) = (self.spec.width as i64, self.spec.height as i64);
         let mut d = vec![f32::INFINITY; self.spec.len()];
         let mut heap = BinaryHeap::new();
         d[cell] = 0.0;
         heap.push(Reverse((0u32, cell)));
-        let res = self.spec.resolution_m as f32;
-        let ok = |x: i64, y: i64| {
-            x >= 0 && y >= 0 && x < w && y < h && self.reachable[(y * w + x) as usize]
-        };
         while let Some(Reverse((bits, i))) = heap.pop() {
             let di = f32::from_bits(bits);
             if di > d[i] {
                 continue;
             }
-            let (x, y) = ((i as i64) % w, (i as i64) / w);
-            for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)] {
-                let (nx, ny) = (x + dx, y + dy);
-                if !ok(nx, ny) || (dx != 0 && dy != 0 && !(ok(x + dx, y) && ok(x, y + dy))) {
-                    continue;
-                }
-                let step = if dx != 0 && dy != 0 { std::f32::consts::SQRT_2 } else { 1.0 };
-                let n = (ny * w + nx) as usize;
-                let nd = di + step * res;
+            for (n, step) in self.steps(i) {
+                let nd = di + step;
                 if nd < d[n] {
                     d[n] = nd;
                     heap.push(Reverse((nd.to_bits(), n)));
                 }
             }
         }
-        self.dist.borrow_mut().insert(cell, d.clone());
+        let d: Arc<[f32]> = d.into();
+        self.dist.borrow_mut().insert(cell, Arc::clone(&d));
         d
     }
 
@@ -373,7 +383,7 @@ impl Problem {
 
     /// Path lengths between `viewpoints` and from the start, for a tour.
     fn costs(&self, viewpoints: &[usize]) -> TourCosts {
-        let dists: Vec<Vec<f32>> = viewpoints.iter().map(|&v| self.dist_from(v)).collect();
+        let dists: Vec<Arc<[f32]>> = viewpoints.iter().map(|&v| self.dist_from(v)).collect();
         let from_start = dists.iter().map(|d| d[self.start_cell()] as f64).collect();
         TourCosts::new(from_start, |i, j| dists[i][viewpoints[j]] as f64, None)
     }
@@ -403,7 +413,6 @@ impl Problem {
 
     fn pulled_path(&self, from: Point2, to: usize) -> Vec<Point2> {
         let d = self.dist_from(to);
-        let w = self.spec.width as i64;
         let mut cells = vec![];
         let mut at = self.spec.index(self.spec.cell_at(from)).unwrap_or(to);
         if !d[at].is_finite() {
@@ -411,22 +420,9 @@ impl Problem {
         }
         // Walk down the distance field towards `to`.
         while at != to {
-            let (x, y) = ((at as i64) % w, (at as i64) / w);
-            let next = [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)]
-                .iter()
-                .filter_map(|&(dx, dy)| {
-                    let c = CellIndex::new(x + dx, y + dy);
-                    let n = self.spec.index(c)?;
-                    let diag = dx != 0 && dy != 0;
-                    let side = |cx, cy| {
-                        self.spec.index(CellIndex::new(cx, cy)).is_some_and(|k| self.reachable[k])
-                    };
-                    if !self.reachable[n] || (diag && !(side(x + dx, y) && side(x, y + dy))) {
-                        return None;
-                    }
-                    let step = if diag { std::f32::consts::SQRT_2 } else { 1.0 };
-                    Some((d[n] + step * self.spec.resolution_m as f32, n))
-                })
+            let next = self
+                .steps(at)
+                .map(|(n, step)| (d[n] + step, n))
                 .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
             match next {
                 Some((_, n)) if d[n] < d[at] => at = n,
