@@ -125,6 +125,8 @@ pub struct TraceStep {
     /// (0 for the first cell; for the two cells beside a corner crossing, the distance of the
     /// corner).
     pub t_enter: f64,
+    /// One of the two cells beside an exact corner crossing (the diagonal cell follows them).
+    pub beside_corner: bool,
 }
 
 /// Iterator over the cells a segment touches; see [`trace_segment`].
@@ -160,6 +162,39 @@ pub fn trace_segment(spec: &GridSpec, a: Point2, b: Point2) -> SegmentTrace {
     trace_ray(spec, a, dir, len_cells * spec.resolution_m)
 }
 
+/// The first cell that stops a body moving along the segment `a`→`b` over cells where `ok`
+/// holds, or `None` when it passes. Every cell the segment touches must be `ok`, except at an
+/// exact corner crossing, where the diagonal cell and one of the two cells beside the corner
+/// suffice: the motion is then a 4-connected walk of `ok` cells (through either side), the
+/// connectivity the reachable region is measured with, so a 4-connected wall is never crossed
+/// and a one-cell staircase corridor can be driven. Sight does not use this rule: a beam
+/// through a corner needs both cells beside it free ([`trace_segment`]).
+pub fn first_blocking(
+    spec: &GridSpec,
+    a: Point2,
+    b: Point2,
+    ok: impl Fn(CellIndex) -> bool,
+) -> Option<CellIndex> {
+    // Beside a corner: the first side cell, and whether either side is ok so far.
+    let mut side: Option<(CellIndex, bool)> = None;
+    for s in trace_segment(spec, a, b) {
+        if s.beside_corner {
+            side = Some(match side {
+                None => (s.cell, ok(s.cell)),
+                Some((first, any)) => (first, any || ok(s.cell)),
+            });
+            continue;
+        }
+        if let Some((first, false)) = side.take() {
+            return Some(first);
+        }
+        if !ok(s.cell) {
+            return Some(s.cell);
+        }
+    }
+    side.and_then(|(first, any)| (!any).then_some(first))
+}
+
 /// Like [`trace_segment`] for the ray from `a` along the unit vector `dir` up to `len` metres.
 ///
 /// Two traces with the same `a` and `dir` give bit-identical `t_enter` values whatever their
@@ -183,7 +218,8 @@ pub fn trace_ray(spec: &GridSpec, a: Point2, dir: (f64, f64), len: f64) -> Segme
     };
     let (step_x, t_max_x, t_delta_x) = axis(ux, gx, cur.x);
     let (step_y, t_max_y, t_delta_y) = axis(uy, gy, cur.y);
-    let first = spec.contains(cur).then_some(TraceStep { cell: cur, t_enter: 0.0 });
+    let first =
+        spec.contains(cur).then_some(TraceStep { cell: cur, t_enter: 0.0, beside_corner: false });
     SegmentTrace {
         spec: *spec,
         cur,
@@ -233,9 +269,9 @@ impl SegmentTrace {
                 return;
             }
             self.pending = [
-                Some(TraceStep { cell: side_x, t_enter: t }),
-                Some(TraceStep { cell: side_y, t_enter: t }),
-                Some(TraceStep { cell: self.cur, t_enter: t }),
+                Some(TraceStep { cell: side_x, t_enter: t, beside_corner: true }),
+                Some(TraceStep { cell: side_y, t_enter: t, beside_corner: true }),
+                Some(TraceStep { cell: self.cur, t_enter: t, beside_corner: false }),
             ];
             self.clip_pending();
             return;
@@ -247,7 +283,11 @@ impl SegmentTrace {
             self.done = true;
             return;
         }
-        self.pending = [Some(TraceStep { cell: self.cur, t_enter: self.t_cur }), None, None];
+        self.pending = [
+            Some(TraceStep { cell: self.cur, t_enter: self.t_cur, beside_corner: false }),
+            None,
+            None,
+        ];
         self.clip_pending();
     }
 
@@ -353,5 +393,29 @@ mod tests {
                 assert!(d <= 2, "jump {w:?}");
             }
         }
+    }
+
+    #[test]
+    fn motion_passes_a_corner_through_either_side_but_never_a_4_connected_wall() {
+        let spec = GridSpec { width: 6, height: 6, resolution_m: 1.0, origin: Point2::default() };
+        let c = |x, y| spec.center(CellIndex::new(x, y));
+        // (0,0) → (1,1) passes the corner between (1,0) and (0,1).
+        let blocked = |walls: &[(i64, i64)]| {
+            let walls: Vec<CellIndex> = walls.iter().map(|&(x, y)| CellIndex::new(x, y)).collect();
+            first_blocking(&spec, c(0, 0), c(1, 1), |q| !walls.contains(&q))
+        };
+        assert_eq!(blocked(&[]), None);
+        assert_eq!(blocked(&[(1, 0)]), None, "one side free: a 4-connected walk exists");
+        assert_eq!(blocked(&[(0, 1)]), None);
+        assert_eq!(blocked(&[(1, 0), (0, 1)]), Some(CellIndex::new(1, 0)), "a diagonal wall");
+        assert_eq!(blocked(&[(1, 1)]), Some(CellIndex::new(1, 1)));
+        // Off a corner every touched cell counts: (0,0) → (2,1) crosses (1,0) and (1,1).
+        let q = |walls: &[(i64, i64)]| {
+            let walls: Vec<CellIndex> = walls.iter().map(|&(x, y)| CellIndex::new(x, y)).collect();
+            first_blocking(&spec, c(0, 0), c(2, 1), |p| !walls.contains(&p))
+        };
+        assert_eq!(q(&[(1, 0)]), Some(CellIndex::new(1, 0)));
+        assert_eq!(q(&[(1, 1)]), Some(CellIndex::new(1, 1)));
+        assert_eq!(q(&[(0, 1)]), None);
     }
 }

@@ -92,11 +92,14 @@ impl Beam {
         let dir = (self.angle_rad.cos(), self.angle_rad.sin());
         let (range, hit) = (self.range_m, self.hit);
         let mut finished = false;
+        // The first cell is the sensor's own: free, even when the sensor sits on its boundary
+        // and the beam stops at distance 0 in the next cell.
+        let mut first = true;
         trace_ray(spec, origin, dir, reach).map_while(move |step| {
             if finished {
                 return None;
             }
-            if step.t_enter < range {
+            if std::mem::take(&mut first) || step.t_enter < range {
                 Some((step.cell, CellObservation::Free))
             } else if hit {
                 finished = true;
@@ -124,7 +127,10 @@ impl Beam {
         let dir = (self.angle_rad.cos(), self.angle_rad.sin());
         // At an exact corner crossing two or three cells share the entry distance and the
         // beam does not say which stopped it: then none is named.
+        // The sensor's own cell never stopped it (it may share entry distance 0 with the next
+        // cell when the sensor sits on their boundary).
         let mut at_end = trace_ray(spec, origin, dir, self.range_m + spec.resolution_m)
+            .skip(1)
             .skip_while(|s| s.t_enter < self.range_m)
             .take_while(|s| s.t_enter <= self.range_m);
         match (at_end.next(), at_end.next()) {

@@ -7,8 +7,8 @@
 
 use crate::error::{Error, Result};
 use crate::footprint::Footprint;
-use crate::grid::trace_segment;
 use crate::grid::{CellIndex, GridSpec};
+use crate::grid::{first_blocking, trace_segment};
 use crate::lidar::{LidarConfig, Scan, cast_scan};
 use crate::math::Point2;
 use crate::metrics::{CoverageSample, EpisodeMetrics};
@@ -189,8 +189,8 @@ impl Simulator {
         if !grid.is_free(end) {
             return Err(blocked(end));
         }
-        match trace_segment(&grid.spec, a, b).find(|s| !grid.is_free(s.cell)) {
-            Some(s) => Err(blocked(s.cell)),
+        match first_blocking(&grid.spec, a, b, |c| grid.is_free(c)) {
+            Some(c) => Err(blocked(c)),
             None => Ok(()),
         }
     }

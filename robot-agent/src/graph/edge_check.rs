@@ -1,12 +1,12 @@
 //! Line checks on the belief. Line of sight ([`segment_is_free`]: every cell the segment
 //! touches is known free) is what utility and visibility use; motion ([`segment_is_passable`]:
-//! the robot's body fits on every cell it touches, [`BeliefGrid::is_passable`]) is what graph
-//! edges and tree growth use. Unknown cells block both, as in the reference planners, so the
+//! the robot's body fits on every cell it touches, [`BeliefGrid::is_passable`], passing an
+//! exact corner through either side) is what graph edges and tree growth use. Unknown cells block both, as in the reference planners, so the
 //! graph never leads into unobserved space.
 
 use crate::belief::BeliefGrid;
 use fare_sim::Point2;
-use fare_sim::grid::trace_segment;
+use fare_sim::grid::{first_blocking, trace_segment};
 
 /// Whether every cell the segment `a`→`b` touches (including both cells beside an exact
 /// corner crossing) is known free.
@@ -16,12 +16,13 @@ pub fn segment_is_free(belief: &BeliefGrid, a: Point2, b: Point2) -> bool {
     belief.is_free(spec.cell_at(b)) && trace_segment(spec, a, b).all(|s| belief.is_free(s.cell))
 }
 
-/// Whether the robot's body fits on every cell the segment `a`→`b` touches (including both
-/// cells beside an exact corner crossing).
+/// Whether the robot's body fits on every cell the segment `a`→`b` touches, where at an exact
+/// corner crossing one of the two cells beside the corner suffices ([`first_blocking`]: the
+/// simulator's rule for motion too).
 pub fn segment_is_passable(belief: &BeliefGrid, a: Point2, b: Point2) -> bool {
     let spec = belief.spec();
     belief.is_passable(spec.cell_at(b))
-        && trace_segment(spec, a, b).all(|s| belief.is_passable(s.cell))
+        && first_blocking(spec, a, b, |c| belief.is_passable(c)).is_none()
 }
 
 #[cfg(test)]

@@ -11,8 +11,9 @@
 //!    reach the target), each seeing exactly what a scan from it reveals; the cover stops at
 //!    the episode's `complete_coverage` (the stop rule), counting the start's scan as seen;
 //! 2. **tour** from the start by path length ([`super::tour`]: nearest neighbour, 2-opt,
-//!    Or-opt), on path lengths over the reachable cells (8-connected Dijkstra, no corner
-//!    cutting), legs drawn straight where the footprint fits (string pulling);
+//!    Or-opt), on path lengths over the reachable cells (8-connected Dijkstra, a diagonal
+//!    step past a corner through either side, as the simulator lets every planner move),
+//!    legs drawn straight where the footprint fits (string pulling);
 //! 3. **prune and repeat**: the route is driven in a copy of the simulator; viewpoints whose
 //!    own scan adds nothing that the rest of the route does not also see, and viewpoints
 //!    after the point where the episode would end, are dropped, the cover is topped up with
@@ -32,7 +33,7 @@ use super::tour::{TourCosts, improve, open_tour};
 use super::{Choice, Planner};
 use crate::config::AgentConfig;
 use crate::world_model::PlanView;
-use fare_sim::grid::trace_segment;
+use fare_sim::grid::first_blocking;
 use fare_sim::lidar::cast_scan;
 use fare_sim::{CellIndex, GridSpec, Point2, Simulator, World};
 use std::cmp::Reverse;
@@ -325,7 +326,8 @@ impl Problem {
     }
 
     /// The reachable 8-neighbours of cell `i` and the step to each, metres: a diagonal step
-    /// only between two reachable orthogonal neighbours (no corner cutting).
+    /// only where one of the two orthogonal neighbours is reachable (the simulator's motion
+    /// rule, [`first_blocking`]).
     fn steps(&self, i: usize) -> impl Iterator<Item = (usize, f32)> + '_ {
         let w = self.spec.width as i64;
         let (x, y) = ((i as i64) % w, (i as i64) / w);
@@ -337,7 +339,7 @@ impl Problem {
             .filter_map(move |(dx, dy)| {
                 let n = ok(x + dx, y + dy)?;
                 let diag = dx != 0 && dy != 0;
-                if diag && (ok(x + dx, y).is_none() || ok(x, y + dy).is_none()) {
+                if diag && ok(x + dx, y).is_none() && ok(x, y + dy).is_none() {
                     return None;
                 }
                 Some((n, if diag { std::f32::consts::SQRT_2 * res } else { res }))
@@ -388,10 +390,11 @@ impl Problem {
         TourCosts::new(from_start, |i, j| dists[i][viewpoints[j]] as f64, None)
     }
 
-    /// Whether the straight segment `a`–`b` stays on reachable cells.
+    /// Whether the straight segment `a`–`b` stays on reachable cells (a corner passed through
+    /// either side, the simulator's rule for motion).
     fn clear(&self, a: Point2, b: Point2) -> bool {
-        trace_segment(&self.spec, a, b)
-            .all(|s| self.spec.index(s.cell).is_some_and(|i| self.reachable[i]))
+        first_blocking(&self.spec, a, b, |c| self.spec.index(c).is_some_and(|i| self.reachable[i]))
+            .is_none()
     }
 
     /// The shortest path from `from` to the centre of cell `to` over reachable cells, pulled
@@ -432,13 +435,25 @@ impl Problem {
         }
         let pts: Vec<Point2> =
             cells.iter().map(|&i| self.spec.center(self.spec.cell_of_index(i))).collect();
-        // String pulling: from each anchor, straight to the last point still in sight.
+        // String pulling: from each anchor, straight to the last point still in sight and
+        // within one move, so every move ends on a cell centre (a move split in the middle
+        // could stop on the corner it passes, beside an occupied cell).
         let mut out = Vec::new();
         let mut anchor = from;
+        // A step between cell centres is always clear; from elsewhere in the first cell (the
+        // start) a diagonal step may clip the side it passes, so go by the cell's centre.
+        let centre = self.spec.center(self.spec.cell_at(from));
+        if pts.first().is_some_and(|&p| !self.clear(from, p)) && centre != from {
+            out.push(centre);
+            anchor = centre;
+        }
         let mut k = 0;
         while k < pts.len() {
             let mut j = k;
-            while j + 1 < pts.len() && self.clear(anchor, pts[j + 1]) {
+            while j + 1 < pts.len()
+                && anchor.distance(pts[j + 1]) <= self.max_move_m
+                && self.clear(anchor, pts[j + 1])
+            {
                 j += 1;
             }
             out.push(pts[j]);
@@ -679,6 +694,13 @@ mod tests {
     fn issue_13_the_oracle_completes_a_real_map_no_longer_than_greedy() {
         let map = concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/real/stata_basement/map.yaml");
         oracle_beats_greedy(WorldSource::MapFile(map.into()));
+    }
+
+    /// Medium indoor seed 4: a long straight move split in the middle stopped exactly on the
+    /// corner it passed, inside an occupied cell, and the planned route ended at 7.7 %.
+    #[test]
+    fn issue_13_the_oracle_completes_where_a_split_move_stopped_on_a_corner() {
+        oracle_beats_greedy(WorldSource::parse("indoor", WorldSize::Medium, 4).unwrap());
     }
 
     #[test]

@@ -219,13 +219,8 @@ mod tests {
             for (a, b) in t.edges() {
                 assert!(a.distance(b) <= 2.0 + 1e-9);
                 let spec = belief.spec();
-                for s in fare_sim::grid::trace_segment(spec, a, b) {
-                    assert!(
-                        belief.is_free(s.cell),
-                        "{kind}: edge {a:?}→{b:?} crosses {:?}",
-                        s.cell
-                    );
-                }
+                let blocked = fare_sim::grid::first_blocking(spec, a, b, |c| belief.is_free(c));
+                assert!(blocked.is_none(), "{kind}: edge {a:?}→{b:?} crosses {blocked:?}");
             }
             // Costs add up along branches.
             for v in &t.vertices[1..] {
