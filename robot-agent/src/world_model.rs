@@ -105,6 +105,7 @@ impl WorldModel {
     /// Records that the robot has reached `node`.
     pub fn arrive(&mut self, node: NodeId) {
         self.robot = node;
+        self.graph.pin(Some(node));
         self.utility.mark_visited(node);
     }
 

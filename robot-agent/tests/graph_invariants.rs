@@ -5,7 +5,7 @@ use fare_agent::belief::CellState;
 use fare_agent::config::{AgentConfig, ConfigBase};
 use fare_agent::episode::Episode;
 use fare_agent::planner::PlannerKind;
-use fare_sim::grid::trace_segment;
+use fare_sim::grid::{first_blocking, trace_segment};
 use proptest::prelude::*;
 
 proptest! {
@@ -28,14 +28,20 @@ proptest! {
             let (pu, pv) = (a.graph.node(u).pos, a.graph.node(v).pos);
             prop_assert!((pu.distance(pv) - len).abs() < 1e-9);
             prop_assert!(a.graph.node(u).active && a.graph.node(v).active);
-            for s in trace_segment(&spec, pu, pv) {
-                prop_assert_eq!(a.belief.state(s.cell), CellState::Free, "edge {:?}-{:?} crosses {:?}", u, v, s.cell);
+            // Every cell it touches is known free, except one of the two beside an exact corner
+            // (motion passes a corner through either side).
+            let blocked = first_blocking(&spec, pu, pv, |c| a.belief.state(c) == CellState::Free);
+            prop_assert!(blocked.is_none(), "edge {:?}-{:?} crosses {:?}", u, v, blocked);
+            for s in trace_segment(&spec, pu, pv).filter(|s| !s.beside_corner) {
+                prop_assert_eq!(a.belief.state(s.cell), CellState::Free);
             }
-            // 5 × 5 lattice neighbourhood: at most two lattice steps per axis (two and a half
-            // from an extra node, which joins the neighbourhood of its nearest lattice point).
+            // 5 × 5 lattice neighbourhood: at most two lattice steps per axis, plus less than
+            // a step of snapping within the blocks (stride − 1 cells); half a step more from an
+            // extra node, which joins the neighbourhood of its nearest lattice point.
             let step = a.graph.stride() as f64 * spec.resolution_m;
             let lattice = a.graph.node(u).lattice.is_some() && a.graph.node(v).lattice.is_some();
-            let max = if lattice { 2.0 * step * 2f64.sqrt() } else { 2.5 * step * 2f64.sqrt() + spec.resolution_m };
+            let per_axis = 3.0 * step - spec.resolution_m;
+            let max = if lattice { per_axis * 2f64.sqrt() } else { (per_axis + 0.5 * step) * 2f64.sqrt() + spec.resolution_m };
             prop_assert!(len <= max + 1e-9, "edge of {len} m");
         }
         // The belief never claims more than the ground truth: known free is free, known

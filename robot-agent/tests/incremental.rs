@@ -52,8 +52,13 @@ fn assert_matches_brute_force(ep: &Episode, what: &str) {
         e.sort();
         e
     };
-    assert_eq!(key(&fresh), key(&a.graph), "{what}: edges differ from a fresh build");
-    assert_eq!(fresh.active_count(), a.graph.active_count(), "{what}: node count");
+    // The robot's own node is pinned where it stands; unpinned it goes where a fresh build
+    // puts it.
+    let mut g = a.graph.clone();
+    g.pin(None);
+    g.update(&a.belief, &fare_agent::belief::CellBox::EMPTY);
+    assert_eq!(key(&fresh), key(&g), "{what}: edges differ from a fresh build");
+    assert_eq!(fresh.active_count(), g.active_count(), "{what}: node count");
 }
 
 #[test]

@@ -154,4 +154,28 @@ mod tests {
         plain.update_from_scan(&scan, &mut ChangeSet::default());
         assert_eq!(plain.state(CellIndex::new(20, 15)), CellState::Unknown);
     }
+
+    #[test]
+    fn a_sensor_on_a_cell_boundary_keeps_its_own_cell_free() {
+        // The robot stands exactly on the boundary between its free cell (row 10) and a wall
+        // (row 9) or unknown territory: beams pointing down stop at distance 0. Its own cell
+        // must stay free (it used to be marked as their hit, leaving the start with no edges).
+        let spec = GridSpec { width: 20, height: 20, resolution_m: 0.4, origin: Point2::default() };
+        for below in [Truth::Occupied, Truth::Unknown] {
+            let mut g = OccupancyGrid::new_free(spec);
+            for x in 0..20 {
+                for y in 0..10 {
+                    g.set(CellIndex::new(x, y), below);
+                }
+            }
+            let o = Point2::new(4.2, 4.0);
+            assert_eq!(spec.cell_at(o), CellIndex::new(10, 10));
+            let scan = cast_scan(&g, o, &LidarConfig::default());
+            let mut b = BeliefGrid::new(spec).with_robot(0.3, 8.0);
+            b.update_from_scan(&scan, &mut ChangeSet::default());
+            assert_eq!(b.state(CellIndex::new(10, 10)), CellState::Free, "{below:?}");
+            assert!(b.is_passable(CellIndex::new(10, 10)));
+            assert_eq!(b.state(CellIndex::new(10, 9)), CellState::Occupied, "{below:?}");
+        }
+    }
 }

@@ -1,17 +1,26 @@
 //! The viewpoint graph G_t: lattice viewpoints in known free space and collision-free edges.
 //!
-//! Lattice point (i, j) sits at the centre of cell (i·s, j·s), where s = node_resolution /
-//! cell size. A node is active where the robot's body fits ([`BeliefGrid::is_passable`]).
+//! Lattice point (i, j) owns the block of cells nearest to cell (i·s, j·s), where
+//! s = node_resolution / cell size (cells (i·s + dx, j·s + dy) with dx, dy in
+//! [−⌊s/2⌋, s − 1 − ⌊s/2⌋]; the blocks tile the grid). Its node stands on the block's
+//! anchor cell (i·s, j·s) when the robot's body fits there ([`BeliefGrid::is_passable`]),
+//! otherwise on another passable cell of the block, a passage's cell first (fewest passable
+//! 8-neighbours): a one-cell door or corridor on a row or column between lattice lines still
+//! gets a viewpoint, so what lies behind it can be reached and seen. Where a node stands is a function of the belief alone (it moves within
+//! its block as cells become passable, and goes inactive when none is), so the incremental
+//! graph equals one built from scratch; its [`NodeId`] never changes.
+//!
 //! Extra nodes (the start pose) may sit anywhere passable; they connect to the lattice
 //! points of the 5 × 5 neighbourhood around their nearest lattice point. An edge exists when
 //! the body fits along the whole segment between two nodes (and they are not on the same
-//! cell: a start pose on a lattice point's cell gets no near-zero-length edge to it). Edge
+//! cell: a start pose on a lattice node's cell gets no near-zero-length edge to it). Edge
 //! lengths come from grid coordinates ([`GridSpec::distance_m`]), so they do not depend on
 //! where the map's origin lies.
 //!
-//! [`ViewpointGraph::update`] touches only lattice points within the changed cells' box and
-//! edges within two lattice steps of it: an edge is at most 2√2 steps long, so any edge that
-//! crosses a changed cell has an endpoint within √2 steps of that cell.
+//! [`ViewpointGraph::update`] touches only lattice points whose block lies within a cell of
+//! the changed cells' box and edges within three lattice steps of it: the endpoints of an edge are at most two
+//! lattice steps apart plus less than one step of snapping per axis, and every cell the
+//! segment crosses lies within that distance of both endpoints on each axis.
 
 use super::edge_check::segment_is_passable;
 use crate::belief::{BeliefGrid, CellBox};
@@ -53,9 +62,15 @@ pub struct ViewpointGraph {
     lat_w: i64,
     lat_h: i64,
     lattice: Vec<Option<NodeId>>,
+    /// Offsets from a block's anchor to its cells, nearest first (the order `snap` tries).
+    block: Vec<(i64, i64)>,
     nodes: Vec<Node>,
     extras: Vec<NodeId>,
     edge_count: usize,
+    /// The node the robot stands on: it keeps its cell while that stays passable.
+    pinned: Option<NodeId>,
+    /// Lattice points to place again at the next update (a node that was pinned).
+    resnap: Vec<(i64, i64)>,
 }
 
 /// Lattice offsets of the 5 × 5 neighbourhood, without the centre (K = 25 with the node itself).
@@ -65,17 +80,25 @@ impl ViewpointGraph {
     /// An empty graph on `spec` with a lattice stride of `stride` cells (≥ 1).
     pub fn new(spec: GridSpec, stride: u32) -> Self {
         let stride = stride.max(1) as i64;
-        let lat_w = (spec.width as i64 + stride - 1) / stride;
-        let lat_h = (spec.height as i64 + stride - 1) / stride;
+        // Enough points that every cell's nearest lattice point exists.
+        let points = |cells: u32| (cells.max(1) as i64 - 1 + stride / 2).div_euclid(stride) + 1;
+        let (lat_w, lat_h) = (points(spec.width), points(spec.height));
+        let h = stride / 2;
+        let mut block: Vec<(i64, i64)> =
+            (-h..stride - h).flat_map(|dy| (-h..stride - h).map(move |dx| (dx, dy))).collect();
+        block.sort_by_key(|&(dx, dy)| (dx * dx + dy * dy, dy, dx));
         Self {
             spec,
             stride,
             lat_w,
             lat_h,
             lattice: vec![None; (lat_w * lat_h) as usize],
+            block,
             nodes: Vec::new(),
             extras: Vec::new(),
             edge_count: 0,
+            pinned: None,
+            resnap: Vec::new(),
         }
     }
 
@@ -149,14 +172,12 @@ impl ViewpointGraph {
         if bbox.is_empty() {
             return out;
         }
-        let s = self.stride;
-        let (i0, i1) =
-            ((bbox.x0.max(0) + s - 1).div_euclid(s), bbox.x1.div_euclid(s).min(self.lat_w - 1));
-        let (j0, j1) =
-            ((bbox.y0.max(0) + s - 1).div_euclid(s), bbox.y1.div_euclid(s).min(self.lat_h - 1));
+        let ((i0, i1), (j0, j1)) = self.lattice_range(bbox);
         for j in j0..=j1 {
             for i in i0..=i1 {
-                if let Some(id) = self.lattice[(j * self.lat_w + i) as usize] {
+                if let Some(id) = self.lattice[(j * self.lat_w + i) as usize]
+                    && bbox.contains(self.nodes[id.index()].cell)
+                {
                     out.push(id);
                 }
             }
@@ -167,44 +188,116 @@ impl ViewpointGraph {
         out
     }
 
+    /// Lattice coordinates (inclusive ranges on each axis, possibly empty) of the points whose
+    /// block meets `bbox`.
+    fn lattice_range(&self, bbox: &CellBox) -> ((i64, i64), (i64, i64)) {
+        // The blocks partition cells by their nearest lattice point, so the points whose
+        // blocks meet the box are those nearest to its cells, corner to corner.
+        let (i0, j0) = self.nearest_lattice(CellIndex::new(bbox.x0, bbox.y0));
+        let (i1, j1) = self.nearest_lattice(CellIndex::new(bbox.x1, bbox.y1));
+        ((i0.max(0), i1.min(self.lat_w - 1)), (j0.max(0), j1.min(self.lat_h - 1)))
+    }
+
+    /// The cell the node of lattice point (i, j) should stand on: the anchor if the body fits
+    /// there, else the passable block cell with the fewest passable 8-neighbours (a cell of a
+    /// passage before a cell of the room beside it: straight edges need a node in the
+    /// passage), nearest the anchor on a tie. Depends on the belief within one cell of the
+    /// block (beyond the footprint).
+    fn snap(&self, belief: &BeliefGrid, i: i64, j: i64) -> Option<CellIndex> {
+        let anchor = CellIndex::new(i * self.stride, j * self.stride);
+        // Off the grid nothing is passable (the belief reads it as occupied).
+        if belief.is_passable(anchor) {
+            return Some(anchor);
+        }
+        let open = |c: CellIndex| {
+            (-1..=1)
+                .flat_map(|dy| (-1..=1).map(move |dx| (dx, dy)))
+                .filter(|&(dx, dy)| (dx, dy) != (0, 0))
+                .filter(|&(dx, dy)| belief.is_passable(CellIndex::new(c.x + dx, c.y + dy)))
+                .count()
+        };
+        self.block
+            .iter()
+            .enumerate()
+            .map(|(k, &(dx, dy))| (k, CellIndex::new(anchor.x + dx, anchor.y + dy)))
+            .filter(|&(_, c)| belief.is_passable(c))
+            .min_by_key(|&(k, c)| (open(c), k))
+            .map(|(_, c)| c)
+    }
+
+    /// Pins the node the robot stands on (`None`: none): while pinned it keeps its cell as long
+    /// as that stays passable, so the robot is never left off its node when the block's best
+    /// cell changes. A node unpinned takes the cell [`snap`](Self::snap) gives at the next
+    /// [`update`](Self::update), so the graph is again the one a fresh build would give.
+    pub fn pin(&mut self, id: Option<NodeId>) {
+        if self.pinned == id {
+            return;
+        }
+        if let Some(old) = self.pinned
+            && let Some(l) = self.nodes[old.index()].lattice
+        {
+            self.resnap.push(l);
+        }
+        self.pinned = id;
+    }
+
+    /// The cell lattice point (i, j)'s existing node `id` should stand on now.
+    fn place(&self, belief: &BeliefGrid, id: NodeId, i: i64, j: i64) -> Option<CellIndex> {
+        let cell = self.nodes[id.index()].cell;
+        if self.pinned == Some(id) && belief.is_passable(cell) {
+            return Some(cell);
+        }
+        self.snap(belief, i, j)
+    }
+
     /// Brings nodes and edges up to date with the belief after the cells in `changed` changed.
-    /// Returns the nodes that were created.
+    /// Returns the nodes that were created, and those that moved outside `changed` (a node
+    /// unpinned): what a recount beyond the changed cells must include.
     pub fn update(&mut self, belief: &BeliefGrid, changed: &CellBox) -> Vec<NodeId> {
+        let resnap = std::mem::take(&mut self.resnap);
+        let mut moved = Vec::new();
+        for (i, j) in resnap {
+            if let Some(id) = self.lattice[(j * self.lat_w + i) as usize]
+                && self.nodes[id.index()].active
+                && self.settle(id, self.place(belief, id, i, j))
+            {
+                moved.push(id);
+            }
+        }
+        for &a in &moved {
+            self.refresh_edges(belief, a);
+        }
         if changed.is_empty() {
-            return Vec::new();
+            return moved;
         }
         // A cell's passability depends on the cells within the footprint.
         let changed = &changed.expanded(belief.footprint().reach_cells());
         let s = self.stride;
-        // 1. Lattice points in the changed box: create on free cells, (de)activate on change.
-        let mut created = Vec::new();
-        let (i0, i1) = (
-            (changed.x0.max(0) + s - 1).div_euclid(s),
-            changed.x1.div_euclid(s).min(self.lat_w - 1),
-        );
-        let (j0, j1) = (
-            (changed.y0.max(0) + s - 1).div_euclid(s),
-            changed.y1.div_euclid(s).min(self.lat_h - 1),
-        );
+        // 1. Lattice points whose block meets the changed box: each stands where `snap` says
+        //    (created, moved within its block, or deactivated).
+        let mut created = moved;
+        let ((i0, i1), (j0, j1)) = self.lattice_range(&changed.expanded(1));
         for j in j0..=j1 {
             for i in i0..=i1 {
-                let cell = CellIndex::new(i * s, j * s);
-                let free = belief.is_passable(cell);
-                match self.lattice[(j * self.lat_w + i) as usize] {
-                    None if free => {
-                        let id = NodeId(self.nodes.len() as u32);
-                        self.nodes.push(Node {
-                            pos: self.spec.center(cell),
-                            cell,
-                            lattice: Some((i, j)),
-                            active: true,
-                            neighbors: Vec::new(),
-                        });
-                        self.lattice[(j * self.lat_w + i) as usize] = Some(id);
-                        created.push(id);
+                let slot = (j * self.lat_w + i) as usize;
+                match self.lattice[slot] {
+                    None => {
+                        if let Some(cell) = self.snap(belief, i, j) {
+                            let id = NodeId(self.nodes.len() as u32);
+                            self.nodes.push(Node {
+                                pos: self.spec.center(cell),
+                                cell,
+                                lattice: Some((i, j)),
+                                active: true,
+                                neighbors: Vec::new(),
+                            });
+                            self.lattice[slot] = Some(id);
+                            created.push(id);
+                        }
                     }
-                    Some(id) if self.nodes[id.index()].active != free => self.set_active(id, free),
-                    _ => {}
+                    Some(id) => {
+                        self.settle(id, self.place(belief, id, i, j));
+                    }
                 }
             }
         }
@@ -216,19 +309,45 @@ impl ViewpointGraph {
                 self.set_active(id, free);
             }
         }
-        // 2. Edges of every node within two lattice steps of the changed box.
-        let near = self.nodes_in(&changed.expanded(NEIGHBOURHOOD * s));
+        // 2. Edges of every node within three lattice steps of the changed box.
+        let near = self.nodes_in(&changed.expanded((NEIGHBOURHOOD + 1) * s));
         for &a in &near {
-            for b in self.candidate_neighbours(a) {
-                let (pa, pb) = (self.nodes[a.index()].pos, self.nodes[b.index()].pos);
-                let ok = self.nodes[a.index()].cell != self.nodes[b.index()].cell
-                    && self.nodes[a.index()].active
-                    && self.nodes[b.index()].active
-                    && segment_is_passable(belief, pa, pb);
-                self.set_edge(a, b, ok.then(|| self.spec.distance_m(pa, pb)));
-            }
+            self.refresh_edges(belief, a);
         }
         created
+    }
+
+    /// Puts node `id` on `want` (or deactivates it for `None`); returns whether it moved or
+    /// went inactive. A node that moves loses its edges (they have the old length): the
+    /// caller refreshes them.
+    fn settle(&mut self, id: NodeId, want: Option<CellIndex>) -> bool {
+        let n = &self.nodes[id.index()];
+        if want == Some(n.cell) {
+            if !n.active {
+                self.set_active(id, true);
+            }
+            return false;
+        }
+        self.set_active(id, false);
+        if let Some(cell) = want {
+            let n = &mut self.nodes[id.index()];
+            n.cell = cell;
+            n.pos = self.spec.center(cell);
+            n.active = true;
+        }
+        true
+    }
+
+    /// Recomputes every edge between `a` and its candidate neighbours.
+    fn refresh_edges(&mut self, belief: &BeliefGrid, a: NodeId) {
+        for b in self.candidate_neighbours(a) {
+            let (pa, pb) = (self.nodes[a.index()].pos, self.nodes[b.index()].pos);
+            let ok = self.nodes[a.index()].cell != self.nodes[b.index()].cell
+                && self.nodes[a.index()].active
+                && self.nodes[b.index()].active
+                && segment_is_passable(belief, pa, pb);
+            self.set_edge(a, b, ok.then(|| self.spec.distance_m(pa, pb)));
+        }
     }
 
     /// Nodes within the 5 × 5 lattice neighbourhood of `a` (lattice neighbours, plus extra
@@ -290,5 +409,103 @@ impl ViewpointGraph {
             }
             _ => {}
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::belief::CellState;
+    use crate::graph::ShortestPaths;
+
+    /// Two rooms joined by a one-cell corridor on an odd row (row 5), between the lattice's
+    /// rows (anchors sit on even rows at stride 2).
+    fn two_rooms(corridor_row: i64) -> BeliefGrid {
+        let spec = GridSpec { width: 20, height: 11, resolution_m: 0.4, origin: Point2::default() };
+        let mut b = BeliefGrid::new(spec).with_robot(0.3, 8.0);
+        for y in 0..11 {
+            for x in 0..20 {
+                let room = x <= 6 || x >= 13;
+                let free = room || y == corridor_row;
+                let s = if free { CellState::Free } else { CellState::Occupied };
+                b.set(CellIndex::new(x, y), s);
+            }
+        }
+        b
+    }
+
+    /// Whether every edge of `id` has the length between its endpoints' positions.
+    fn edges_have_their_lengths(g: &ViewpointGraph, b: &BeliefGrid, id: NodeId) -> bool {
+        let n = g.node(id);
+        n.neighbors
+            .iter()
+            .all(|&(m, d)| (d - b.spec().distance_m(n.pos, g.node(m).pos)).abs() < 1e-9)
+    }
+
+    fn whole(b: &BeliefGrid) -> CellBox {
+        CellBox { x0: 0, y0: 0, x1: b.spec().width as i64 - 1, y1: b.spec().height as i64 - 1 }
+    }
+
+    #[test]
+    fn a_one_cell_corridor_between_lattice_rows_gets_viewpoints_and_joins_the_rooms() {
+        for row in [4, 5] {
+            let b = two_rooms(row);
+            let mut g = ViewpointGraph::new(*b.spec(), 2);
+            g.update(&b, &whole(&b));
+            let at = |x: i64, y: i64| {
+                (0..g.nodes().len() as u32)
+                    .map(NodeId)
+                    .find(|&id| g.node(id).cell == CellIndex::new(x, y))
+                    .unwrap()
+            };
+            let paths = ShortestPaths::compute(&g, at(0, 0));
+            assert!(paths.reachable(at(18, 10)), "corridor on row {row}: rooms not joined");
+            // Corridor nodes stand on the corridor's cells, in their blocks.
+            for n in g.nodes().iter().filter(|n| (7..=12).contains(&n.cell.x)) {
+                assert_eq!(n.cell.y, row, "{n:?}");
+                let (i, j) = n.lattice.unwrap();
+                assert!((n.cell.x - 2 * i).abs() <= 1 && (n.cell.y - 2 * j).abs() <= 1, "{n:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_node_moves_back_to_its_anchor_when_the_anchor_becomes_passable() {
+        let mut b = two_rooms(5);
+        let mut g = ViewpointGraph::new(*b.spec(), 2);
+        g.update(&b, &whole(&b));
+        let id = g.lattice_node(4, 3).unwrap();
+        assert_eq!(g.node(id).cell, CellIndex::new(8, 5));
+        let anchor = CellIndex::new(8, 6);
+        b.set(anchor, CellState::Free);
+        g.update(&b, &CellBox { x0: 8, y0: 6, x1: 8, y1: 6 });
+        assert_eq!((g.node(id).cell, g.node(id).pos), (anchor, b.spec().center(anchor)));
+        assert!(edges_have_their_lengths(&g, &b, id));
+        // Its whole block walled: inactive, no edges.
+        for c in [CellIndex::new(8, 5), CellIndex::new(7, 5), anchor] {
+            b.set(c, CellState::Occupied);
+        }
+        g.update(&b, &CellBox { x0: 7, y0: 5, x1: 8, y1: 6 });
+        assert!(!g.node(id).active && g.node(id).neighbors.is_empty());
+    }
+
+    #[test]
+    fn the_robots_node_stays_where_the_robot_is_until_it_leaves() {
+        let mut b = two_rooms(5);
+        let mut g = ViewpointGraph::new(*b.spec(), 2);
+        g.update(&b, &whole(&b));
+        let id = g.lattice_node(4, 3).unwrap();
+        let (was, anchor) = (CellIndex::new(8, 5), CellIndex::new(8, 6));
+        g.pin(Some(id));
+        b.set(anchor, CellState::Free);
+        let moved = g.update(&b, &CellBox { x0: 8, y0: 6, x1: 8, y1: 6 });
+        assert_eq!(g.node(id).cell, was, "pinned: the robot stands there");
+        assert!(moved.is_empty());
+        // Unpinned, it goes where a fresh build puts it, with edges of the new length.
+        g.pin(None);
+        let moved = g.update(&b, &CellBox::EMPTY);
+        assert_eq!((g.node(id).cell, moved), (anchor, vec![id]));
+        assert!(!g.node(id).neighbors.is_empty());
+        assert!(edges_have_their_lengths(&g, &b, id));
     }
 }
