@@ -93,7 +93,8 @@ pub struct GraphSection {
     pub node_resolution_m: f64,
     /// Utility range, metres.
     pub utility_range_m: f64,
-    /// Counts at or below this are 0.
+    /// Counts at or below this are 0 while a reachable node sees more
+    /// ([`Utility::sweep_if_exhausted`](crate::graph::Utility::sweep_if_exhausted)).
     pub min_utility: u32,
     /// Frontier down-sampling block, cells.
     pub frontier_block_cells: u32,
@@ -134,7 +135,8 @@ pub struct AgentConfig {
     pub node_resolution_m: f64,
     /// Utility range, metres.
     pub utility_range_m: f64,
-    /// Counts at or below this are 0.
+    /// Counts at or below this are 0 while a reachable node sees more
+    /// ([`Utility::sweep_if_exhausted`](crate::graph::Utility::sweep_if_exhausted)).
     pub min_utility: u32,
     /// Frontier down-sampling block, cells.
     pub frontier_block_cells: u32,

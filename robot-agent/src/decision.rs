@@ -168,6 +168,8 @@ impl Agent {
 
         let t0 = Instant::now();
         m.paths = ShortestPaths::compute(&m.graph, robot);
+        let paths = &m.paths;
+        m.utility.sweep_if_exhausted(&m.graph, |id| paths.reachable(id));
         t.paths_ms = ms_since(t0);
 
         let t0 = Instant::now();

@@ -5,7 +5,11 @@
 //! within range (plus one cell, for frontier status) of the changed box are recounted; the
 //! result equals a full recount ([`Utility::brute_force_raw`], checked in the tests).
 //! As in the reference planners, counts at or below `min_utility` and nodes the robot has
-//! already stood on are worth nothing.
+//! already stood on are worth nothing — while some reachable node still sees more. Once none
+//! does, the small counts count ([`Utility::sweep_if_exhausted`]): from the robot's side a
+//! door that pools to one cell shows one or two frontier points, just like a wall cell no beam
+//! has hit yet, so rather than stop beside a room it has not seen, the robot visits what is
+//! left, smallest views last, and stops only when no reachable node sees a frontier point.
 
 use super::edge_check::segment_is_free;
 use super::viewpoint_graph::{NodeId, ViewpointGraph};
@@ -18,12 +22,13 @@ pub struct Utility {
     min_utility: u32,
     raw: Vec<u32>,
     visited: Vec<bool>,
+    sweeping: bool,
 }
 
 impl Utility {
     /// Empty utilities: `range_m` is the utility range, counts ≤ `min_utility` count as 0.
     pub fn new(range_m: f64, min_utility: u32) -> Self {
-        Self { range_m, min_utility, raw: Vec::new(), visited: Vec::new() }
+        Self { range_m, min_utility, raw: Vec::new(), visited: Vec::new(), sweeping: false }
     }
 
     /// Utility range, metres.
@@ -31,14 +36,34 @@ impl Utility {
         self.range_m
     }
 
-    /// The utility a planner sees: 0 for visited nodes and counts ≤ `min_utility`.
+    /// The utility a planner sees: 0 for visited nodes and for counts ≤ `min_utility` (unless
+    /// [sweeping](Self::sweep_if_exhausted)).
     pub fn value(&self, id: NodeId) -> u32 {
         let raw = self.raw(id);
-        if self.visited.get(id.index()).copied().unwrap_or(false) || raw <= self.min_utility {
-            0
-        } else {
-            raw
-        }
+        let floor = if self.sweeping { 0 } else { self.min_utility };
+        if self.visited.get(id.index()).copied().unwrap_or(false) || raw <= floor { 0 } else { raw }
+    }
+
+    /// Decides, for this decision, whether counts ≤ `min_utility` count: they do exactly when
+    /// no unvisited node for which `reachable` holds sees more than `min_utility` points.
+    /// Returns whether it is sweeping.
+    pub fn sweep_if_exhausted(
+        &mut self,
+        graph: &ViewpointGraph,
+        reachable: impl Fn(NodeId) -> bool,
+    ) -> bool {
+        self.sweeping = false;
+        let worth = |i: usize| {
+            let id = NodeId(i as u32);
+            graph.nodes()[i].active && self.value(id) > 0 && reachable(id)
+        };
+        self.sweeping = !(0..graph.nodes().len()).any(worth);
+        self.sweeping
+    }
+
+    /// Whether small counts count in this decision (see [`sweep_if_exhausted`](Self::sweep_if_exhausted)).
+    pub fn is_sweeping(&self) -> bool {
+        self.sweeping
     }
 
     /// The plain count of observable frontier points (eq. 3).
