@@ -185,6 +185,30 @@ async fn requests_to_one_endpoint_are_bounded_and_carry_the_api_key() {
     assert_eq!(seen.auth[0].as_deref(), Some(format!("Bearer {home}").as_str()));
 }
 
+/// A caller that stops waiting (its robot left, a newer graph came) does not free the slot
+/// while its request is still open at the server: the next request waits for it.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_cancelled_request_keeps_its_slot_until_the_server_is_done() {
+    let s = Server::start(vec![Reply::Hang(Duration::from_millis(400))]).await;
+    let c = client(&s.url, |c| c.max_concurrent = 1);
+    let first = {
+        let c = c.clone();
+        tokio::spawn(async move { ask_path(&c, &graph(3), &Memory::default(), None).await })
+    };
+    let t0 = Instant::now();
+    while s.requests() < 1 {
+        assert!(t0.elapsed() < Duration::from_secs(5), "no request");
+        tokio::time::sleep(Duration::from_millis(10)).await;
+    }
+    first.abort();
+    let _ = first.await;
+    let second = ask_path(&c, &graph(3), &Memory::default(), None).await;
+    assert!(second.result.is_err(), "the scripted hang answers an empty path");
+    let seen = s.seen.lock().unwrap();
+    assert_eq!(seen.max_in_flight, 1, "the cancelled request and the next one overlapped");
+    assert!(seen.bodies.len() >= 2);
+}
+
 #[tokio::test]
 async fn strategy_generation_uses_the_llm_and_falls_back_per_call() {
     let c = fare_reasoner::strategy::keywords::characterise("dense forest");

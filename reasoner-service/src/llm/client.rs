@@ -5,7 +5,8 @@
 //! exchange (a question and its retry, a characterisation and its strategy), so an endpoint
 //! that accepts and never answers costs one deadline, not one timeout per call. A request
 //! always sets `max_tokens`, and waits for a slot of the endpoint's semaphore first, so that
-//! many robots sharing one server (one Jetson, one GPU) queue instead of piling up. The API
+//! many robots sharing one server (one Jetson, one GPU) queue instead of piling up; the slot
+//! is held until the HTTP exchange is over, even when the caller stops waiting for it. The API
 //! key, if any, comes from the environment variable the config names and is sent as a bearer
 //! token.
 
@@ -114,7 +115,7 @@ impl LlmClient {
             self.cfg.temperature,
         );
         // A closed semaphore cannot happen (it is never closed); treat it as a transport error.
-        let Ok(_slot) = self.slots.acquire().await else {
+        let Ok(slot) = self.slots.clone().acquire_owned().await else {
             return Completion {
                 latency: Duration::ZERO,
                 prompt_bytes,
@@ -134,12 +135,24 @@ impl LlmClient {
                 answer: Err(LlmError::Timeout { timeout_ms }),
             };
         }
-        // reqwest's own timeout covers the request; this one guards the whole exchange.
+        // The request runs in its own task, which holds the slot until the exchange is over:
+        // a caller that gives up (a robot gone, a newer graph) drops only its wait, so the
+        // server never has more than `max_concurrent` of our requests open. reqwest's own
+        // timeout covers the request; this one guards the whole exchange.
         let guard = limit + Duration::from_millis(250);
-        let answer = match tokio::time::timeout(guard, self.send(&body, max_tokens, limit)).await {
-            Ok(a) => a,
-            Err(_) => Err(timeout(limit)),
-        };
+        let this = self.clone();
+        let exchange = tokio::spawn(async move {
+            let answer =
+                match tokio::time::timeout(guard, this.send(&body, max_tokens, limit)).await {
+                    Ok(a) => a,
+                    Err(_) => Err(timeout(limit)),
+                };
+            drop(slot);
+            answer
+        });
+        let answer = exchange
+            .await
+            .unwrap_or_else(|e| Err(LlmError::Transport(format!("request task failed: {e}"))));
         Completion { latency: t0.elapsed(), prompt_bytes, answer }
     }
 
