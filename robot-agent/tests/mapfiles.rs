@@ -45,3 +45,39 @@ fn issue_12_a_0_05_m_map_and_the_same_map_pooled_to_0_4_m_end_alike() {
     assert!(rel <= 0.25, "distance {:.1} m at 0.05 m vs {:.1} m at 0.4 m", fine.1, coarse.1);
     eprintln!("0.05 m: {fine:?}\n0.4 m: {coarse:?}\nrelative distance difference {rel:.3}");
 }
+
+/// Every SLAM map in the repository ends `complete` (≥ 99 % of its observable area) with
+/// `greedy` and with `fare` from the automatic start: one-cell doors and one-cell passages off
+/// the lattice (ipa_office's rooms and ring, ucsd_6f's last rooms) are reached and seen.
+#[test]
+fn issue_12_every_repository_map_ends_complete_with_greedy_and_fare() {
+    let maps = Path::new(env!("CARGO_MANIFEST_DIR")).join("../maps/real");
+    let mut names: Vec<_> = std::fs::read_dir(&maps)
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.join("map.yaml").is_file())
+        .collect();
+    names.sort();
+    assert!(names.len() >= 6, "{names:?}");
+    let runs: Vec<_> = names
+        .iter()
+        .flat_map(|dir| [PlannerKind::Greedy, PlannerKind::Fare].map(|p| (dir.join("map.yaml"), p)))
+        .collect();
+    let results: Vec<_> = std::thread::scope(|s| {
+        let handles: Vec<_> = runs
+            .iter()
+            .map(|(map, planner)| {
+                s.spawn(move || {
+                    let sc = ScenarioSpec::new(WorldSource::MapFile(map.clone())).build().unwrap();
+                    let mut ep = Episode::new(sc.world, &sc.config, planner.build().unwrap());
+                    let done = ep.run_planned(|_| {}).unwrap();
+                    (map.clone(), *planner, done, ep.sim.coverage())
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for (map, planner, done, coverage) in results {
+        assert_eq!(done, DoneReason::Complete, "{}: {planner} at {coverage:.3}", map.display());
+    }
+}

@@ -26,11 +26,19 @@ pub fn random_world(seed: u64) -> World {
         if c.distance(start) < 3.0 {
             continue;
         }
+        // Nothing reaches within 1 m of the start (a long box centred 3 m away could cover it).
         if rng.random_bool(0.5) {
-            o.disc(c, rng.random_range(0.1..1.5));
+            let r = rng.random_range(0.1..1.5);
+            if c.distance(start) - r > 1.0 {
+                o.disc(c, r);
+            }
         } else {
             let (hx, hy) = (rng.random_range(0.1..3.0), rng.random_range(0.1..1.0));
-            o.rect(c.x - hx, c.y - hy, c.x + hx, c.y + hy);
+            let (dx, dy) =
+                (((start.x - c.x).abs() - hx).max(0.0), ((start.y - c.y).abs() - hy).max(0.0));
+            if dx.hypot(dy) > 1.0 {
+                o.rect(c.x - hx, c.y - hy, c.x + hx, c.y + hy);
+            }
         }
     }
     let spec = GridSpec {

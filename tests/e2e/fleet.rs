@@ -82,7 +82,17 @@ fn eight_robots_share_one_reasoner_through_router_and_reasoner_restarts() {
         let ev = &m["guidance_events"];
         assert!(lost.len() >= 2, "{id}: {ev}");
         let last = *lost.last().unwrap();
-        assert!(guidance_events(&m, "switch_to_fallback").iter().any(|&k| k >= last), "{id}: {ev}");
+        // On its own guidance after the last loss: it switched to fallback then, or had already
+        // (e.g. its target was explored the decision before).
+        let events = ev.as_array().unwrap();
+        let at = events.iter().rposition(|e| e["event"] == "reasoner_lost").unwrap();
+        let switch = |e: &&serde_json::Value| {
+            e["event"].as_str().is_some_and(|k| k.starts_with("switch_to_"))
+        };
+        let after = events[at..].iter().find(switch).map(|e| &e["event"]);
+        let before = events[..at].iter().rev().find(switch).map(|e| &e["event"]);
+        let fallback = serde_json::json!("switch_to_fallback");
+        assert!(after == Some(&fallback) || before == Some(&fallback), "{id}: {ev}");
         assert!(guidance_events(&m, "switch_to_guided").iter().any(|&k| k > last), "{id}: {ev}");
     }
 }
