@@ -5,8 +5,9 @@ use crate::util::episode;
 use fare_agent::config::{AgentConfig, ConfigBase};
 use fare_agent::episode::DoneReason;
 use fare_agent::planner::PlannerKind;
+use fare_agent::policy::PRIVILEGED_FEATURES;
 use fare_agent::policy::deviation::{deviation, deviation_reward};
-use fare_agent::policy::observation::MAX_SLOTS;
+use fare_agent::policy::observation::{MAX_NODES, MAX_SLOTS};
 use fare_agent::policy::{ModelMeta, NetConfig, Policy, PolicyModel, PolicyNet, argmax, cpu};
 use fare_agent::train::config::{RewardConfig, SacConfig};
 use fare_agent::train::rollout::{Acting, Rollout, rollout};
@@ -58,7 +59,7 @@ fn teacher_rollout(kind: WorldKind, world_seed: u64, model_seed: u64, rng_seed: 
     let cfg = AgentConfig::embedded(ConfigBase::from(kind)).unwrap();
     let policy = Policy::from_model(untrained(model_seed), cpu());
     let rng = ChaCha8Rng::seed_from_u64(rng_seed);
-    rollout(world, &cfg, policy, false, Acting::Teacher, rng, &reward()).unwrap()
+    rollout(world, &cfg, policy, false, Acting::Teacher, rng, &reward(), true).unwrap()
 }
 
 /// Observations from a few decisions of a real episode.
@@ -165,16 +166,122 @@ fn a_short_training_run_lowers_the_critic_loss() {
     let sac = sac();
     let mut learner = Learner::new(small_net(), &sac, dev);
     let batch: Vec<_> = r.transitions.iter().take(64).collect();
-    let first = learner.sac_step(&batch, &sac).q_loss;
+    let first = learner.sac_step(&batch, &sac, 0.0).q_loss;
     let mut last = first;
     // 80 steps on this batch lower the loss by 17 % (7.38 -> 6.13); with the frontier rule of
     // issue 12 (no frontier behind a closed corner) the forest rollout holds other
     // transitions than the ones 40 steps used to halve.
     for _ in 0..80 {
-        last = learner.sac_step(&batch, &sac).q_loss;
+        last = learner.sac_step(&batch, &sac, 0.0).q_loss;
     }
     assert!(first.is_finite() && last.is_finite());
     assert!(last < 0.9 * first, "critic loss {first} -> {last}");
+}
+
+#[test]
+fn issue_17_the_critics_see_unseen_ground_truth_that_shrinks_as_the_map_is_explored() {
+    let r = teacher_rollout(WorldKind::Indoor, 4, 1, 3);
+    let (first, last) = (r.transitions.first().unwrap(), r.transitions.last().unwrap());
+    for t in [first, last] {
+        assert_eq!(t.privileged.len(), MAX_NODES * PRIVILEGED_FEATURES);
+        // Padding rows stay zero.
+        let pad = &t.privileged[t.obs.node_count * PRIVILEGED_FEATURES..];
+        assert!(pad.iter().all(|&x| x == 0.0));
+    }
+    // The whole map's unseen share (the same on every node row) falls from the start to the
+    // end of a completed episode, and something is still hidden near the start.
+    let share = |t: &fare_agent::train::replay::Transition| t.privileged[1];
+    assert!(share(first) > 0.3 && share(last) < 0.1, "{} -> {}", share(first), share(last));
+    let near_start: f32 =
+        (0..first.obs.node_count).map(|i| first.privileged[i * PRIVILEGED_FEATURES]).sum();
+    assert!(near_start > 0.0);
+    // The actor's input is the belief alone: a rollout without the truth sees the same.
+    let world = generate(WorldKind::Indoor, WorldSize::Small, 4).unwrap();
+    let cfg = AgentConfig::embedded(ConfigBase::from(WorldKind::Indoor)).unwrap();
+    let policy = Policy::from_model(untrained(1), cpu());
+    let rng = ChaCha8Rng::seed_from_u64(3);
+    let plain =
+        rollout(world, &cfg, policy, false, Acting::Teacher, rng, &reward(), false).unwrap();
+    assert_eq!(plain.transitions.len(), r.transitions.len());
+    assert_eq!(plain.transitions[5].obs, r.transitions[5].obs);
+    assert!(plain.transitions[5].privileged.is_empty());
+}
+
+#[test]
+fn issue_17_the_temperature_rises_when_the_policy_is_surer_than_its_entropy_target() {
+    let r = teacher_rollout(WorldKind::Forest, 5, 6, 2);
+    let batch: Vec<_> = r.transitions.iter().take(64).collect();
+    let dev = cpu().autodiff();
+    dev.seed(9);
+    let sac = SacConfig { entropy_fraction: 0.3, lr_alpha: 0.01, ..sac() };
+    let mut learner = Learner::new(small_net(), &sac, dev);
+    // Imitation alone collapses the policy onto the teacher...
+    let mut h = f64::INFINITY;
+    for _ in 0..60 {
+        h = learner.imitation_step(&batch, 0.01, &sac).entropy;
+    }
+    assert!(h < 0.1, "entropy after imitation {h}");
+    // ...and SAC's temperature then climbs until the entropy is back at its target.
+    let before = learner.state.log_alpha;
+    for _ in 0..10 {
+        learner.sac_step(&batch, &sac, 0.0);
+    }
+    assert!(learner.state.log_alpha > before + 0.05, "{before} -> {}", learner.state.log_alpha);
+}
+
+#[test]
+fn issue_17_training_evaluates_on_held_out_worlds_in_parallel_and_keeps_the_best() {
+    let mut cfg = TrainConfig::parse(fare_agent::train::EMBEDDED_CONFIG, "embedded").unwrap();
+    cfg.net = small_net();
+    cfg.worlds.sizes = vec!["24x20".into()];
+    cfg.imitation.episodes = 2;
+    cfg.imitation.updates_per_episode = 2;
+    cfg.sac.episodes = 2;
+    cfg.sac.min_buffer = 10;
+    cfg.sac.batch = 8;
+    cfg.sac.max_updates_per_episode = 2;
+    cfg.sac.workers = 2;
+    cfg.eval.every = 2;
+    cfg.eval.kinds = vec!["warehouse".into()];
+    cfg.eval.size = "24x20".into();
+    cfg.eval.seeds = vec![901];
+    let dir = tempfile::tempdir().unwrap();
+    let opts = TrainOptions {
+        out: dir.path().to_path_buf(),
+        maps: None,
+        max_episodes: None,
+        quiet: true,
+        config_name: "test".into(),
+    };
+    let logs = train(&cfg, &opts).unwrap();
+    assert_eq!(logs.iter().map(|l| l.episode).collect::<Vec<_>>(), vec![0, 1, 2, 3]);
+    let csv = std::fs::read_to_string(dir.path().join("train.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |row: &str, name: &str| -> String {
+        let i = header.iter().position(|h| *h == name).unwrap();
+        row.split(',').nth(i).unwrap().to_string()
+    };
+    let evals: Vec<&str> = csv.lines().filter(|l| col(l, "phase") == "eval").collect();
+    assert_eq!(evals.len(), 2, "{csv}");
+    for e in &evals {
+        let greedy: f64 = col(e, "eval_greedy_m").parse().unwrap();
+        let rl: f64 = col(e, "eval_rl_m").parse().unwrap();
+        assert!(greedy > 1.0 && rl > 1.0, "{e}");
+    }
+    assert!(dir.path().join("learning_curve.png").exists());
+    // A checkpoint whose held-out episodes all completed is kept as the best.
+    if evals.iter().any(|e| col(e, "done_reason") == "complete") {
+        let best = Policy::from_file(&dir.path().join("best.fpm")).unwrap();
+        assert!(best.meta().episodes >= 2);
+        assert!(dir.path().join("best.txt").exists());
+    }
+    // An evaluation seed among the training seeds is refused.
+    let base = fare_agent::train::EMBEDDED_CONFIG;
+    let e =
+        TrainConfig::parse(&base.replace("seeds = [901, 902]", "seeds = [901, 1003]"), "t.toml")
+            .unwrap_err()
+            .to_string();
+    assert!(e.contains("eval.seeds") && e.contains("1003"), "{e}");
 }
 
 #[test]
@@ -189,6 +296,7 @@ fn train_command_writes_its_outputs_and_resumes() {
     cfg.sac.batch = 8;
     cfg.sac.max_updates_per_episode = 3;
     cfg.sac.checkpoint_every = 1;
+    cfg.eval.every = 0;
     let dir = tempfile::tempdir().unwrap();
     let opts = |max| TrainOptions {
         out: dir.path().to_path_buf(),

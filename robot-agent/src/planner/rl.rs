@@ -16,7 +16,8 @@ use super::loop_guard::LoopGuard;
 use super::{Choice, Planner};
 use crate::guidance::guideposts::{Follow, Guideposts, guideposts};
 use crate::policy::deviation::deviation;
-use crate::policy::{Observation, Policy, argmax, observe};
+use crate::policy::observation::MAX_NODES;
+use crate::policy::{Observation, Policy, Privileged, argmax, observe};
 use crate::world_model::PlanView;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -33,6 +34,9 @@ pub struct TraceStep {
     pub teacher: Option<usize>,
     /// d_t of the step (0 when there is no guidepost).
     pub deviation: f64,
+    /// The critics' ground-truth features of `obs`'s nodes (empty unless the planner was
+    /// given [`Privileged`] truth).
+    pub privileged: Vec<f32>,
 }
 
 /// Where a training run collects decisions.
@@ -47,6 +51,7 @@ pub struct RlPlanner {
     sampling: Option<ChaCha8Rng>,
     trace: Option<Trace>,
     teacher_forcing: bool,
+    privileged: Option<Privileged>,
     guard: LoopGuard,
 }
 
@@ -61,6 +66,7 @@ impl RlPlanner {
             sampling: None,
             trace: None,
             teacher_forcing: false,
+            privileged: None,
             guard: LoopGuard::default(),
         }
     }
@@ -69,6 +75,19 @@ impl RlPlanner {
     pub fn for_training(mut self, rng: ChaCha8Rng, trace: Trace) -> Self {
         self.sampling = Some(rng);
         self.trace = Some(trace);
+        self
+    }
+
+    /// Records every decision into `trace` while acting greedily (held-out evaluation).
+    pub fn recording(mut self, trace: Trace) -> Self {
+        self.trace = Some(trace);
+        self
+    }
+
+    /// Records the critics' ground-truth features with every traced decision (training only:
+    /// they never change the choice).
+    pub fn with_privileged(mut self, truth: Privileged) -> Self {
+        self.privileged = Some(truth);
         self
     }
 
@@ -150,10 +169,14 @@ impl Planner for RlPlanner {
                 deviation(view.graph.node(waypoint).pos, view.graph.node(g).pos, node_res)
             })
             .unwrap_or(0.0);
-        if let Some(trace) = &self.trace
-            && let Ok(mut t) = trace.lock()
-        {
-            t.push(TraceStep { obs, action, teacher, deviation: d });
+        if let Some(trace) = &self.trace {
+            let privileged = match &mut self.privileged {
+                Some(p) => p.features(view, &obs.local_nodes, MAX_NODES),
+                None => Vec::new(),
+            };
+            if let Ok(mut t) = trace.lock() {
+                t.push(TraceStep { obs, action, teacher, deviation: d, privileged });
+            }
         }
         Some(Choice { waypoint, goal })
     }

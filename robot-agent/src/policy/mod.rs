@@ -6,6 +6,7 @@
 //!   ([`crate::guidance::guideposts`]);
 //! - [`deviation`]: how far a move strays from the guidepost waypoint (d_t, r_dev);
 //! - [`network`]: the burn networks (policy pointer and SAC critics);
+//! - [`privileged`]: the ground truth only the training critics see;
 //! - [`model`]: the model file (metadata + burnpack weights) and the shipped weights.
 //!
 //! Inference runs on burn's `flex` CPU backend by default.
@@ -14,10 +15,12 @@ pub mod deviation;
 pub mod model;
 pub mod network;
 pub mod observation;
+pub mod privileged;
 
 pub use model::{ModelMeta, PolicyModel};
 pub use network::{Batch, NetConfig, PolicyNet, QNet};
 pub use observation::{Observation, observe};
+pub use privileged::{PRIVILEGED_FEATURES, Privileged};
 
 use crate::error::Result;
 use burn::prelude::*;
@@ -58,12 +61,23 @@ impl Policy {
         &self.model.meta
     }
 
-    /// Probabilities of the observation's real slots (they sum to 1).
+    /// Probabilities of the observation's real slots (they sum to 1; masked slots are 0).
     pub fn probabilities(&self, obs: &Observation) -> Vec<f32> {
         let batch = Batch::new(&[obs], &self.device);
         let logp = self.model.net.forward(&batch);
         let v: Vec<f32> = logp.exp().into_data().try_to_vec::<f32>().unwrap_or_default();
-        v.into_iter().take(obs.slot_count()).collect()
+        // The network leaves masked slots below e⁻³⁰ of the others; make them exactly 0.
+        let mut p: Vec<f32> = v
+            .into_iter()
+            .zip(&obs.slot_mask)
+            .take(obs.slot_count())
+            .map(|(x, &masked)| if masked { 0.0 } else { x })
+            .collect();
+        let sum: f32 = p.iter().sum();
+        if sum > 0.0 {
+            p.iter_mut().for_each(|x| *x /= sum);
+        }
+        p
     }
 }
 

@@ -3,14 +3,21 @@
 //! or one Q value per slot (the critics of discrete SAC).
 
 use super::observation::{FEATURES, MAX_NODES, MAX_SLOTS, Observation};
+use super::privileged::PRIVILEGED_FEATURES;
 use burn::nn::attention::{MhaInput, MultiHeadAttention, MultiHeadAttentionConfig};
 use burn::nn::{LayerNorm, LayerNormConfig, Linear, LinearConfig};
 use burn::prelude::*;
 use burn::tensor::activation::{log_softmax, relu};
 use serde::{Deserialize, Serialize};
 
-/// Logit of a masked slot: far below anything the pointer produces (|u| ≤ 10).
-const MASKED_LOGIT: f64 = -1.0e8;
+/// Logit of a masked slot: far below anything the pointer produces (|u| ≤ 10), so its
+/// probability is below e⁻³⁰ of a real slot's ([`Policy::probabilities`](super::Policy::probabilities)
+/// reports it as exactly 0), yet not so far that `exp` of it underflows: glibc's `expf` takes a
+/// slow error path below about −88, and with −1e8 (and burn's default attention mask of −1e4)
+/// that path was a quarter of a training step's time.
+const MASKED_LOGIT: f64 = -40.0;
+/// Score of a masked attention pair (burn's default is −1e4; see [`MASKED_LOGIT`]).
+const MASKED_SCORE: f64 = -40.0;
 
 /// Sizes of the networks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -62,23 +69,46 @@ pub struct Batch {
 }
 
 impl Batch {
-    /// Stacks `obs` on `device`.
+    /// Stacks `obs` on `device` (the actor's input).
     pub fn new(obs: &[&Observation], device: &Device) -> Self {
+        Self::stack(obs, None, device)
+    }
+
+    /// Stacks `obs` with each node's privileged features appended (`privileged[i]` holds
+    /// `MAX_NODES × PRIVILEGED_FEATURES` values for `obs[i]`): the critics' input.
+    pub fn with_privileged(obs: &[&Observation], privileged: &[&[f32]], device: &Device) -> Self {
+        Self::stack(obs, Some(privileged), device)
+    }
+
+    fn stack(obs: &[&Observation], privileged: Option<&[&[f32]]>, device: &Device) -> Self {
         let b = obs.len();
-        let mut f = Vec::with_capacity(b * MAX_NODES * FEATURES);
+        let width = FEATURES + privileged.map_or(0, |_| PRIVILEGED_FEATURES);
+        let mut f = Vec::with_capacity(b * MAX_NODES * width);
         let mut adj = Vec::with_capacity(b * MAX_NODES * MAX_NODES);
         let mut pad = Vec::with_capacity(b * MAX_NODES);
         let mut slots = Vec::with_capacity(b * MAX_SLOTS);
         let mut smask = Vec::with_capacity(b * MAX_SLOTS);
-        for o in obs {
-            f.extend_from_slice(&o.features);
+        for (k, o) in obs.iter().enumerate() {
+            match privileged {
+                None => f.extend_from_slice(&o.features),
+                Some(p) => {
+                    for i in 0..MAX_NODES {
+                        f.extend_from_slice(&o.features[i * FEATURES..(i + 1) * FEATURES]);
+                        let row = p[k].get(i * PRIVILEGED_FEATURES..(i + 1) * PRIVILEGED_FEATURES);
+                        match row {
+                            Some(r) => f.extend_from_slice(r),
+                            None => f.extend([0.0; PRIVILEGED_FEATURES]),
+                        }
+                    }
+                }
+            }
             adj.extend_from_slice(&o.adjacency_mask);
             pad.extend((0..MAX_NODES).map(|i| i >= o.node_count));
             slots.extend_from_slice(&o.slots);
             smask.extend_from_slice(&o.slot_mask);
         }
         Self {
-            features: Tensor::from_data(TensorData::new(f, [b, MAX_NODES, FEATURES]), device),
+            features: Tensor::from_data(TensorData::new(f, [b, MAX_NODES, width]), device),
             adjacency_mask: Tensor::from_data(
                 TensorData::new(adj, [b, MAX_NODES, MAX_NODES]),
                 device,
@@ -104,7 +134,10 @@ impl EncoderLayer {
     fn new(cfg: &NetConfig, device: &Device) -> Self {
         let d = cfg.embed_dim;
         Self {
-            attn: MultiHeadAttentionConfig::new(d, cfg.heads).with_dropout(0.0).init(device),
+            attn: MultiHeadAttentionConfig::new(d, cfg.heads)
+                .with_dropout(0.0)
+                .with_min_float(MASKED_SCORE)
+                .init(device),
             norm1: LayerNormConfig::new(d).init(device),
             ff1: LinearConfig::new(d, 2 * d).init(device),
             ff2: LinearConfig::new(2 * d, d).init(device),
@@ -139,13 +172,17 @@ struct Encoded {
 }
 
 impl Encoder {
-    fn new(cfg: &NetConfig, device: &Device) -> Self {
+    /// An encoder of nodes with `inputs` features each.
+    fn new(cfg: &NetConfig, inputs: usize, device: &Device) -> Self {
         let d = cfg.embed_dim;
         Self {
-            embed: LinearConfig::new(FEATURES, d).init(device),
+            embed: LinearConfig::new(inputs, d).init(device),
             layers: (0..cfg.layers).map(|_| EncoderLayer::new(cfg, device)).collect(),
             norm: LayerNormConfig::new(d).init(device),
-            decoder: MultiHeadAttentionConfig::new(d, cfg.heads).with_dropout(0.0).init(device),
+            decoder: MultiHeadAttentionConfig::new(d, cfg.heads)
+                .with_dropout(0.0)
+                .with_min_float(MASKED_SCORE)
+                .init(device),
             merge: LinearConfig::new(2 * d, d).init(device),
         }
     }
@@ -185,7 +222,7 @@ impl PolicyNet {
     pub fn new(cfg: &NetConfig, device: &Device) -> Self {
         let d = cfg.embed_dim;
         Self {
-            encoder: Encoder::new(cfg, device),
+            encoder: Encoder::new(cfg, FEATURES, device),
             query: LinearConfig::new(d, d).with_bias(false).init(device),
             key: LinearConfig::new(d, d).with_bias(false).init(device),
         }
@@ -203,7 +240,8 @@ impl PolicyNet {
     }
 }
 
-/// A critic: Q value of moving to each neighbour slot.
+/// A critic: Q value of moving to each neighbour slot. A privileged critic reads
+/// [`PRIVILEGED_FEATURES`] more per node ([`Batch::with_privileged`]).
 #[derive(Module, Debug)]
 pub struct QNet {
     encoder: Encoder,
@@ -211,10 +249,11 @@ pub struct QNet {
 }
 
 impl QNet {
-    /// A freshly initialised critic.
-    pub fn new(cfg: &NetConfig, device: &Device) -> Self {
+    /// A freshly initialised critic; `privileged` says whether it reads ground truth.
+    pub fn new(cfg: &NetConfig, privileged: bool, device: &Device) -> Self {
+        let inputs = FEATURES + if privileged { PRIVILEGED_FEATURES } else { 0 };
         Self {
-            encoder: Encoder::new(cfg, device),
+            encoder: Encoder::new(cfg, inputs, device),
             head: LinearConfig::new(2 * cfg.embed_dim, 1).init(device),
         }
     }

@@ -35,6 +35,8 @@ pub struct Observation {
     pub slot_mask: Vec<bool>,
     /// Viewpoint node behind each real slot.
     pub slot_nodes: Vec<NodeId>,
+    /// Viewpoint node behind each local index in use (index 0 is the robot's node).
+    pub local_nodes: Vec<NodeId>,
     /// Local indices in use (the rest is padding).
     pub node_count: usize,
 }
@@ -127,5 +129,6 @@ pub fn observe(view: &PlanView<'_>, guideposts: &[NodeId], window_m: f64) -> Opt
         slot_mask,
         slot_nodes: neighbours.iter().map(|&(n, _)| n).collect(),
         node_count: local.len(),
+        local_nodes: local,
     })
 }

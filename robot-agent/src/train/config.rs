@@ -27,6 +27,28 @@ pub struct TrainConfig {
     pub sac: SacConfig,
     /// Reward terms.
     pub reward: RewardConfig,
+    /// Evaluation on held-out worlds while training runs.
+    pub eval: EvalConfig,
+}
+
+/// Held-out evaluation every `every` episodes: the policy acting greedily (argmax) in both
+/// modes (`rl`: local guidance, `fare`: the inline reasoner's path) on generated worlds of
+/// `kinds` × `seeds` at `size` — never training seeds — and on the last `maps` files of
+/// `--maps`, which training then leaves out. The greedy and guided planners run once on the
+/// same worlds as the baselines; the checkpoint with the best score is kept as `best.fpm`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EvalConfig {
+    /// Evaluate every this many episodes (0 = never).
+    pub every: u64,
+    /// World kinds.
+    pub kinds: Vec<String>,
+    /// World size (`small`, `medium`, `large` or `WxH`).
+    pub size: String,
+    /// World seeds (outside the training seeds).
+    pub seeds: Vec<u64>,
+    /// Map files held out of training for evaluation (the last ones of `--maps`).
+    pub maps: usize,
 }
 
 /// Worlds of the training episodes, cycled in order: episode `e` uses kind `e mod kinds`,
@@ -58,6 +80,11 @@ pub struct ImitationConfig {
     pub updates_per_episode: u64,
     /// Learning rate.
     pub lr: f64,
+    /// Weight of the imitation cross-entropy in the SAC policy loss at the first SAC episode;
+    /// it falls linearly to 0 over `aux_episodes` (0 = no auxiliary loss).
+    pub aux_weight: f64,
+    /// SAC episodes over which the auxiliary weight decays.
+    pub aux_episodes: u64,
 }
 
 /// Discrete SAC with twin critics, hard target copies and automatic entropy tuning.
@@ -96,6 +123,10 @@ pub struct SacConfig {
     pub clip_q: f32,
     /// Checkpoint every this many episodes.
     pub checkpoint_every: u64,
+    /// Rollout threads beside the learner (0 = one per core).
+    pub workers: usize,
+    /// Whether the critics read the ground truth ([`crate::policy::privileged`]).
+    pub privileged_critic: bool,
 }
 
 /// Reward of one decision: −distance/`distance_scale` + observed frontier
@@ -176,7 +207,39 @@ impl TrainConfig {
                 return Err(err(k, "must not be empty".into()));
             }
         }
-        for k in &cfg.worlds.kinds {
+        let e = &cfg.eval;
+        if e.every > 0 {
+            if e.kinds.is_empty() && e.maps == 0 {
+                return Err(err(
+                    "eval.kinds",
+                    "needs a kind (or eval.maps) when eval.every > 0".into(),
+                ));
+            }
+            if !e.kinds.is_empty() && e.seeds.is_empty() {
+                return Err(err("eval.seeds", "must not be empty when eval.kinds is not".into()));
+            }
+            e.size
+                .parse::<fare_sim::generate::WorldSize>()
+                .map_err(|x| err("eval.size", x.to_string()))?;
+            let train = cfg.worlds.seed_base
+                ..cfg.worlds.seed_base + cfg.imitation.episodes + cfg.sac.episodes;
+            if let Some(s) = e.seeds.iter().find(|s| train.contains(s)) {
+                return Err(err(
+                    "eval.seeds",
+                    format!("seed {s} is a training seed ({}..{})", train.start, train.end),
+                ));
+            }
+        }
+        if !(cfg.imitation.aux_weight.is_finite() && cfg.imitation.aux_weight >= 0.0) {
+            let v = cfg.imitation.aux_weight;
+            return Err(err("imitation.aux_weight", format!("must be at least 0, got {v}")));
+        }
+        if !(cfg.sac.entropy_fraction.is_finite() && (0.0..1.0).contains(&cfg.sac.entropy_fraction))
+        {
+            let v = cfg.sac.entropy_fraction;
+            return Err(err("sac.entropy_fraction", format!("must be in [0, 1), got {v}")));
+        }
+        for k in cfg.worlds.kinds.iter().chain(&cfg.eval.kinds) {
             k.parse::<fare_sim::generate::WorldKind>()
                 .map_err(|e| err("worlds.kinds", e.to_string()))?;
         }

@@ -8,12 +8,19 @@
 //! same [`RlPlanner`](crate::planner::rl::RlPlanner) that `explore` and `bench` run, with
 //! sampling on.
 //!
-//! Output folder: `train.csv` (one row per episode), `learning_curve.png`, `checkpoint/`
-//! (networks, optimisers, counters; a run given the same folder resumes from it) and
-//! `policy.fpm` (the policy as a model file, refreshed at every checkpoint).
+//! Rollouts run on `sac.workers` threads beside the learner. Every `eval.every` episodes the
+//! policy is evaluated greedily on held-out worlds ([`eval`]) against the greedy and guided
+//! teachers.
+//!
+//! Output folder: `train.csv` (one row per episode, and one per evaluation with phase
+//! `eval`), `learning_curve.png`, `checkpoint/` (networks, optimisers, counters; a run given
+//! the same folder resumes from it), `policy.fpm` (the latest policy, refreshed at every
+//! checkpoint) and `best.fpm` / `best.txt` (the policy with the best evaluation score, and
+//! that score and episode).
 
 pub mod config;
 pub mod curve;
+pub mod eval;
 pub mod replay;
 pub mod rollout;
 pub mod sac;
@@ -23,14 +30,18 @@ pub use config::{EMBEDDED_CONFIG, TrainConfig};
 use crate::error::{Error, Result};
 use crate::policy::{ModelMeta, Policy};
 use crate::scenario::{Scenario, ScenarioSpec, WorldSource, map_files};
+use eval::{Baselines, EvalResult, EvalSet};
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use replay::Replay;
-use rollout::{Acting, rollout};
+use rollout::{Acting, Rollout, rollout};
 use sac::{Learner, StepStats};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::mpsc;
 use std::time::Instant;
 
 /// One row of `train.csv`.
@@ -66,12 +77,12 @@ pub struct EpisodeLog {
     pub wall_s: f64,
 }
 
-const CSV_HEADER: &str = "episode,phase,world,size,seed,mode,return,distance_m,decisions,done_reason,mean_deviation,q_loss,policy_loss,imitation_loss,entropy,alpha,wall_s\n";
+const CSV_HEADER: &str = "episode,phase,world,size,seed,mode,return,distance_m,decisions,done_reason,mean_deviation,q_loss,policy_loss,imitation_loss,entropy,alpha,wall_s,eval_rl_m,eval_fare_m,eval_greedy_m,eval_guided_m,eval_score\n";
 
 impl EpisodeLog {
     fn csv_row(&self) -> String {
         format!(
-            "{},{},{},{},{},{},{:.4},{:.3},{},{},{:.5},{:.6},{:.6},{:.6},{:.5},{:.6},{:.1}\n",
+            "{},{},{},{},{},{},{:.4},{:.3},{},{},{:.5},{:.6},{:.6},{:.6},{:.5},{:.6},{:.1},,,,,\n",
             self.episode,
             self.phase,
             self.world,
@@ -117,10 +128,30 @@ fn train_device() -> burn::prelude::Device {
     d.autodiff()
 }
 
-/// Trains as `cfg` says; returns the episode logs of this invocation.
+/// What a rollout thread hands the learner: episode `e`, its world and its transitions.
+type Finished = Result<(u64, EpisodePlan, bool, Rollout)>;
+
+/// Trains as `cfg` says; returns the episode logs of this invocation in episode order.
+///
+/// Rollout threads (`sac.workers`, one per core by default) run episodes with the latest
+/// policy the learner has published while the learner, on this thread, turns each finished
+/// episode into gradient steps; episodes may therefore finish out of order, and a resumed run
+/// starts after the last episode of an unbroken run of finished ones.
 pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> {
     let out = &opts.out;
-    let maps = opts.maps.as_deref().map(map_files).transpose()?;
+    let maps = opts.maps.as_deref().map(map_files).transpose()?.unwrap_or_default();
+    if cfg.eval.every > 0 && cfg.eval.maps > 0 && maps.len() <= cfg.eval.maps {
+        return Err(Error::Argument {
+            flag: "--maps",
+            problem: format!(
+                "eval.maps holds out {} map files, so the folder needs more than that (it has {})",
+                cfg.eval.maps,
+                maps.len()
+            ),
+        });
+    }
+    let held_out = if cfg.eval.every > 0 { cfg.eval.maps.min(maps.len()) } else { 0 };
+    let (train_maps, eval_maps) = maps.split_at(maps.len() - held_out);
     let ck = out.join("checkpoint");
     let (mut learner, csv_path) = open_run(cfg, out, &ck)?;
     let total = cfg.imitation.episodes + cfg.sac.episodes;
@@ -132,10 +163,6 @@ pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> 
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     bar.set_position(first);
-    // The replay buffer is not checkpointed: a resumed run refills it before SAC steps.
-    let mut replay = Replay::new(cfg.sac.buffer);
-    let mut logs = Vec::new();
-    let started = Instant::now();
     let meta = |l: &Learner| ModelMeta {
         net: cfg.net,
         window_m: cfg.window_m,
@@ -143,25 +170,203 @@ pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> 
         updates: l.state.updates,
         note: format!("robot-agent train --config {}", opts.config_name),
     };
-    for e in first..last {
-        let plan = EpisodePlan::for_episode(cfg, maps.as_deref(), e)?;
-        let log = train_episode(cfg, &mut learner, &mut replay, plan, e, &meta, started)?;
-        append(&csv_path, &log.csv_row())?;
-        bar.inc(1);
-        bar.set_message(format!(
-            "{} {} {:.0} m ret {:.1} q {:.3}",
-            log.phase, log.mode, log.distance_m, log.ret, log.stats.q_loss
-        ));
-        tracing::debug!(?log, "episode");
-        logs.push(log);
-        if (e + 1).is_multiple_of(cfg.sac.checkpoint_every) || e + 1 == last {
-            learner.save(&ck)?;
-            learner.model(meta(&learner)).save(&out.join("policy.fpm"))?;
-            curve::draw(&csv_path, &out.join("learning_curve.png"))?;
+    let evals = EvalSet::new(&cfg.eval, eval_maps)?;
+    let eval_due =
+        |done: u64| cfg.eval.every > 0 && !evals.is_empty() && done.is_multiple_of(cfg.eval.every);
+    let baselines = match (first + 1..=last).any(|d| eval_due(d)) {
+        true => Some(evals.baselines()?),
+        false => None,
+    };
+    let mut best = read_best(out);
+    // The replay buffer is not checkpointed: a resumed run refills it before SAC steps.
+    let mut replay = Replay::new(cfg.sac.buffer);
+    let mut logs = Vec::new();
+    let started = Instant::now();
+    let workers = match cfg.sac.workers {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        n => n,
+    };
+    let published = Mutex::new(learner.model(meta(&learner)));
+    let next = AtomicU64::new(first);
+    let policy_device = learner.device().clone().without_autodiff();
+    std::thread::scope(|scope| -> Result<()> {
+        // Bounded: rollouts wait for a learner that is behind rather than act on a stale policy.
+        let (tx, rx) = mpsc::sync_channel::<Finished>(workers);
+        for _ in 0..workers.min(last.saturating_sub(first) as usize) {
+            let tx = tx.clone();
+            let (published, next, device) = (&published, &next, &policy_device);
+            scope.spawn(move || {
+                loop {
+                    let e = next.fetch_add(1, Ordering::SeqCst);
+                    if e >= last {
+                        break;
+                    }
+                    let model = match published.lock() {
+                        Ok(m) => m.clone(),
+                        Err(_) => break,
+                    };
+                    let policy = Policy::from_model(model, device.clone());
+                    if tx.send(run_episode(cfg, train_maps, e, policy)).is_err() {
+                        break; // the learner stopped
+                    }
+                }
+            });
         }
-    }
+        drop(tx);
+        let mut finished = std::collections::BTreeSet::new();
+        let mut unbroken = first;
+        for (received, msg) in (1u64..).zip(rx) {
+            let (e, plan, follow, r) = msg?;
+            for t in &r.transitions {
+                replay.push(t.clone());
+            }
+            let mut rng =
+                ChaCha8Rng::seed_from_u64(cfg.seed ^ e.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+            let imitation = e < cfg.imitation.episodes;
+            let stats = learn(
+                cfg,
+                &mut learner,
+                &replay,
+                &mut rng,
+                imitation,
+                aux_weight(cfg, e),
+                r.decisions,
+            );
+            finished.insert(e);
+            while finished.remove(&unbroken) {
+                unbroken += 1;
+            }
+            learner.state.episodes = unbroken;
+            if let Ok(mut m) = published.lock() {
+                *m = learner.model(meta(&learner));
+            }
+            let log = EpisodeLog {
+                episode: e,
+                phase: if imitation { "imitation" } else { "sac" },
+                world: plan.name,
+                size: plan.size,
+                seed: plan.seed,
+                mode: if follow { "fare" } else { "rl" },
+                ret: r.ret,
+                distance_m: r.distance_m,
+                decisions: r.decisions,
+                done: r.done.name(),
+                mean_deviation: r.mean_deviation,
+                stats,
+                alpha: learner.state.log_alpha.exp(),
+                wall_s: started.elapsed().as_secs_f64(),
+            };
+            append(&csv_path, &log.csv_row())?;
+            let per_min = received as f64 / (started.elapsed().as_secs_f64() / 60.0).max(1e-9);
+            bar.inc(1);
+            bar.set_message(format!(
+                "{per_min:.1} episodes/min  {} {} {:.0} m ret {:.1} H {:.2}",
+                log.phase, log.mode, log.distance_m, log.ret, log.stats.entropy
+            ));
+            tracing::debug!(?log, "episode");
+            logs.push(log);
+            let done = first + received;
+            if done.is_multiple_of(cfg.sac.checkpoint_every) || done == last {
+                save(&learner, &ck, out, &meta(&learner), &csv_path)?;
+            }
+            if let (true, Some(base)) = (eval_due(done), &baselines) {
+                let model = learner.model(meta(&learner));
+                let result = evals.evaluate(&model, base)?;
+                let row =
+                    eval_row(done, &cfg.eval.size, &result, base, started.elapsed().as_secs_f64());
+                append(&csv_path, &row)?;
+                let line = format!(
+                    "eval after {done} episodes: rl {:.1} m (greedy {:.1}), fare {:.1} m (guided {:.1}), score {}",
+                    result.rl.mean_m(),
+                    base.greedy.mean_m(),
+                    result.fare.mean_m(),
+                    base.guided.mean_m(),
+                    result.score.map_or("incomplete".into(), |s| format!("{s:.4}")),
+                );
+                tracing::info!("{line}");
+                match (opts.quiet, bar.is_hidden()) {
+                    (true, _) => {}
+                    (false, true) => eprintln!("{line}"),
+                    (false, false) => bar.println(line),
+                }
+                if let Some(score) = result.score
+                    && best.is_none_or(|b| score < b)
+                {
+                    best = Some(score);
+                    model.save(&out.join("best.fpm"))?;
+                    let note = format!("{score}\n{done}\n");
+                    std::fs::write(out.join("best.txt"), note).map_err(|e| Error::write(out, e))?;
+                }
+                curve::draw(&csv_path, &out.join("learning_curve.png"))?;
+            }
+        }
+        Ok(())
+    })?;
+    save(&learner, &ck, out, &meta(&learner), &csv_path)?;
     bar.finish_and_clear();
+    logs.sort_by_key(|l| l.episode);
     Ok(logs)
+}
+
+/// Checkpoint, `policy.fpm` and the learning curve.
+fn save(learner: &Learner, ck: &Path, out: &Path, meta: &ModelMeta, csv: &Path) -> Result<()> {
+    learner.save(ck)?;
+    learner.model(meta.clone()).save(&out.join("policy.fpm"))?;
+    curve::draw(csv, &out.join("learning_curve.png"))
+}
+
+/// The best evaluation score of an earlier invocation in `out` (`best.txt`), if any.
+fn read_best(out: &Path) -> Option<f64> {
+    let text = std::fs::read_to_string(out.join("best.txt")).ok()?;
+    text.lines().next()?.trim().parse().ok()
+}
+
+/// Weight of the imitation cross-entropy in the SAC loss of episode `e`: `aux_weight` at the
+/// first SAC episode, falling linearly to 0 over `aux_episodes`.
+fn aux_weight(cfg: &TrainConfig, e: u64) -> f64 {
+    let i = &cfg.imitation;
+    let k = e.saturating_sub(i.episodes);
+    if e < i.episodes || i.aux_episodes == 0 || k >= i.aux_episodes {
+        return 0.0;
+    }
+    i.aux_weight * (1.0 - k as f64 / i.aux_episodes as f64)
+}
+
+/// The `train.csv` row of one evaluation.
+fn eval_row(done: u64, size: &str, r: &EvalResult, base: &Baselines, wall_s: f64) -> String {
+    let complete = if r.score.is_some() { "complete" } else { "incomplete" };
+    format!(
+        "{done},eval,held-out,{size},0,rl+fare,,{:.3},{},{complete},{:.5},,,,,,{wall_s:.1},{:.3},{:.3},{:.3},{:.3},{}\n",
+        r.rl.mean_m(),
+        r.rl.decisions + r.fare.decisions,
+        r.fare.mean_deviation,
+        r.rl.mean_m(),
+        r.fare.mean_m(),
+        base.greedy.mean_m(),
+        base.guided.mean_m(),
+        r.score.map_or(String::new(), |s| format!("{s:.5}")),
+    )
+}
+
+/// Episode `e` with `policy`: its world, then a rollout (the teacher acting during the
+/// warm-up); whether it followed the reasoner.
+fn run_episode(cfg: &TrainConfig, maps: &[PathBuf], e: u64, policy: Policy) -> Finished {
+    let plan = EpisodePlan::for_episode(cfg, (!maps.is_empty()).then_some(maps), e)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed ^ e.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    let Scenario { world, config: agent_cfg } = ScenarioSpec::new(plan.world.clone()).build()?;
+    let follow = rng.random::<f64>() < cfg.worlds.reasoner_share;
+    let acting = if e < cfg.imitation.episodes { Acting::Teacher } else { Acting::Policy };
+    let r = rollout(
+        world,
+        &agent_cfg,
+        policy,
+        follow,
+        acting,
+        rng,
+        &cfg.reward,
+        cfg.sac.privileged_critic,
+    )?;
+    Ok((e, plan, follow, r))
 }
 
 /// The output folder, the learner (resumed from the checkpoint in `ck` when there is one)
@@ -183,51 +388,8 @@ fn open_run(cfg: &TrainConfig, out: &Path, ck: &Path) -> Result<(Learner, PathBu
     Ok((learner, csv_path))
 }
 
-/// Episode `e` on the world of `plan`: a rollout of the current policy (the teacher acting
-/// during the warm-up), its transitions into the replay buffer, then the gradient steps.
-fn train_episode(
-    cfg: &TrainConfig,
-    learner: &mut Learner,
-    replay: &mut Replay,
-    plan: EpisodePlan,
-    e: u64,
-    meta: &impl Fn(&Learner) -> ModelMeta,
-    started: Instant,
-) -> Result<EpisodeLog> {
-    let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed ^ e.wrapping_mul(0x9E37_79B9_7F4A_7C15));
-    let Scenario { world, config: agent_cfg } = ScenarioSpec::new(plan.world).build()?;
-    let follow = rng.random::<f64>() < cfg.worlds.reasoner_share;
-    let imitation = e < cfg.imitation.episodes;
-    let policy = Policy::from_model(
-        learner.model(meta(learner)),
-        learner.device().clone().without_autodiff(),
-    );
-    let acting = if imitation { Acting::Teacher } else { Acting::Policy };
-    let r = rollout(world, &agent_cfg, policy, follow, acting, rng.clone(), &cfg.reward)?;
-    for t in &r.transitions {
-        replay.push(t.clone());
-    }
-    let stats = learn(cfg, learner, replay, &mut rng, imitation, r.decisions);
-    learner.state.episodes = e + 1;
-    Ok(EpisodeLog {
-        episode: e,
-        phase: if imitation { "imitation" } else { "sac" },
-        world: plan.name,
-        size: plan.size,
-        seed: plan.seed,
-        mode: if follow { "fare" } else { "rl" },
-        ret: r.ret,
-        distance_m: r.distance_m,
-        decisions: r.decisions,
-        done: r.done.name(),
-        mean_deviation: r.mean_deviation,
-        stats,
-        alpha: learner.state.log_alpha.exp(),
-        wall_s: started.elapsed().as_secs_f64(),
-    })
-}
-
 /// The world of one training episode, as the config's cycle picks it.
+#[derive(Debug, Clone)]
 struct EpisodePlan {
     /// Where the world comes from.
     world: WorldSource,
@@ -272,6 +434,7 @@ fn learn(
     replay: &Replay,
     rng: &mut ChaCha8Rng,
     imitation: bool,
+    aux_weight: f64,
     decisions: usize,
 ) -> StepStats {
     let updates = if imitation {
@@ -288,7 +451,7 @@ fn learn(
         let s = if imitation {
             learner.imitation_step(&batch, cfg.imitation.lr, &cfg.sac)
         } else {
-            learner.sac_step(&batch, &cfg.sac)
+            learner.sac_step(&batch, &cfg.sac, aux_weight)
         };
         sum.q_loss += s.q_loss;
         sum.policy_loss += s.policy_loss;
@@ -315,11 +478,31 @@ fn append(path: &Path, line: &str) -> Result<()> {
 pub fn summary(logs: &[EpisodeLog]) -> String {
     let mut s = String::new();
     if let (Some(a), Some(b)) = (logs.first(), logs.last()) {
+        let wall = logs.iter().map(|l| l.wall_s).fold(0.0, f64::max);
+        let per_min = logs.len() as f64 / (wall / 60.0).max(1e-9);
         let _ = write!(
             s,
-            "episodes {}..={} in {:.0} s; last: {} {:.0} m return {:.1}",
-            a.episode, b.episode, b.wall_s, b.done, b.distance_m, b.ret
+            "episodes {}..={} in {wall:.0} s ({per_min:.1} episodes/min); last: {} {:.0} m return {:.1}",
+            a.episode, b.episode, b.done, b.distance_m, b.ret
         );
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_imitation_auxiliary_weight_decays_to_zero_after_the_warm_up() {
+        let mut cfg = TrainConfig::parse(EMBEDDED_CONFIG, "embedded").unwrap();
+        cfg.imitation.episodes = 4;
+        cfg.imitation.aux_weight = 2.0;
+        cfg.imitation.aux_episodes = 10;
+        assert_eq!(aux_weight(&cfg, 3), 0.0, "the warm-up has the pure imitation loss");
+        assert_eq!(aux_weight(&cfg, 4), 2.0);
+        assert!((aux_weight(&cfg, 9) - 1.0).abs() < 1e-12);
+        assert_eq!(aux_weight(&cfg, 14), 0.0);
+        assert_eq!(aux_weight(&cfg, 1000), 0.0);
+    }
 }

@@ -19,6 +19,10 @@ pub struct Transition {
     pub reward: f32,
     /// The next observation (equal to `obs` when `done`).
     pub next: Arc<Observation>,
+    /// The critics' ground-truth features of `obs` (empty without a privileged critic).
+    pub privileged: Arc<[f32]>,
+    /// The same for `next`.
+    pub next_privileged: Arc<[f32]>,
     /// Whether the episode ended with this step.
     pub done: bool,
 }

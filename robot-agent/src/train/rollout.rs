@@ -8,8 +8,8 @@ use crate::episode::{DoneReason, Episode};
 use crate::error::Result;
 use crate::guidance::Follow;
 use crate::planner::rl::{RlPlanner, Trace};
-use crate::policy::Policy;
 use crate::policy::deviation::deviation_reward;
+use crate::policy::{Policy, Privileged};
 use fare_sim::World;
 use rand_chacha::ChaCha8Rng;
 use std::collections::HashSet;
@@ -42,7 +42,9 @@ pub struct Rollout {
     pub decisions: usize,
 }
 
-/// Runs one episode on `world` and returns its transitions.
+/// Runs one episode on `world` and returns its transitions; with `privileged`, every
+/// transition carries the critics' ground-truth features ([`Privileged`]).
+#[allow(clippy::too_many_arguments)]
 pub fn rollout(
     world: World,
     cfg: &AgentConfig,
@@ -51,13 +53,17 @@ pub fn rollout(
     acting: Acting,
     rng: ChaCha8Rng,
     reward: &RewardConfig,
+    privileged: bool,
 ) -> Result<Rollout> {
     let trace: Trace = Arc::new(Mutex::new(Vec::new()));
     // The same guideposts as the `fare` and `rl` planners (one definition, `guidance`).
     let follow = if follow_reasoner { Follow::Path } else { Follow::Local };
-    let planner = RlPlanner::new(policy, follow)
+    let mut planner = RlPlanner::new(policy, follow)
         .for_training(rng, trace.clone())
         .teacher_forcing(acting == Acting::Teacher);
+    if privileged {
+        planner = planner.with_privileged(Privileged::new(&world, cfg.utility_range_m));
+    }
     let mut ep = Episode::new(world, cfg, Box::new(planner));
     // After every step: the frontier points the last decision saw and the distance so far.
     let mut after: Vec<(HashSet<(i64, i64)>, f64)> = Vec::new();
@@ -71,6 +77,7 @@ pub fn rollout(
     // ended by coverage). A transition t is rewarded with the distance of its move and the
     // frontier points that decision t saw and decision t+1 no longer does.
     let obs: Vec<Arc<_>> = steps.iter().map(|s| Arc::new(s.obs.clone())).collect();
+    let truth: Vec<Arc<[f32]>> = steps.iter().map(|s| Arc::from(s.privileged.as_slice())).collect();
     let mut transitions = Vec::with_capacity(steps.len());
     let mut ret = 0.0;
     let mut prev_dist = 0.0;
@@ -96,6 +103,8 @@ pub fn rollout(
             teacher: s.teacher,
             reward: r as f32,
             next: obs.get(t + 1).unwrap_or(&obs[t]).clone(),
+            privileged: truth[t].clone(),
+            next_privileged: truth.get(t + 1).unwrap_or(&truth[t]).clone(),
             done: last,
         });
     }

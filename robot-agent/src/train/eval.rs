@@ -1,0 +1,151 @@
+//! Held-out evaluation while training runs: the policy acting greedily (argmax) in both
+//! modes on worlds that training never sees, against the greedy and guided planners on the
+//! same worlds.
+//!
+//! The score of a checkpoint is the mean over worlds of `rl / greedy` and `fare / guided`
+//! (distance ratios, 1.0 = as long as the teacher); a checkpoint counts only when every one
+//! of its episodes completed. The best score picks `best.fpm`.
+
+use super::config::EvalConfig;
+use crate::episode::{DoneReason, Episode};
+use crate::error::Result;
+use crate::guidance::Follow;
+use crate::planner::rl::{RlPlanner, Trace};
+use crate::planner::{Planner, PlannerKind};
+use crate::policy::{Policy, PolicyModel};
+use crate::scenario::{Scenario, ScenarioSpec, WorldSource};
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+
+/// The held-out worlds.
+#[derive(Debug, Clone)]
+pub struct EvalSet {
+    worlds: Vec<WorldSource>,
+}
+
+/// One planner's episodes on the set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Runs {
+    /// Distance per world, metres.
+    pub distance_m: Vec<f64>,
+    /// Whether every episode completed.
+    pub complete: bool,
+    /// Decisions over all episodes.
+    pub decisions: usize,
+    /// Mean d_t over the decisions (0 for planners without a policy).
+    pub mean_deviation: f64,
+}
+
+impl Runs {
+    /// Mean distance, metres.
+    pub fn mean_m(&self) -> f64 {
+        self.distance_m.iter().sum::<f64>() / self.distance_m.len().max(1) as f64
+    }
+}
+
+/// The teachers' runs, made once per training invocation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Baselines {
+    /// `greedy` (the `rl` mode's guidepost teacher).
+    pub greedy: Runs,
+    /// `guided` (the `fare` mode's guidepost teacher).
+    pub guided: Runs,
+}
+
+/// One evaluation of the policy.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EvalResult {
+    /// The policy with local guidance.
+    pub rl: Runs,
+    /// The policy with the inline reasoner's path.
+    pub fare: Runs,
+    /// Mean of `rl / greedy` and `fare / guided` over the worlds; `None` when an episode
+    /// did not complete.
+    pub score: Option<f64>,
+}
+
+impl EvalSet {
+    /// Generated worlds of `cfg.kinds × cfg.seeds` at `cfg.size`, then `maps`.
+    pub fn new(cfg: &EvalConfig, maps: &[PathBuf]) -> Result<Self> {
+        let size = cfg.size.parse()?;
+        let mut worlds = Vec::new();
+        for k in &cfg.kinds {
+            let kind = k.parse()?;
+            worlds.extend(cfg.seeds.iter().map(|&seed| WorldSource::Generated {
+                kind,
+                size,
+                seed,
+            }));
+        }
+        worlds.extend(maps.iter().cloned().map(WorldSource::MapFile));
+        Ok(Self { worlds })
+    }
+
+    /// Worlds in the set.
+    pub fn len(&self) -> usize {
+        self.worlds.len()
+    }
+
+    /// Whether the set has no world.
+    pub fn is_empty(&self) -> bool {
+        self.worlds.is_empty()
+    }
+
+    /// Runs a fresh planner from `make` on every world.
+    fn run(&self, make: &dyn Fn(&Scenario, Trace) -> Result<Box<dyn Planner>>) -> Result<Runs> {
+        let mut runs =
+            Runs { distance_m: Vec::new(), complete: true, decisions: 0, mean_deviation: 0.0 };
+        let mut deviation = 0.0;
+        let mut traced = 0usize;
+        for w in &self.worlds {
+            let s = ScenarioSpec::new(w.clone()).build()?;
+            let trace: Trace = Arc::new(Mutex::new(Vec::new()));
+            let planner = make(&s, trace.clone())?;
+            let mut ep = Episode::new(s.world, &s.config, planner);
+            let done = ep.run_planned(|_| {})?;
+            runs.complete &= done == DoneReason::Complete;
+            runs.distance_m.push(ep.sim.metrics().distance_m);
+            runs.decisions += ep.decisions.len();
+            if let Ok(t) = trace.lock() {
+                deviation += t.iter().map(|s| s.deviation).sum::<f64>();
+                traced += t.len();
+            }
+        }
+        runs.mean_deviation = deviation / traced.max(1) as f64;
+        Ok(runs)
+    }
+
+    /// The greedy and guided planners on the set.
+    pub fn baselines(&self) -> Result<Baselines> {
+        let teacher = |kind: PlannerKind| {
+            move |s: &Scenario, _: Trace| kind.build_for(&s.world, &s.config, None)
+        };
+        Ok(Baselines {
+            greedy: self.run(&teacher(PlannerKind::Greedy))?,
+            guided: self.run(&teacher(PlannerKind::Guided))?,
+        })
+    }
+
+    /// The policy of `model` acting greedily in both modes, scored against `base`.
+    pub fn evaluate(&self, model: &PolicyModel, base: &Baselines) -> Result<EvalResult> {
+        let device = crate::policy::cpu();
+        let make = |follow: Follow| {
+            let model = model.clone();
+            let device = device.clone();
+            move |_: &Scenario, trace: Trace| -> Result<Box<dyn Planner>> {
+                let policy = Policy::from_model(model.clone(), device.clone());
+                Ok(Box::new(RlPlanner::new(policy, follow).recording(trace)))
+            }
+        };
+        let rl = self.run(&make(Follow::Local))?;
+        let fare = self.run(&make(Follow::Path))?;
+        let complete = rl.complete && fare.complete;
+        let ratios = |a: &Runs, b: &Runs| {
+            a.distance_m.iter().zip(&b.distance_m).map(|(x, y)| x / y.max(1e-9)).collect::<Vec<_>>()
+        };
+        let mut all = ratios(&rl, &base.greedy);
+        all.extend(ratios(&fare, &base.guided));
+        let score = complete.then(|| all.iter().sum::<f64>() / all.len().max(1) as f64);
+        Ok(EvalResult { rl, fare, score })
+    }
+}
