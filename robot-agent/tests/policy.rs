@@ -229,17 +229,25 @@ fn issue_17_the_temperature_rises_when_the_policy_is_surer_than_its_entropy_targ
     assert!(learner.state.log_alpha > before + 0.05, "{before} -> {}", learner.state.log_alpha);
 }
 
-#[test]
-fn issue_17_training_evaluates_on_held_out_worlds_in_parallel_and_keeps_the_best() {
+/// The embedded training config shrunk for a test: small networks on 24 × 20 m worlds,
+/// `imitation` warm-up and 2 SAC episodes of `updates` gradient steps each, no evaluation.
+fn tiny_training(imitation: u64, updates: u64) -> TrainConfig {
     let mut cfg = TrainConfig::parse(fare_agent::train::EMBEDDED_CONFIG, "embedded").unwrap();
     cfg.net = small_net();
     cfg.worlds.sizes = vec!["24x20".into()];
-    cfg.imitation.episodes = 2;
-    cfg.imitation.updates_per_episode = 2;
+    cfg.imitation.episodes = imitation;
+    cfg.imitation.updates_per_episode = updates;
     cfg.sac.episodes = 2;
     cfg.sac.min_buffer = 10;
     cfg.sac.batch = 8;
-    cfg.sac.max_updates_per_episode = 2;
+    cfg.sac.max_updates_per_episode = updates;
+    cfg.eval.every = 0;
+    cfg
+}
+
+#[test]
+fn issue_17_training_evaluates_on_held_out_worlds_in_parallel_and_keeps_the_best() {
+    let mut cfg = tiny_training(2, 2);
     cfg.sac.workers = 2;
     cfg.eval.every = 2;
     cfg.eval.kinds = vec!["warehouse".into()];
@@ -286,17 +294,8 @@ fn issue_17_training_evaluates_on_held_out_worlds_in_parallel_and_keeps_the_best
 
 #[test]
 fn train_command_writes_its_outputs_and_resumes() {
-    let mut cfg = TrainConfig::parse(fare_agent::train::EMBEDDED_CONFIG, "embedded").unwrap();
-    cfg.net = small_net();
-    cfg.worlds.sizes = vec!["24x20".into()];
-    cfg.imitation.episodes = 1;
-    cfg.imitation.updates_per_episode = 3;
-    cfg.sac.episodes = 2;
-    cfg.sac.min_buffer = 10;
-    cfg.sac.batch = 8;
-    cfg.sac.max_updates_per_episode = 3;
+    let mut cfg = tiny_training(1, 3);
     cfg.sac.checkpoint_every = 1;
-    cfg.eval.every = 0;
     let dir = tempfile::tempdir().unwrap();
     let opts = |max| TrainOptions {
         out: dir.path().to_path_buf(),

@@ -126,9 +126,14 @@ impl EvalSet {
         })
     }
 
-    /// The policy of `model` acting greedily in both modes, scored against `base`.
-    pub fn evaluate(&self, model: &PolicyModel, base: &Baselines) -> Result<EvalResult> {
-        let device = crate::policy::cpu();
+    /// The policy of `model` (whose weights are on `device`) acting greedily in both modes,
+    /// scored against `base`.
+    pub fn evaluate(
+        &self,
+        model: &PolicyModel,
+        device: &burn::prelude::Device,
+        base: &Baselines,
+    ) -> Result<EvalResult> {
         let make = |follow: Follow| {
             let model = model.clone();
             let device = device.clone();

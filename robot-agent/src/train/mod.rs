@@ -271,7 +271,7 @@ pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> 
             }
             if let (true, Some(base)) = (eval_due(done), &baselines) {
                 let model = learner.model(meta(&learner));
-                let result = evals.evaluate(&model, base)?;
+                let result = evals.evaluate(&model, &policy_device, base)?;
                 let row =
                     eval_row(done, &cfg.eval.size, &result, base, started.elapsed().as_secs_f64());
                 append(&csv_path, &row)?;
