@@ -17,6 +17,9 @@ use crate::scenario::{Scenario, ScenarioSpec, WorldSource};
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
+/// Makes the planner of one evaluation episode (with a trace to record its decisions into).
+type MakePlanner<'a> = dyn Fn(&Scenario, Trace) -> Result<Box<dyn Planner>> + 'a;
+
 /// The held-out worlds.
 #[derive(Debug, Clone)]
 pub struct EvalSet {
@@ -92,7 +95,7 @@ impl EvalSet {
     }
 
     /// Runs a fresh planner from `make` on every world.
-    fn run(&self, make: &dyn Fn(&Scenario, Trace) -> Result<Box<dyn Planner>>) -> Result<Runs> {
+    fn run(&self, make: &MakePlanner<'_>) -> Result<Runs> {
         let mut runs =
             Runs { distance_m: Vec::new(), complete: true, decisions: 0, mean_deviation: 0.0 };
         let mut deviation = 0.0;

@@ -173,7 +173,7 @@ pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> 
     let evals = EvalSet::new(&cfg.eval, eval_maps)?;
     let eval_due =
         |done: u64| cfg.eval.every > 0 && !evals.is_empty() && done.is_multiple_of(cfg.eval.every);
-    let baselines = match (first + 1..=last).any(|d| eval_due(d)) {
+    let baselines = match (first + 1..=last).any(&eval_due) {
         true => Some(evals.baselines()?),
         false => None,
     };
