@@ -277,18 +277,37 @@ fn issue_17_training_evaluates_on_held_out_worlds_in_parallel_and_keeps_the_best
         assert!(greedy > 1.0 && rl > 1.0, "{e}");
     }
     assert!(dir.path().join("learning_curve.png").exists());
-    // A checkpoint whose held-out episodes all completed is kept as the best.
-    if evals.iter().any(|e| col(e, "done_reason") == "complete") {
+    // The first evaluation comes at the end of the warm-up (episode 2 here) and is kept when
+    // its episodes completed; a later one replaces it only when it travelled no more than
+    // the teachers in either mode and scored better.
+    assert_eq!(col(evals[0], "episode"), "2", "{csv}");
+    let complete = |e: &&str| col(e, "done_reason") == "complete";
+    let eligible = |e: &&str| {
+        let m = |name| col(e, name).parse::<f64>().unwrap();
+        complete(e)
+            && m("eval_rl_m") <= m("eval_greedy_m") + 1e-3
+            && m("eval_fare_m") <= m("eval_guided_m") + 1e-3
+    };
+    let kept = dir.path().join("best.fpm").exists();
+    assert_eq!(kept, complete(&evals[0]) || eligible(&evals[1]), "{csv}");
+    if kept {
         let best = Policy::from_file(&dir.path().join("best.fpm")).unwrap();
-        assert!(best.meta().episodes >= 2);
-        assert!(dir.path().join("best.txt").exists());
+        let note = std::fs::read_to_string(dir.path().join("best.txt")).unwrap();
+        let episode: u64 = note.lines().nth(1).unwrap().parse().unwrap();
+        assert!(best.meta().episodes <= episode, "{note}");
+        let score = |e: &str| col(e, "eval_score").parse::<f64>().unwrap();
+        let second_wins =
+            eligible(&evals[1]) && (!complete(&evals[0]) || score(evals[1]) < score(evals[0]));
+        assert_eq!(episode, if second_wins { 4 } else { 2 }, "{csv}");
     }
     // An evaluation seed among the training seeds is refused.
     let base = fare_agent::train::EMBEDDED_CONFIG;
-    let e =
-        TrainConfig::parse(&base.replace("seeds = [901, 902]", "seeds = [901, 1003]"), "t.toml")
-            .unwrap_err()
-            .to_string();
+    let e = TrainConfig::parse(
+        &base.replace("seeds = [901, 902, 903, 904, 905, 906]", "seeds = [901, 1003]"),
+        "t.toml",
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("eval.seeds") && e.contains("1003"), "{e}");
 }
 

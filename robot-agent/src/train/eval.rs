@@ -4,7 +4,14 @@
 //!
 //! The score of a checkpoint is the mean over worlds of `rl / greedy` and `fare / guided`
 //! (distance ratios, 1.0 = as long as the teacher); a checkpoint counts only when every one
-//! of its episodes completed. The best score picks `best.fpm`.
+//! of its episodes completed and it travels, in total over the set, no more than its teacher
+//! in either mode ([`EvalResult::eligible`]). The evaluation at the end of the warm-up (the
+//! imitated teachers) is kept first; a later checkpoint replaces it as `best.fpm` only when
+//! it is eligible and scores better, so SAC never ships a policy the evaluation found longer
+//! than its teachers.
+//!
+//! The set's episodes run on one thread per core: the rollout threads wait for the learner
+//! while it evaluates.
 
 use super::config::EvalConfig;
 use crate::episode::{DoneReason, Episode};
@@ -18,7 +25,7 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
 /// Makes the planner of one evaluation episode (with a trace to record its decisions into).
-type MakePlanner<'a> = dyn Fn(&Scenario, Trace) -> Result<Box<dyn Planner>> + 'a;
+type MakePlanner<'a> = dyn Fn(&Scenario, Trace) -> Result<Box<dyn Planner>> + Sync + 'a;
 
 /// The held-out worlds.
 #[derive(Debug, Clone)]
@@ -46,6 +53,16 @@ impl Runs {
     }
 }
 
+/// One episode of [`EvalSet::run`].
+struct OneRun {
+    complete: bool,
+    distance_m: f64,
+    decisions: usize,
+    /// Sum of d_t over the traced decisions, and their number.
+    deviation: f64,
+    traced: usize,
+}
+
 /// The teachers' runs, made once per training invocation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Baselines {
@@ -65,6 +82,9 @@ pub struct EvalResult {
     /// Mean of `rl / greedy` and `fare / guided` over the worlds; `None` when an episode
     /// did not complete.
     pub score: Option<f64>,
+    /// Every episode completed, `rl` travelled no more than `greedy` and `fare` no more
+    /// than `guided` over the set: the checkpoint may be kept as the best.
+    pub eligible: bool,
 }
 
 impl EvalSet {
@@ -94,28 +114,66 @@ impl EvalSet {
         self.worlds.is_empty()
     }
 
-    /// Runs a fresh planner from `make` on every world.
+    /// Runs a fresh planner from `make` on every world, the worlds spread over one thread
+    /// per core; the runs are listed in the set's order.
     fn run(&self, make: &MakePlanner<'_>) -> Result<Runs> {
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let next = std::sync::atomic::AtomicUsize::new(0);
+        let done = Mutex::new(Vec::with_capacity(self.worlds.len()));
+        std::thread::scope(|scope| {
+            for _ in 0..threads.min(self.worlds.len()) {
+                scope.spawn(|| {
+                    loop {
+                        let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                        let Some(w) = self.worlds.get(i) else { break };
+                        let r = Self::episode(w, make);
+                        let stop = r.is_err();
+                        if let Ok(mut d) = done.lock() {
+                            d.push((i, r));
+                        }
+                        if stop {
+                            break;
+                        }
+                    }
+                });
+            }
+        });
+        // A panicking thread re-panics at the end of the scope, so the lock is never poisoned.
+        let mut done = done.into_inner().unwrap_or_default();
+        done.sort_by_key(|(i, _)| *i);
         let mut runs =
             Runs { distance_m: Vec::new(), complete: true, decisions: 0, mean_deviation: 0.0 };
-        let mut deviation = 0.0;
-        let mut traced = 0usize;
-        for w in &self.worlds {
-            let s = ScenarioSpec::new(w.clone()).build()?;
-            let trace: Trace = Arc::new(Mutex::new(Vec::new()));
-            let planner = make(&s, trace.clone())?;
-            let mut ep = Episode::new(s.world, &s.config, planner);
-            let done = ep.run_planned(|_| {})?;
-            runs.complete &= done == DoneReason::Complete;
-            runs.distance_m.push(ep.sim.metrics().distance_m);
-            runs.decisions += ep.decisions.len();
-            if let Ok(t) = trace.lock() {
-                deviation += t.iter().map(|s| s.deviation).sum::<f64>();
-                traced += t.len();
-            }
+        let (mut deviation, mut traced) = (0.0, 0usize);
+        for (_, r) in done {
+            let e = r?;
+            runs.complete &= e.complete;
+            runs.distance_m.push(e.distance_m);
+            runs.decisions += e.decisions;
+            deviation += e.deviation;
+            traced += e.traced;
         }
         runs.mean_deviation = deviation / traced.max(1) as f64;
         Ok(runs)
+    }
+
+    /// One episode of a planner from `make` on `w`.
+    fn episode(w: &WorldSource, make: &MakePlanner<'_>) -> Result<OneRun> {
+        let s = ScenarioSpec::new(w.clone()).build()?;
+        let trace: Trace = Arc::new(Mutex::new(Vec::new()));
+        let planner = make(&s, trace.clone())?;
+        let mut ep = Episode::new(s.world, &s.config, planner);
+        let done = ep.run_planned(|_| {})?;
+        let (deviation, traced) = match trace.lock() {
+            Ok(t) => (t.iter().map(|s| s.deviation).sum::<f64>(), t.len()),
+            Err(_) => (0.0, 0),
+        };
+        Ok(OneRun {
+            complete: done == DoneReason::Complete,
+            distance_m: ep.sim.metrics().distance_m,
+            decisions: ep.decisions.len(),
+            deviation,
+            traced,
+        })
     }
 
     /// The greedy and guided planners on the set.
@@ -154,6 +212,10 @@ impl EvalSet {
         let mut all = ratios(&rl, &base.greedy);
         all.extend(ratios(&fare, &base.guided));
         let score = complete.then(|| all.iter().sum::<f64>() / all.len().max(1) as f64);
-        Ok(EvalResult { rl, fare, score })
+        let total = |r: &Runs| r.distance_m.iter().sum::<f64>();
+        let eligible = complete
+            && total(&rl) <= total(&base.greedy) + 1e-6
+            && total(&fare) <= total(&base.guided) + 1e-6;
+        Ok(EvalResult { rl, fare, score, eligible })
     }
 }

@@ -15,8 +15,10 @@
 //! Output folder: `train.csv` (one row per episode, and one per evaluation with phase
 //! `eval`), `learning_curve.png`, `checkpoint/` (networks, optimisers, counters; a run given
 //! the same folder resumes from it), `policy.fpm` (the latest policy, refreshed at every
-//! checkpoint) and `best.fpm` / `best.txt` (the policy with the best evaluation score, and
-//! that score and episode).
+//! checkpoint) and `best.fpm` / `best.txt` (the policy kept by the held-out evaluation, and
+//! its score and episode: the warm-up's imitation of the teachers, replaced by a later
+//! checkpoint only when that one scores better and travels no more than the teachers in
+//! either mode; the shipped `models/policy.fpm` is this `best.fpm`).
 
 pub mod config;
 pub mod curve;
@@ -171,8 +173,13 @@ pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> 
         note: format!("robot-agent train --config {}", opts.config_name),
     };
     let evals = EvalSet::new(&cfg.eval, eval_maps)?;
-    let eval_due =
-        |done: u64| cfg.eval.every > 0 && !evals.is_empty() && done.is_multiple_of(cfg.eval.every);
+    // Every `eval.every` episodes, and once at the end of the warm-up: the imitated teacher
+    // is then the candidate a SAC checkpoint has to beat.
+    let eval_due = |done: u64| {
+        cfg.eval.every > 0
+            && !evals.is_empty()
+            && (done.is_multiple_of(cfg.eval.every) || done == cfg.imitation.episodes)
+    };
     let baselines = match (first + 1..=last).any(&eval_due) {
         true => Some(evals.baselines()?),
         false => None,
@@ -276,12 +283,13 @@ pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> 
                     eval_row(done, &cfg.eval.size, &result, base, started.elapsed().as_secs_f64());
                 append(&csv_path, &row)?;
                 let line = format!(
-                    "eval after {done} episodes: rl {:.1} m (greedy {:.1}), fare {:.1} m (guided {:.1}), score {}",
+                    "eval after {done} episodes: rl {:.1} m (greedy {:.1}), fare {:.1} m (guided {:.1}), score {}{}",
                     result.rl.mean_m(),
                     base.greedy.mean_m(),
                     result.fare.mean_m(),
                     base.guided.mean_m(),
                     result.score.map_or("incomplete".into(), |s| format!("{s:.4}")),
+                    if result.eligible { "" } else { " (longer than a teacher)" },
                 );
                 tracing::info!("{line}");
                 match (opts.quiet, bar.is_hidden()) {
@@ -289,8 +297,11 @@ pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> 
                     (false, true) => eprintln!("{line}"),
                     (false, false) => bar.println(line),
                 }
+                // The warm-up's copy of the teachers is the first best; a SAC checkpoint
+                // replaces it only when it is no longer than the teachers and scores better.
+                let warm_up = done == cfg.imitation.episodes && best.is_none();
                 if let Some(score) = result.score
-                    && best.is_none_or(|b| score < b)
+                    && (warm_up || (result.eligible && best.is_none_or(|b| score < b)))
                 {
                     best = Some(score);
                     model.save(&out.join("best.fpm"))?;
