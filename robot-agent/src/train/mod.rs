@@ -79,30 +79,78 @@ pub struct EpisodeLog {
     pub wall_s: f64,
 }
 
-const CSV_HEADER: &str = "episode,phase,world,size,seed,mode,return,distance_m,decisions,done_reason,mean_deviation,q_loss,policy_loss,imitation_loss,entropy,alpha,wall_s,eval_rl_m,eval_fare_m,eval_greedy_m,eval_guided_m,eval_score\n";
+/// The columns of `train.csv`, in order.
+const COLUMNS: [&str; 23] = [
+    "episode",
+    "phase",
+    "world",
+    "size",
+    "seed",
+    "mode",
+    "return",
+    "distance_m",
+    "decisions",
+    "done_reason",
+    "mean_deviation",
+    "q_loss",
+    "policy_loss",
+    "imitation_loss",
+    "entropy",
+    "alpha",
+    "wall_s",
+    "eval_rl_m",
+    "eval_fare_m",
+    "eval_greedy_m",
+    "eval_guided_m",
+    "eval_score",
+    "eval_eligible",
+];
+
+/// The header line of `train.csv`.
+fn csv_header() -> String {
+    COLUMNS.join(",") + "\n"
+}
+
+/// One line of `train.csv`, filled by column name; unset columns stay empty.
+#[derive(Debug, Default)]
+struct CsvRow(Vec<(&'static str, String)>);
+
+impl CsvRow {
+    /// Sets column `name` (one of [`COLUMNS`]) to `value`.
+    fn set(mut self, name: &'static str, value: impl std::fmt::Display) -> Self {
+        debug_assert!(COLUMNS.contains(&name), "no train.csv column {name}");
+        self.0.push((name, value.to_string()));
+        self
+    }
+
+    /// The line, in [`COLUMNS`] order.
+    fn line(&self) -> String {
+        let field = |c: &&str| self.0.iter().find(|(n, _)| n == c).map_or("", |(_, v)| v.as_str());
+        COLUMNS.iter().map(field).collect::<Vec<_>>().join(",") + "\n"
+    }
+}
 
 impl EpisodeLog {
     fn csv_row(&self) -> String {
-        format!(
-            "{},{},{},{},{},{},{:.4},{:.3},{},{},{:.5},{:.6},{:.6},{:.6},{:.5},{:.6},{:.1},,,,,\n",
-            self.episode,
-            self.phase,
-            self.world,
-            self.size,
-            self.seed,
-            self.mode,
-            self.ret,
-            self.distance_m,
-            self.decisions,
-            self.done,
-            self.mean_deviation,
-            self.stats.q_loss,
-            self.stats.policy_loss,
-            self.stats.imitation_loss,
-            self.stats.entropy,
-            self.alpha,
-            self.wall_s
-        )
+        CsvRow::default()
+            .set("episode", self.episode)
+            .set("phase", self.phase)
+            .set("world", &self.world)
+            .set("size", &self.size)
+            .set("seed", self.seed)
+            .set("mode", self.mode)
+            .set("return", format!("{:.4}", self.ret))
+            .set("distance_m", format!("{:.3}", self.distance_m))
+            .set("decisions", self.decisions)
+            .set("done_reason", self.done)
+            .set("mean_deviation", format!("{:.5}", self.mean_deviation))
+            .set("q_loss", format!("{:.6}", self.stats.q_loss))
+            .set("policy_loss", format!("{:.6}", self.stats.policy_loss))
+            .set("imitation_loss", format!("{:.6}", self.stats.imitation_loss))
+            .set("entropy", format!("{:.5}", self.stats.entropy))
+            .set("alpha", format!("{:.6}", self.alpha))
+            .set("wall_s", format!("{:.1}", self.wall_s))
+            .line()
     }
 }
 
@@ -343,20 +391,29 @@ fn aux_weight(cfg: &TrainConfig, e: u64) -> f64 {
     i.aux_weight * (1.0 - k as f64 / i.aux_episodes as f64)
 }
 
-/// The `train.csv` row of one evaluation.
+/// The `train.csv` row of one evaluation: `distance_m` is the `rl` mode's mean,
+/// `mean_deviation` the `fare` mode's mean d_t, `decisions` both modes'.
 fn eval_row(done: u64, size: &str, r: &EvalResult, base: &Baselines, wall_s: f64) -> String {
-    let complete = if r.score.is_some() { "complete" } else { "incomplete" };
-    format!(
-        "{done},eval,held-out,{size},0,rl+fare,,{:.3},{},{complete},{:.5},,,,,,{wall_s:.1},{:.3},{:.3},{:.3},{:.3},{}\n",
-        r.rl.mean_m(),
-        r.rl.decisions + r.fare.decisions,
-        r.fare.mean_deviation,
-        r.rl.mean_m(),
-        r.fare.mean_m(),
-        base.greedy.mean_m(),
-        base.guided.mean_m(),
-        r.score.map_or(String::new(), |s| format!("{s:.5}")),
-    )
+    let m = |x: f64| format!("{x:.3}");
+    CsvRow::default()
+        .set("episode", done)
+        .set("phase", "eval")
+        .set("world", "held-out")
+        .set("size", size)
+        .set("seed", 0)
+        .set("mode", "rl+fare")
+        .set("distance_m", m(r.rl.mean_m()))
+        .set("decisions", r.rl.decisions + r.fare.decisions)
+        .set("done_reason", if r.score.is_some() { "complete" } else { "incomplete" })
+        .set("mean_deviation", format!("{:.5}", r.fare.mean_deviation))
+        .set("wall_s", format!("{wall_s:.1}"))
+        .set("eval_rl_m", m(r.rl.mean_m()))
+        .set("eval_fare_m", m(r.fare.mean_m()))
+        .set("eval_greedy_m", m(base.greedy.mean_m()))
+        .set("eval_guided_m", m(base.guided.mean_m()))
+        .set("eval_score", r.score.map_or(String::new(), |s| format!("{s:.5}")))
+        .set("eval_eligible", r.eligible)
+        .line()
 }
 
 /// Episode `e` with `policy`: its world, then a rollout (the teacher acting during the
@@ -394,7 +451,7 @@ fn open_run(cfg: &TrainConfig, out: &Path, ck: &Path) -> Result<(Learner, PathBu
     };
     let csv_path = out.join("train.csv");
     if learner.state.episodes == 0 || !csv_path.exists() {
-        std::fs::write(&csv_path, CSV_HEADER).map_err(|e| Error::write(&csv_path, e))?;
+        std::fs::write(&csv_path, csv_header()).map_err(|e| Error::write(&csv_path, e))?;
     }
     Ok((learner, csv_path))
 }
@@ -515,5 +572,33 @@ mod tests {
         assert!((aux_weight(&cfg, 9) - 1.0).abs() < 1e-12);
         assert_eq!(aux_weight(&cfg, 14), 0.0);
         assert_eq!(aux_weight(&cfg, 1000), 0.0);
+    }
+
+    #[test]
+    fn train_csv_rows_put_every_field_under_its_header() {
+        let log = EpisodeLog {
+            episode: 7,
+            phase: "sac",
+            world: "forest".into(),
+            size: "medium".into(),
+            seed: 1007,
+            mode: "rl",
+            ret: 1.5,
+            distance_m: 123.4,
+            decisions: 9,
+            done: "complete",
+            mean_deviation: 0.25,
+            stats: StepStats::default(),
+            alpha: 0.5,
+            wall_s: 3.0,
+        };
+        let header: Vec<&str> = COLUMNS.to_vec();
+        assert_eq!(csv_header().trim_end().split(',').collect::<Vec<_>>(), header);
+        let row = log.csv_row();
+        let fields: Vec<&str> = row.trim_end().split(',').collect();
+        assert_eq!(fields.len(), COLUMNS.len(), "{row}");
+        let at = |name: &str| fields[COLUMNS.iter().position(|c| *c == name).unwrap()];
+        assert_eq!((at("seed"), at("world"), at("distance_m")), ("1007", "forest", "123.400"));
+        assert_eq!((at("alpha"), at("eval_score")), ("0.500000", ""));
     }
 }
