@@ -289,6 +289,7 @@ fn issue_17_training_evaluates_on_held_out_worlds_in_parallel_and_keeps_the_best
             && m("eval_fare_m") <= m("eval_guided_m") + 1e-3
     };
     let kept = dir.path().join("best.fpm").exists();
+    assert!(dir.path().join("warmup.fpm").exists(), "the warm-up's policy is always kept");
     assert_eq!(kept, complete(&evals[0]) || eligible(&evals[1]), "{csv}");
     if kept {
         let best = Policy::from_file(&dir.path().join("best.fpm")).unwrap();

@@ -4,8 +4,8 @@
 //!
 //! The score of a checkpoint is the mean over worlds of `rl / greedy` and `fare / guided`
 //! (distance ratios, 1.0 = as long as the teacher); a checkpoint counts only when every one
-//! of its episodes completed and it travels, in total over the set, no more than its teacher
-//! in either mode ([`EvalResult::eligible`]). The evaluation at the end of the warm-up (the
+//! of its episodes completed and it travels no more than its teacher in either mode on any
+//! world kind of the set ([`EvalResult::eligible`]). The evaluation at the end of the warm-up (the
 //! imitated teachers) is kept first; a later checkpoint replaces it as `best.fpm` only when
 //! it is eligible and scores better, so SAC never ships a policy the evaluation found longer
 //! than its teachers.
@@ -82,8 +82,9 @@ pub struct EvalResult {
     /// Mean of `rl / greedy` and `fare / guided` over the worlds; `None` when an episode
     /// did not complete.
     pub score: Option<f64>,
-    /// Every episode completed, `rl` travelled no more than `greedy` and `fare` no more
-    /// than `guided` over the set: the checkpoint may be kept as the best.
+    /// Every episode completed, and on every world kind of the set (and on its map files)
+    /// `rl` travelled no more than `greedy` and `fare` no more than `guided`: the checkpoint
+    /// may replace the best.
     pub eligible: bool,
 }
 
@@ -176,6 +177,22 @@ impl EvalSet {
         })
     }
 
+    /// Whether `runs` travelled no more than `teacher` in total on every group of the set's
+    /// worlds (each generated kind, and the map files together).
+    fn no_longer_per_group(&self, runs: &Runs, teacher: &Runs) -> bool {
+        let group = |w: &WorldSource| match w {
+            WorldSource::Generated { kind, .. } => kind.to_string(),
+            WorldSource::MapFile(_) => "maps".to_string(),
+        };
+        let mut totals = std::collections::BTreeMap::<String, (f64, f64)>::new();
+        for ((w, a), b) in self.worlds.iter().zip(&runs.distance_m).zip(&teacher.distance_m) {
+            let t = totals.entry(group(w)).or_default();
+            t.0 += a;
+            t.1 += b;
+        }
+        totals.values().all(|(a, b)| *a <= *b + 1e-6)
+    }
+
     /// The greedy and guided planners on the set.
     pub fn baselines(&self) -> Result<Baselines> {
         let teacher = |kind: PlannerKind| {
@@ -212,10 +229,9 @@ impl EvalSet {
         let mut all = ratios(&rl, &base.greedy);
         all.extend(ratios(&fare, &base.guided));
         let score = complete.then(|| all.iter().sum::<f64>() / all.len().max(1) as f64);
-        let total = |r: &Runs| r.distance_m.iter().sum::<f64>();
         let eligible = complete
-            && total(&rl) <= total(&base.greedy) + 1e-6
-            && total(&fare) <= total(&base.guided) + 1e-6;
+            && self.no_longer_per_group(&rl, &base.greedy)
+            && self.no_longer_per_group(&fare, &base.guided);
         Ok(EvalResult { rl, fare, score, eligible })
     }
 }

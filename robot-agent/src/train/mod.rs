@@ -16,9 +16,10 @@
 //! `eval`), `learning_curve.png`, `checkpoint/` (networks, optimisers, counters; a run given
 //! the same folder resumes from it), `policy.fpm` (the latest policy, refreshed at every
 //! checkpoint) and `best.fpm` / `best.txt` (the policy kept by the held-out evaluation, and
-//! its score and episode: the warm-up's imitation of the teachers, replaced by a later
-//! checkpoint only when that one scores better and travels no more than the teachers in
-//! either mode; the shipped `models/policy.fpm` is this `best.fpm`).
+//! its score and episode: the warm-up's imitation of the teachers, also kept as
+//! `warmup.fpm`, replaced by a later checkpoint only when that one scores better and travels
+//! no more than the teachers in either mode on every held-out world kind; the shipped
+//! `models/policy.fpm` is this `best.fpm`).
 
 pub mod config;
 pub mod curve;
@@ -348,6 +349,9 @@ pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> 
                 // The warm-up's copy of the teachers is the first best; a SAC checkpoint
                 // replaces it only when it is no longer than the teachers and scores better.
                 let warm_up = done == cfg.imitation.episodes && best.is_none();
+                if warm_up {
+                    model.save(&out.join("warmup.fpm"))?;
+                }
                 if let Some(score) = result.score
                     && (warm_up || (result.eligible && best.is_none_or(|b| score < b)))
                 {
