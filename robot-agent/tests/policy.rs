@@ -366,3 +366,15 @@ fn the_shipped_policy_finishes_episodes_in_both_modes() {
         }
     }
 }
+
+#[test]
+fn the_shipped_policy_comes_from_the_shipped_training_config() {
+    // models/policy.fpm is `best.fpm` of `robot-agent train --config configs/train.toml`:
+    // the network and window it was trained with are the committed config's.
+    let cfg = TrainConfig::parse(fare_agent::train::EMBEDDED_CONFIG, "embedded").unwrap();
+    let meta = Policy::shipped().unwrap().meta().clone();
+    assert_eq!(meta.note, "robot-agent train --config configs/train.toml");
+    assert_eq!((meta.net, meta.window_m), (cfg.net, cfg.window_m));
+    let total = cfg.imitation.episodes + cfg.sac.episodes;
+    assert!(meta.episodes >= cfg.imitation.episodes && meta.episodes <= total, "{meta:?}");
+}
