@@ -56,6 +56,7 @@ pub mod graph;
 pub mod guidance;
 pub mod io;
 pub mod link;
+pub mod parallel;
 pub mod planner;
 pub mod policy;
 #[cfg(feature = "lab")]

@@ -25,8 +25,6 @@ use fare_sim::mapfile::dungeon::DungeonOptions;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::fmt::Write as _;
 use std::path::Path;
-use std::sync::Mutex;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// ARiADNE's sensor range, DungeonMaps pixels (`env.py`: `sensor_range = 80`).
 pub const ARIADNE_SENSOR_PX: f64 = 80.0;
@@ -193,7 +191,7 @@ pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
         .build()?;
     }
     create_out_dir(&args.out)?;
-    let results = run_jobs(args, protocol, &jobs, &worlds[0])?;
+    let results = run_jobs(args, protocol, &jobs, &worlds[0]);
     let (csv, summaries, curves) = results_csv(&jobs, results);
     write(&args.out.join("results.csv"), &csv)?;
     write(&args.out.join("table.md"), &table(&jobs, &summaries, &planners, protocol, args))?;
@@ -244,47 +242,35 @@ fn plan(args: &BenchArgs, planners: &[PlannerKind]) -> Result<(Vec<WorldSource>,
 }
 
 /// Runs `jobs` on `--jobs` threads (one per core by default), with a progress bar; a result
-/// per job, in job order (`None` for a job no thread got to).
+/// per job, in job order.
 fn run_jobs(
     args: &BenchArgs,
     protocol: Protocol,
     jobs: &[Job],
     first_world: &WorldSource,
-) -> Result<Vec<Option<Outcome>>> {
+) -> Vec<Outcome> {
     let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(jobs.len() as u64) };
     bar.set_style(
         ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} episodes  {msg}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let next = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<Outcome>>> = Mutex::new(vec![None; jobs.len()]);
     let threads =
         args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    std::thread::scope(|s| {
-        for _ in 0..threads {
-            s.spawn(|| {
-                loop {
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(job) = jobs.get(i) else { break };
-                    let r = episode(args, protocol, job, first_world).map_err(|e| format!("{e:#}"));
-                    bar.inc(1);
-                    bar.set_message(format!("{} {} seed {}", job.world, job.planner, job.seed));
-                    if let Ok(mut v) = results.lock() {
-                        v[i] = Some(r);
-                    }
-                }
-            });
-        }
+    let results = crate::parallel::map_in_order(jobs, threads, |job| {
+        let r = episode(args, protocol, job, first_world).map_err(|e| format!("{e:#}"));
+        bar.inc(1);
+        bar.set_message(format!("{} {} seed {}", job.world, job.planner, job.seed));
+        r
     });
     bar.finish_and_clear();
-    results.into_inner().map_err(|_| Error::write(&args.out, "a benchmark worker panicked"))
+    results
 }
 
 /// `results.csv` (one row per job, failures and errors kept), the summaries of the episodes
-/// that ran, and a curve per job (`None` where it did not run).
+/// that ran, and a curve per job (`None` where it failed).
 fn results_csv(
     jobs: &[Job],
-    results: Vec<Option<Outcome>>,
+    results: Vec<Outcome>,
 ) -> (String, Vec<(Job, RunSummary)>, Vec<Option<Curve>>) {
     let mut summaries = Vec::new();
     let mut curves = Vec::new();
@@ -293,7 +279,7 @@ fn results_csv(
     );
     for (job, r) in jobs.iter().zip(results) {
         match r {
-            Some(Ok((s, curve))) => {
+            Ok((s, curve)) => {
                 curves.push(Some(curve));
                 let decisions = (s.guidance.guided_steps + s.guidance.fallback_steps).max(1) as f64;
                 let px = distance_px(&job.world, s.distance_m)
@@ -317,7 +303,7 @@ fn results_csv(
                 );
                 summaries.push((job.clone(), s));
             }
-            Some(Err(e)) => {
+            Err(e) => {
                 curves.push(None);
                 let _ = writeln!(
                     csv,
@@ -326,14 +312,6 @@ fn results_csv(
                     job.seed,
                     job.planner,
                     e.replace('"', "'")
-                );
-            }
-            None => {
-                curves.push(None);
-                let _ = writeln!(
-                    csv,
-                    "{},{},{},,,,,,,,error,,,\"not run\"",
-                    job.world, job.seed, job.planner
                 );
             }
         }

@@ -119,33 +119,11 @@ impl EvalSet {
     /// per core; the runs are listed in the set's order.
     fn run(&self, make: &MakePlanner<'_>) -> Result<Runs> {
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-        let next = std::sync::atomic::AtomicUsize::new(0);
-        let done = Mutex::new(Vec::with_capacity(self.worlds.len()));
-        std::thread::scope(|scope| {
-            for _ in 0..threads.min(self.worlds.len()) {
-                scope.spawn(|| {
-                    loop {
-                        let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-                        let Some(w) = self.worlds.get(i) else { break };
-                        let r = Self::episode(w, make);
-                        let stop = r.is_err();
-                        if let Ok(mut d) = done.lock() {
-                            d.push((i, r));
-                        }
-                        if stop {
-                            break;
-                        }
-                    }
-                });
-            }
-        });
-        // A panicking thread re-panics at the end of the scope, so the lock is never poisoned.
-        let mut done = done.into_inner().unwrap_or_default();
-        done.sort_by_key(|(i, _)| *i);
+        let done = crate::parallel::map_in_order(&self.worlds, threads, |w| Self::episode(w, make));
         let mut runs =
             Runs { distance_m: Vec::new(), complete: true, decisions: 0, mean_deviation: 0.0 };
         let (mut deviation, mut traced) = (0.0, 0usize);
-        for (_, r) in done {
+        for r in done {
             let e = r?;
             runs.complete &= e.complete;
             runs.distance_m.push(e.distance_m);
