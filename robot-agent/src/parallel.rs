@@ -5,6 +5,11 @@
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+/// Threads to use when none are asked for: one per core (1 when that cannot be read).
+pub fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
 /// `f(item)` for every item on `threads` threads (at least one), each thread taking the next
 /// item when it finishes one; the results in item order. A panic in `f` propagates.
 pub fn map_in_order<T, R, F>(items: &[T], threads: usize, f: F) -> Vec<R>

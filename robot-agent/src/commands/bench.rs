@@ -254,8 +254,7 @@ fn run_jobs(
         ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} episodes  {msg}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let threads =
-        args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let threads = args.jobs.unwrap_or_else(crate::parallel::cores);
     let results = crate::parallel::map_in_order(jobs, threads, |job| {
         let r = episode(args, protocol, job, first_world).map_err(|e| format!("{e:#}"));
         bar.inc(1);

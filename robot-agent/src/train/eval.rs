@@ -105,11 +105,6 @@ impl EvalSet {
         Ok(Self { worlds })
     }
 
-    /// Worlds in the set.
-    pub fn len(&self) -> usize {
-        self.worlds.len()
-    }
-
     /// Whether the set has no world.
     pub fn is_empty(&self) -> bool {
         self.worlds.is_empty()
@@ -118,8 +113,9 @@ impl EvalSet {
     /// Runs a fresh planner from `make` on every world, the worlds spread over one thread
     /// per core; the runs are listed in the set's order.
     fn run(&self, make: &MakePlanner<'_>) -> Result<Runs> {
-        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-        let done = crate::parallel::map_in_order(&self.worlds, threads, |w| Self::episode(w, make));
+        let done = crate::parallel::map_in_order(&self.worlds, crate::parallel::cores(), |w| {
+            Self::episode(w, make)
+        });
         let mut runs =
             Runs { distance_m: Vec::new(), complete: true, decisions: 0, mean_deviation: 0.0 };
         let (mut deviation, mut traced) = (0.0, 0usize);

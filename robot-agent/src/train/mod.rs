@@ -239,7 +239,7 @@ pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> 
     let mut logs = Vec::new();
     let started = Instant::now();
     let workers = match cfg.sac.workers {
-        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        0 => crate::parallel::cores(),
         n => n,
     };
     let published = Mutex::new(learner.model(meta(&learner)));
