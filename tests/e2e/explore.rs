@@ -29,7 +29,7 @@ fn explore_ok(extra: &[&str]) -> serde_json::Value {
     }
     let csv = std::fs::read_to_string(out.join("coverage.csv")).unwrap();
     let rows: Vec<&str> = csv.lines().collect();
-    assert_eq!(rows[0], "step,distance_m,time_s,coverage,decision_ms");
+    assert_eq!(rows[0], "step,distance_m,time_s,coverage,decision_ms,x_m,y_m");
     assert_eq!(
         rows.len() as u64,
         m["steps"].as_u64().unwrap() + 2,
@@ -37,6 +37,15 @@ fn explore_ok(extra: &[&str]) -> serde_json::Value {
     );
     let last_cov: f64 = rows.last().unwrap().split(',').nth(3).unwrap().parse().unwrap();
     assert!((last_cov - m["coverage"].as_f64().unwrap()).abs() < 1e-5);
+    // Every move is a straight segment: the distance column grows by the length between
+    // consecutive positions (printed to the centimetre).
+    let field = |row: &str, i: usize| -> f64 { row.split(',').nth(i).unwrap().parse().unwrap() };
+    for pair in rows[1..].windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        let moved = (field(b, 5) - field(a, 5)).hypot(field(b, 6) - field(a, 6));
+        let driven = field(b, 1) - field(a, 1);
+        assert!((moved - driven).abs() < 0.02, "x_m,y_m do not follow the distance: {a} → {b}");
+    }
     let png = image::open(out.join("trajectory.png")).expect("trajectory.png is a PNG");
     assert!(png.width() >= 200 && png.height() >= 100);
     m
@@ -292,4 +301,49 @@ fn issue_13_explore_shows_progress_and_its_summary_not_info_logs() {
     assert!(verbose.contains("INFO"), "{verbose}");
     let (_, quiet) = explore(&["--quiet"]);
     assert!(quiet.is_empty(), "{quiet}");
+}
+
+#[test]
+fn where_distance_goes_reads_explore_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    for seed in ["1", "2"] {
+        let args = ["explore", "--quiet", "--world", "warehouse", "--size", "small", "--planner"];
+        let out = format!("run{seed}");
+        let run = robot_agent(
+            &[&args[..], &["greedy", "--seed", seed, "--out", &out]].concat(),
+            dir.path(),
+        );
+        assert!(run.ok(), "{}", run.stderr());
+    }
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/../scripts/where-distance-goes.py");
+    let out = std::process::Command::new(fare_e2e::python_path())
+        .arg(script)
+        .args(["run1", "run2"])
+        .current_dir(dir.path())
+        .output()
+        .expect("spawn python");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}{}", String::from_utf8_lossy(&out.stderr));
+    let row = text.lines().find(|l| l.starts_with("| warehouse | greedy | 2 |")).expect(&text);
+    // Distance is the mean of the two runs; every share is a percentage.
+    let d: Vec<f64> = ["run1", "run2"]
+        .iter()
+        .map(|r| metrics(&dir.path().join(r))["distance_m"].as_f64().unwrap())
+        .collect();
+    let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+    let mean: f64 = cells[4].parse().unwrap();
+    assert!((mean - (d[0] + d[1]) / 2.0).abs() < 0.06, "{row} against {d:?}");
+    for share in &cells[5..9] {
+        let p: f64 = share.trim_end_matches(" %").parse().unwrap();
+        assert!((0.0..=100.0).contains(&p), "{row}");
+    }
+    // A folder without the runs' files is refused with its name, not a traceback.
+    let bad = std::process::Command::new(fare_e2e::python_path())
+        .arg(script)
+        .arg("nowhere")
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("nowhere"));
 }

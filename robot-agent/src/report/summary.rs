@@ -158,19 +158,24 @@ impl RunSummary {
     }
 }
 
-/// Writes `step,distance_m,time_s,coverage,decision_ms`, one row per decision (row 0 is the
-/// start, before any decision).
+/// Writes `step,distance_m,time_s,coverage,decision_ms,x_m,y_m`, one row per decision (row 0
+/// is the start, before any decision; `x_m,y_m` is where the robot stood after the step).
 pub fn write_coverage_csv(ep: &Episode, path: &Path) -> Result<()> {
     let out = |e: std::io::Error| Error::write(path, e);
     let mut f = std::io::BufWriter::new(std::fs::File::create(path).map_err(out)?);
-    writeln!(f, "step,distance_m,time_s,coverage,decision_ms").map_err(out)?;
+    writeln!(f, "step,distance_m,time_s,coverage,decision_ms,x_m,y_m").map_err(out)?;
     for s in &ep.sim.metrics().curve {
         let ms = match s.step {
             0 => 0.0,
             k => ep.decisions.get(k as usize - 1).map_or(0.0, StageTimings::total_ms),
         };
-        writeln!(f, "{},{:.3},{:.3},{:.6},{:.4}", s.step, s.distance_m, s.time_s, s.coverage, ms)
-            .map_err(out)?;
+        let at = ep.trajectory.get(s.step as usize).copied().unwrap_or_else(|| ep.sim.pose());
+        writeln!(
+            f,
+            "{},{:.3},{:.3},{:.6},{:.4},{:.2},{:.2}",
+            s.step, s.distance_m, s.time_s, s.coverage, ms, at.x, at.y
+        )
+        .map_err(out)?;
     }
     f.flush().map_err(out)
 }
