@@ -26,9 +26,11 @@
 //! tour: `guided` against the same strategy without the path (`fare-nopath`, 538.2 / 908.6 /
 //! 727.2 m in forest / indoor / warehouse) travelled 528.9 / 893.9 / 712.1 m at 0.25,
 //! 520.4 / 897.9 / 741.8 at 0.5, 545.9 / 963.1 / 723.4 at 1 and 610.0 / 978.8 / 802.4 at 2
-//! (a larger pull walks past rich frontier again), so every strategy sets 0.25. On the
-//! held-out seeds 1–10 that pull made `fare` 0.3 / 1.0 / 4.7 % longer than `fare-nopath`
-//! (indoor / forest / warehouse; README, *Ablation*): the gain is not robust.
+//! (a larger pull walks past rich frontier again), so every strategy sets 0.25 (measured
+//! before issue 12's narrow-passage rules). On the held-out seeds 1–10 that pull makes `fare`
+//! 3.2 / 0.3 / 2.2 % longer than `fare-nopath` (indoor / forest / warehouse), and re-measured
+//! on seeds 201–220 with today's code 4.5 / 0.8 / 2.1 % longer (README, *Ablation*): it does
+//! not pay; `[guideposts] target_bonus = 0` in the reasoner's configuration turns it off.
 
 use super::types::*;
 use crate::heuristic::HeuristicWeights;

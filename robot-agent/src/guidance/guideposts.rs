@@ -14,8 +14,9 @@
 //!   bonus means "finish here, then go there": the robot still takes the best frontier per
 //!   metre, but among near equals the one in the area being finished. A small bonus is what
 //!   measured shorter on the tuning seeds (0.25; 0.5 and more walked past rich frontier
-//!   again, see `fare_reasoner::strategy::weights`); on the held-out seeds it measured
-//!   0.3–4.7 % longer (README, *Ablation*);
+//!   again, see `fare_reasoner::strategy::weights`); on the held-out seeds it measures
+//!   0.3–3.2 % longer, and re-measured on the tuning seeds with today's code 0.8–4.5 %
+//!   longer (README, *Ablation*);
 //! - [`guideposts`] is the path to that goal, whose first node is the guidepost waypoint w_t*,
 //!   for a planner that uses as much of the reasoner's answer as its [`Follow`] says.
 
