@@ -47,8 +47,8 @@ def analyse(run: Path) -> dict:
         reached = next(d for d, c in zip(dist, cov) if c >= share * final)
         return (total - reached) / total if total > 0 else 0.0
 
-    # Stops on a 0.5 m grid: a move that ends in an occupied cell or next to it is checked
-    # against the stops there.
+    # Earlier stops bucketed on a 0.5 m grid: a move's end is checked against the stops in
+    # its bucket and the eight around it.
     cells = defaultdict(list)
     revisit = 0.0
     for i, (x, y) in enumerate(pts):

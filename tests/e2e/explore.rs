@@ -316,14 +316,10 @@ fn where_distance_goes_reads_explore_runs() {
         assert!(run.ok(), "{}", run.stderr());
     }
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/../scripts/where-distance-goes.py");
-    let out = std::process::Command::new(fare_e2e::python_path())
-        .arg(script)
-        .args(["run1", "run2"])
-        .current_dir(dir.path())
-        .output()
-        .expect("spawn python");
-    let text = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{text}{}", String::from_utf8_lossy(&out.stderr));
+    let run_dir = |r: &str| dir.path().join(r).to_str().unwrap().to_owned();
+    let out = fare_e2e::python(&[script, &run_dir("run1"), &run_dir("run2")]);
+    assert!(out.ok(), "{}{}", out.stdout(), out.stderr());
+    let text = out.stdout();
     let row = text.lines().find(|l| l.starts_with("| warehouse | greedy | 2 |")).expect(&text);
     // Distance is the mean of the two runs; every share is a percentage.
     let d: Vec<f64> = ["run1", "run2"]
@@ -338,12 +334,11 @@ fn where_distance_goes_reads_explore_runs() {
         assert!((0.0..=100.0).contains(&p), "{row}");
     }
     // A folder without the runs' files is refused with its name, not a traceback.
-    let bad = std::process::Command::new(fare_e2e::python_path())
-        .arg(script)
-        .arg("nowhere")
-        .current_dir(dir.path())
-        .output()
-        .unwrap();
-    assert!(!bad.status.success());
-    assert!(String::from_utf8_lossy(&bad.stderr).contains("nowhere"));
+    let bad = fare_e2e::python(&[script, &run_dir("nowhere")]);
+    assert!(!bad.ok());
+    assert!(
+        bad.stderr().contains("nowhere") && !bad.stderr().contains("Traceback"),
+        "{}",
+        bad.stderr()
+    );
 }
