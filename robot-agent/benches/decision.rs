@@ -44,6 +44,13 @@ fn decision_cycle(c: &mut Criterion) {
             ep.sim.coverage() * 100.0
         );
         let scans = ep.pending_scans().to_vec();
+        // One untimed run of the measured decision, by stage: a snapshot that lands on a
+        // global refresh (Louvain) costs far more than an ordinary decision.
+        let t = ep.agent.clone().decide(&scans, std::time::Duration::ZERO).timings;
+        eprintln!(
+            "{name}: stages (ms) mapping {:.2}, graph {:.2}, utility {:.2}, paths {:.2}, communities {:.2}, planning {:.2}",
+            t.mapping_ms, t.graph_ms, t.utility_ms, t.paths_ms, t.communities_ms, t.planning_ms
+        );
         group.bench_function(name, |b| {
             // The agent is returned so that dropping it happens outside the timed section.
             b.iter_batched(
