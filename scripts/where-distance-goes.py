@@ -37,15 +37,17 @@ def analyse(run: Path) -> dict:
         dist = [float(r["distance_m"]) for r in rows]
         cov = [float(r["coverage"]) for r in rows]
         pts = [(float(r["x_m"]), float(r["y_m"])) for r in rows]
-        for key in ("world", "planner", "seed", "retraced_m"):
-            metrics[key]
+        world, planner, seed = metrics["world"], metrics["planner"], metrics["seed"]
+        retraced_m = float(metrics["retraced_m"])
     except (KeyError, TypeError, ValueError) as e:
         raise SystemExit(f"{run}: malformed coverage.csv or metrics.json ({e!r})")
     total, final = dist[-1], cov[-1]
+    share = lambda m: m / total if total > 0 else 0.0  # noqa: E731
 
-    def after(share: float) -> float:
-        reached = next(d for d, c in zip(dist, cov) if c >= share * final)
-        return (total - reached) / total if total > 0 else 0.0
+    def after(part: float) -> float:
+        """Share of the distance driven after `part` of the final coverage was reached."""
+        reached = next(d for d, c in zip(dist, cov) if c >= part * final)
+        return share(total - reached)
 
     # Earlier stops bucketed on a 0.5 m grid: a move's end is checked against the stops in
     # its bucket and the eight around it.
@@ -63,14 +65,14 @@ def analyse(run: Path) -> dict:
             revisit += dist[i] - dist[i - 1]
         cells[(cx, cy)].append((x, y))
     return {
-        "world": metrics["world"],
-        "planner": metrics["planner"],
-        "seed": metrics["seed"],
+        "world": world,
+        "planner": planner,
+        "seed": seed,
         "distance_m": total,
         "tail90": after(0.90),
         "tail95": after(0.95),
-        "revisit": revisit / total if total > 0 else 0.0,
-        "retraced": metrics["retraced_m"] / total if total > 0 else 0.0,
+        "revisit": share(revisit),
+        "retraced": share(retraced_m),
     }
 
 

@@ -282,12 +282,15 @@ fn issue_17_training_evaluates_on_held_out_worlds_in_parallel_and_keeps_the_best
     // the teachers in either mode and scored better.
     assert_eq!(col(evals[0], "episode"), "2", "{csv}");
     let complete = |e: &&str| col(e, "done_reason") == "complete";
-    let eligible = |e: &&str| {
+    // The rule (`eval_eligible`, per world kind) on this one-world set: complete, and no
+    // longer than either teacher.
+    let eligible = |e: &&str| col(e, "eval_eligible") == "true";
+    for e in &evals {
         let m = |name| col(e, name).parse::<f64>().unwrap();
-        complete(e)
-            && m("eval_rl_m") <= m("eval_greedy_m") + 1e-3
-            && m("eval_fare_m") <= m("eval_guided_m") + 1e-3
-    };
+        let no_longer = m("eval_rl_m") <= m("eval_greedy_m") + 1e-3
+            && m("eval_fare_m") <= m("eval_guided_m") + 1e-3;
+        assert_eq!(eligible(e), complete(e) && no_longer, "{e}");
+    }
     let kept = dir.path().join("best.fpm").exists();
     assert!(dir.path().join("warmup.fpm").exists(), "the warm-up's policy is always kept");
     assert_eq!(kept, complete(&evals[0]) || eligible(&evals[1]), "{csv}");
