@@ -20,7 +20,9 @@
 //!   robots.
 //! - [`error`]: [`ProtocolError`] for the codec, wrapping [`ValidationError`] for the rules.
 //! - [`input`]: reading files that come from outside (maps, configs, models): a regular file,
-//!   under a size cap, before any byte is read.
+//!   under a size cap, before any byte is read; [`config_file`]: TOML into typed configs,
+//!   naming the key at fault; `session` (cargo feature `zenoh`): the Zenoh session config of
+//!   every process.
 //!
 //! | key                          | message            | from → to               | limit   |
 //! |------------------------------|--------------------|-------------------------|---------|
@@ -74,10 +76,13 @@
 #![cfg_attr(not(test), warn(clippy::unwrap_used))]
 
 pub mod codec;
+pub mod config_file;
 pub mod error;
 pub mod input;
 pub mod keys;
 pub mod messages;
+#[cfg(feature = "zenoh")]
+pub mod session;
 pub mod validate;
 
 pub use codec::{MAX_PAYLOAD_BYTES, Message, decode, encode};
