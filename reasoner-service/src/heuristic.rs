@@ -14,7 +14,7 @@
 //! [`plan`] is synchronous and deterministic (the same graph, memory and weights give the same
 //! path), so it can also run inline in the robot's own loop.
 
-use crate::tour::{TourCost, open_tour};
+use crate::tour::{TourCosts, open_tour_from};
 use fare_protocol::{GlobalGraphMsg, GuidepostWeights};
 use ordered_float::OrderedFloat;
 use std::cmp::Reverse;
@@ -240,24 +240,29 @@ impl Stops {
         Some(Self { ids, cost, priority, leg: w.distance.max(0.0), from_robot })
     }
 
-    /// The tour's cost model: a leg is its path metres plus the fixed leg cost, and a stop of
-    /// priority `p` reached after `T` of walking adds `(p − 1) × T` (earlier is better for
-    /// `p > 1`, later for `p < 1`).
-    fn costs(&self) -> TourCost<impl Fn(usize, usize) -> f64 + '_, impl Fn(usize) -> f64 + '_> {
-        TourCost {
-            n: self.ids.len(),
-            leg: |a: usize, b: usize| self.cost[a][b] + self.leg,
-            lateness: |s: usize| self.priority[s] - 1.0,
-        }
+    /// The tour's cost model over the stops after the robot's node (point `p` is stop
+    /// `p + 1`): a leg is its path metres plus the fixed leg cost, and a stop of priority `p`
+    /// reached after `T` of walking adds `(p − 1) × T` (earlier is better for `p > 1`, later
+    /// for `p < 1`).
+    fn costs(&self) -> TourCosts {
+        let n = self.ids.len().saturating_sub(1);
+        TourCosts::new(
+            (1..=n).map(|s| self.cost[0][s] + self.leg).collect(),
+            |a, b| self.cost[a + 1][b + 1] + self.leg,
+            None,
+        )
+        .with_lateness((1..=n).map(|s| self.priority[s] - 1.0).collect())
     }
 
     /// The tour's stop indices (from the robot's node, index 0) with `first` forced first.
     fn tour(&self, first: Option<usize>) -> Vec<usize> {
-        open_tour(&self.costs(), first)
+        let first = first.and_then(|f| f.checked_sub(1));
+        open_tour_from(&self.costs(), first).into_iter().map(|p| p + 1).collect()
     }
 
     fn cost(&self, order: &[usize]) -> f64 {
-        self.costs().of(order)
+        let points: Vec<usize> = order.iter().map(|s| s - 1).collect();
+        self.costs().length(&points)
     }
 }
 

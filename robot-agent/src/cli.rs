@@ -1,15 +1,13 @@
 //! Command-line interface of `robot-agent`: the subcommands' arguments, parsed by clap. Every
-//! choice from a fixed list (`--planner`, `--reasoner`, `--protocol`) is a value enum, so
-//! `--help` lists the values and a typo is refused with them before anything runs.
-//!
-//! `explore`, `graph`, `bench` and `train` are the lab side (cargo feature `lab`); `run` and
-//! `communities` are always there.
+//! choice from a fixed list (`--planner`, `--reasoner`, `--protocol`) is checked against its
+//! names, so `--help` lists the values and a typo is refused with them before anything runs.
+//! `run` takes the robot's own flags ([`RunArgs`], shared with the `fare-agent` binary).
 
 use crate::error::Result;
-pub use crate::io::IoKind;
-use crate::planner::PlannerKind;
-use crate::scenario::{ScenarioSpec, WorldSource};
+use crate::planners::LabPlanner;
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use fare_agent::scenario::{ScenarioSpec, WorldSource};
+pub use fare_agent_cli::{LogArgs, RunArgs, init_logging, number_within, timeout_s};
 use fare_sim::generate::WorldSize;
 use std::path::PathBuf;
 
@@ -20,52 +18,25 @@ pub struct Cli {
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
-    /// Log filter (tracing env-filter syntax), e.g. `info` or `fare_agent=debug`; beats `-v`
-    /// and `RUST_LOG`. Default: `info` for `run` (a robot's service log), else warnings only
-    /// (`explore` and `bench` show a progress bar and their summary).
-    #[arg(long, global = true, env = "FARE_LOG")]
-    pub log: Option<String>,
-    /// More log on stderr: `-v` info (e.g. every guidance switch), `-vv` debug, `-vvv` trace.
-    /// Beats `RUST_LOG`; `--log` beats it.
-    #[arg(short, long, global = true, action = clap::ArgAction::Count)]
-    pub verbose: u8,
+    /// Logging (default: `info` for `run`, a robot's service log; else warnings only, as
+    /// `explore` and `bench` show a progress bar and their summary).
+    #[command(flatten)]
+    pub log: LogArgs,
 }
 
 impl Cli {
-    /// The log filter this command line asks for: `--log` (or `FARE_LOG`), else the level of
-    /// `-v`, else `RUST_LOG`, else the command's default (see [`Cli::log`]).
+    /// The log filter this command line asks for ([`LogArgs::filter`], with the command's
+    /// default).
     pub fn log_filter(&self) -> String {
-        self.log_filter_with(std::env::var("RUST_LOG").ok())
+        self.log.filter(self.default_log())
     }
 
-    fn log_filter_with(&self, rust_log: Option<String>) -> String {
-        if let Some(f) = &self.log {
-            return f.clone();
-        }
-        match self.verbose {
-            0 => {}
-            1 => return "info".into(),
-            2 => return "debug".into(),
-            _ => return "trace".into(),
-        }
-        if let Some(f) = rust_log.filter(|f| !f.trim().is_empty()) {
-            return f;
-        }
+    fn default_log(&self) -> &'static str {
         match self.command {
-            Command::Run(_) => "info".into(),
-            _ => "warn".into(),
+            Command::Run(_) => "info",
+            _ => "warn",
         }
     }
-}
-
-/// Logs to stderr with a tracing env-filter (`info` when the filter does not parse).
-pub fn init_logging(filter: &str) {
-    tracing_subscriber::fmt()
-        .with_env_filter(
-            tracing_subscriber::EnvFilter::try_new(filter).unwrap_or_else(|_| "info".into()),
-        )
-        .with_writer(std::io::stderr)
-        .init();
 }
 
 /// Subcommands.
@@ -73,24 +44,20 @@ pub fn init_logging(filter: &str) {
 pub enum Command {
     /// Run one exploration in the simulator and write metrics.json, coverage.csv and
     /// trajectory.png.
-    #[cfg(feature = "lab")]
     Explore(ExploreArgs),
     /// Explore S decisions with the greedy planner, then write graph.json (G_t, Louvain
     /// communities, modularity, the global graph) and communities.png.
-    #[cfg(feature = "lab")]
     Graph(GraphArgs),
     /// Louvain communities and modularity of a graph given as JSON (for checks and timing).
     Communities(CommunitiesArgs),
     /// Every planner on the same worlds and seeds, in parallel: results.csv and table.md.
-    #[cfg(feature = "lab")]
     Bench(BenchArgs),
     /// Run on a robot: map and pose in over Zenoh, goals out — FARE's own messages
     /// (`--io fare`) or a ROS 2 node over rmw_zenoh (`--io ros2`); `sim` plays the robot for
-    /// tests and demos.
+    /// tests and demos. The same as the robot's own `fare-agent` binary.
     Run(RunArgs),
     /// Train the attention policy (imitation warm-up, then discrete SAC) in the simulator:
     /// train.csv, learning_curve.png, checkpoint/ and policy.fpm.
-    #[cfg(feature = "lab")]
     Train(TrainArgs),
 }
 
@@ -100,7 +67,6 @@ pub enum ReasonerMode {
     /// The heuristic reasoner in the decision loop: deterministic, no Zenoh.
     Inline,
     /// The reasoner service in-process, over a Zenoh session.
-    #[cfg(feature = "embedded-reasoner")]
     Embedded,
     /// A `reasoner-service` reached through `--zenoh-config`.
     Remote,
@@ -113,24 +79,11 @@ impl ReasonerMode {
     pub fn name(self) -> &'static str {
         match self {
             ReasonerMode::Inline => "inline",
-            #[cfg(feature = "embedded-reasoner")]
             ReasonerMode::Embedded => "embedded",
             ReasonerMode::Remote => "remote",
             ReasonerMode::None => "none",
         }
     }
-}
-
-/// Where global guidance comes from in `run` (`--reasoner`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum RunReasoner {
-    /// A `reasoner-service` on the Zenoh network.
-    Remote,
-    /// The reasoner service in this process, on the robot's Zenoh session.
-    #[cfg(feature = "embedded-reasoner")]
-    Embedded,
-    /// No reasoner: local frontier guidance only.
-    None,
 }
 
 /// Episode rules of `bench` (`--protocol`).
@@ -144,17 +97,6 @@ pub enum ProtocolChoice {
     Ariadne,
 }
 
-/// A finite number within `lo..=hi`, or why not; every number flag goes through one of
-/// these, so nothing out of range (NaN, infinities, a rate whose period overflows a
-/// `Duration`) gets past the command line.
-fn number_within(s: &str, lo: f64, hi: f64, unit: &str) -> std::result::Result<f64, String> {
-    match s.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && (lo..=hi).contains(&v) => Ok(v),
-        Ok(v) => Err(format!("must be between {lo} and {hi} {unit}, got {v}")),
-        Err(e) => Err(format!("{e}: want a number between {lo} and {hi} {unit}")),
-    }
-}
-
 /// Least and greatest `--decision-hz`.
 pub const DECISION_HZ_RANGE: (f64, f64) = (0.001, 1000.0);
 
@@ -163,16 +105,7 @@ pub fn decision_hz(s: &str) -> std::result::Result<f64, String> {
     number_within(s, DECISION_HZ_RANGE.0, DECISION_HZ_RANGE.1, "Hz")
 }
 
-/// Least and greatest `--timeout-s`, seconds.
-pub const TIMEOUT_S_RANGE: (f64, f64) = (0.1, 86_400.0);
-
-/// A timeout in seconds (`--timeout-s` of `run` and `sim`): 0.1 to 86400.
-pub fn timeout_s(s: &str) -> std::result::Result<f64, String> {
-    number_within(s, TIMEOUT_S_RANGE.0, TIMEOUT_S_RANGE.1, "seconds")
-}
-
 /// `robot-agent train`.
-#[cfg(feature = "lab")]
 #[derive(Debug, Clone, Args)]
 pub struct TrainArgs {
     /// Training config (TOML, every key required); default: the embedded configs/train.toml.
@@ -211,7 +144,7 @@ pub struct WorldArgs {
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub max_steps: Option<u32>,
     /// Start `X,Y` in metres (map frame) on a map file, overriding the map's own start.
-    #[arg(long, value_parser = crate::scenario::parse_start, allow_hyphen_values = true)]
+    #[arg(long, value_parser = fare_agent::scenario::parse_start, allow_hyphen_values = true)]
     pub start: Option<fare_sim::Point2>,
 }
 
@@ -232,7 +165,6 @@ impl WorldArgs {
 }
 
 /// `robot-agent explore`.
-#[cfg(feature = "lab")]
 #[derive(Debug, Clone, Args)]
 pub struct ExploreArgs {
     /// The world.
@@ -245,7 +177,7 @@ pub struct ExploreArgs {
     /// path) and `fare-nostrategy` (path, no strategy), or `oracle` (no explorer: the known-map
     /// limit, given the whole map in advance). Default: `fare` with a reasoner, `rl` without.
     #[arg(long, value_enum)]
-    pub planner: Option<PlannerKind>,
+    pub planner: Option<LabPlanner>,
     /// Global guidance: `inline` (the heuristic reasoner in the decision loop, deterministic),
     /// `embedded` (the reasoner service in-process, over a Zenoh session), `remote` (a
     /// reasoner-service reached through --zenoh-config) or `none`.
@@ -283,7 +215,6 @@ pub struct ExploreArgs {
 }
 
 /// `robot-agent graph`.
-#[cfg(feature = "lab")]
 #[derive(Debug, Clone, Args)]
 pub struct GraphArgs {
     /// The world.
@@ -315,45 +246,7 @@ pub struct CommunitiesArgs {
     pub out: PathBuf,
 }
 
-/// `robot-agent run`.
-#[derive(Debug, Clone, Args)]
-pub struct RunArgs {
-    /// The robot's face: `fare` (FARE's messages on `fare/<robot>/…`) or `ros2` (a ROS 2
-    /// node over rmw_zenoh: `/map`, TF, `/goal_pose`, RViz markers).
-    #[arg(long, value_enum, default_value_t = IoKind::Fare)]
-    pub io: IoKind,
-    /// The `[ros2]` table overriding the embedded configs/ros2.toml (with `--io ros2`).
-    #[arg(long)]
-    pub ros2_config: Option<PathBuf>,
-    /// Record map, pose, goals, graph markers, path and guidance events into this MCAP file
-    /// (ROS 2 schemas, CDR; opens in Foxglove).
-    #[arg(long)]
-    pub record: Option<PathBuf>,
-    /// Zenoh session config (JSON5).
-    #[arg(long)]
-    pub zenoh_config: Option<PathBuf>,
-    /// Robot id used in the Zenoh keys.
-    #[arg(long, default_value = "robot")]
-    pub robot_id: String,
-    /// Global guidance: `none`, `embedded` or `remote`.
-    #[arg(long, value_enum, default_value_t = RunReasoner::Remote)]
-    pub reasoner: RunReasoner,
-    /// Planner (default: `guided` with a reasoner, `greedy` without).
-    #[arg(long, value_enum)]
-    pub planner: Option<PlannerKind>,
-    /// Planner TOML overriding the embedded map defaults.
-    #[arg(long)]
-    pub config: Option<PathBuf>,
-    /// Give up when the robot sends nothing for this long, seconds (0.1 to 86400).
-    #[arg(long, default_value_t = 30.0, value_parser = timeout_s, allow_negative_numbers = true)]
-    pub timeout_s: f64,
-    /// Folder for metrics.json (none written when absent).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-}
-
 /// `robot-agent bench`.
-#[cfg(feature = "lab")]
 #[derive(Debug, Clone, Args)]
 pub struct BenchArgs {
     /// Comma-separated generated worlds (or map files).
@@ -361,7 +254,7 @@ pub struct BenchArgs {
     pub worlds: Vec<String>,
     /// Comma-separated planners (default: every planner this build offers).
     #[arg(long, value_enum, value_delimiter = ',')]
-    pub planners: Option<Vec<PlannerKind>>,
+    pub planners: Option<Vec<LabPlanner>>,
     /// Runs (seeds) per world and planner.
     #[arg(long, default_value_t = 10)]
     pub runs: u32,
@@ -403,12 +296,11 @@ mod tests {
 
     fn filter(argv: &[&str], rust_log: Option<&str>) -> String {
         let cli = Cli::try_parse_from(["robot-agent"].iter().chain(argv)).unwrap();
-        cli.log_filter_with(rust_log.map(String::from))
+        cli.log.filter_with(rust_log.map(String::from), cli.default_log())
     }
 
-    #[cfg(feature = "lab")]
     #[test]
-    fn issue_13_logs_are_quiet_by_default_and_come_back_with_v_or_rust_log() {
+    fn logs_are_quiet_by_default_and_come_back_with_v_or_rust_log() {
         let explore = ["explore", "--quiet"];
         assert_eq!(filter(&explore, None), "warn");
         assert_eq!(filter(&["run"], None), "info");

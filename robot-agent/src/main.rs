@@ -4,30 +4,28 @@
 //! but hit the decision cap before the map was complete (its outputs are written).
 
 use clap::Parser;
-use fare_agent::cli::{Cli, Command};
+use fare_lab::cli::{Cli, Command};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    fare_agent::cli::init_logging(&cli.log_filter());
+    fare_lab::cli::init_logging(&cli.log_filter());
     match run(cli.command) {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {}", fare_agent::error::one_line(e.chain()));
+            eprintln!("error: {}", fare_agent_cli::one_line(e.chain()));
             ExitCode::FAILURE
         }
     }
 }
 
 /// Exit status of an `explore` that ended at the decision cap.
-#[cfg(feature = "lab")]
 const EXIT_STEP_CAP: u8 = 3;
 
 fn run(command: Command) -> anyhow::Result<ExitCode> {
     match command {
-        #[cfg(feature = "lab")]
         Command::Explore(args) => {
-            let s = fare_agent::commands::explore::run(&args)?;
+            let s = fare_lab::commands::explore::run(&args)?;
             println!(
                 "{} seed {} {}: {} at {:.1}% coverage, {:.1} m, {:.1} s, {} steps, decision {:.2} ms mean / {:.2} ms p95 -> {}",
                 s.world,
@@ -46,9 +44,8 @@ fn run(command: Command) -> anyhow::Result<ExitCode> {
                 return Ok(ExitCode::from(EXIT_STEP_CAP));
             }
         }
-        #[cfg(feature = "lab")]
         Command::Graph(args) => {
-            let g = fare_agent::commands::graph::run(&args)?;
+            let g = fare_lab::commands::graph::run(&args)?;
             let bytes = g.message_bytes.map_or("unencodable".into(), |b| b.to_string());
             println!(
                 "{} seed {} after {} steps: {} viewpoints, {} edges, {} communities (Q = {:.4}), {} global nodes, {} global edges, {} bytes on the wire -> {}",
@@ -65,35 +62,25 @@ fn run(command: Command) -> anyhow::Result<ExitCode> {
                 args.out.display()
             );
         }
-        #[cfg(feature = "lab")]
         Command::Bench(args) => {
-            let runs = fare_agent::commands::bench::run(&args)?;
+            let runs = fare_lab::commands::bench::run(&args)?;
             println!("{} episodes -> {}", runs.len(), args.out.join("table.md").display());
             print!("{}", std::fs::read_to_string(args.out.join("table.md")).unwrap_or_default());
         }
         Command::Run(args) => {
-            let r = fare_agent::commands::run::run(&args)?;
-            println!(
-                "robot {}: {} after {} decisions ({} guided, {} fallback, {} paths received)",
-                r.robot_id,
-                r.done_reason,
-                r.decisions,
-                r.guided_steps,
-                r.fallback_steps,
-                r.paths_received
-            );
+            let r = fare_agent_cli::run_command(&args)?;
+            println!("{}", fare_agent_cli::summary(&r));
         }
-        #[cfg(feature = "lab")]
         Command::Train(args) => {
-            let logs = fare_agent::commands::train::run(&args)?;
+            let logs = fare_lab::commands::train::run(&args)?;
             println!(
                 "{} -> {}",
-                fare_agent::train::summary(&logs),
+                fare_lab::train::summary(&logs),
                 args.out.join("policy.fpm").display()
             );
         }
         Command::Communities(args) => {
-            let c = fare_agent::commands::communities::run(&args)?;
+            let c = fare_lab::commands::communities::run(&args)?;
             println!(
                 "{} nodes, {} edges: {} communities, Q = {:.6}, Louvain {:.3} ms (mean of {}) -> {}",
                 c.size.0,

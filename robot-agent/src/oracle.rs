@@ -10,7 +10,7 @@
 //!    reachable cells ([`CANDIDATE_SPACING_M`]; every reachable cell if the lattice cannot
 //!    reach the target), each seeing exactly what a scan from it reveals; the cover stops at
 //!    the episode's `complete_coverage` (the stop rule), counting the start's scan as seen;
-//! 2. **tour** from the start by path length ([`super::tour`]: nearest neighbour, 2-opt,
+//! 2. **tour** from the start by path length ([`fare_agent::planner::tour`]: nearest neighbour, 2-opt,
 //!    Or-opt), on path lengths over the reachable cells (8-connected Dijkstra, a diagonal
 //!    step past a corner through either side, as the simulator lets every planner move),
 //!    legs drawn straight where the footprint fits (string pulling);
@@ -22,17 +22,19 @@
 //! 4. **drop**: single viewpoints are taken off that route while the driven route still
 //!    completes and gets shorter ([`DROP_PASSES`]).
 //!
-//! The episode then drives that route like any other ([`Planner::route_point`]): one straight
-//! segment per decision, at most the longest viewpoint-graph edge (2√2 lattice steps) long,
-//! measured, stopped (complete, decision cap) and scored by the same episode code as every
-//! planner. It never looks at the [`PlanView`] it is given; the ground truth reaches it only
-//! through [`Oracle::plan`], which `bench` and `explore` call with the scenario's world
-//! ([`super::PlannerKind::build_for`]), so no other planner can see it.
+//! The episode then drives that route ([`Route`]) like any other: one straight segment per
+//! decision, at most the longest viewpoint-graph edge (2√2 lattice steps) long, measured,
+//! stopped (complete, decision cap) and scored by the same episode code as every planner,
+//! while its decisions run the [`Hold`] planner, which never looks at the [`PlanView`]. The
+//! ground truth reaches it only through [`Oracle::plan`], which `bench` and `explore` call
+//! with the scenario's world ([`crate::planners::LabPlanner::episode`]); it lives in the lab,
+//! so no planner of the robot's crate can see it.
 
-use super::tour::{TourCosts, improve, open_tour};
-use super::{Choice, Planner};
-use crate::config::AgentConfig;
-use crate::world_model::PlanView;
+use fare_agent::config::AgentConfig;
+use fare_agent::episode::Route;
+use fare_agent::planner::{Choice, Planner};
+use fare_agent::world_model::PlanView;
+use fare_reasoner::tour::{TourCosts, improve, open_tour};
 use fare_sim::grid::first_blocking;
 use fare_sim::lidar::cast_scan;
 use fare_sim::{CellIndex, GridSpec, Point2, Simulator, World};
@@ -107,23 +109,32 @@ impl Oracle {
     }
 }
 
-impl Planner for Oracle {
+impl Route for Oracle {
+    fn next_point(&mut self) -> Option<Point2> {
+        self.moves.pop_front()
+    }
+
+    fn clone_box(&self) -> Box<dyn Route> {
+        Box::new(self.clone())
+    }
+}
+
+/// The oracle's decisions: it stays on the robot's node (the episode drives the [`Oracle`]'s
+/// route, which ends the episode when it is driven).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Hold;
+
+impl Planner for Hold {
     fn name(&self) -> &'static str {
         "oracle"
     }
 
-    /// Stays on the robot's node while moves are left (the episode drives
-    /// [`route_point`](Planner::route_point)); `None` once the route is driven.
     fn choose(&mut self, view: &PlanView<'_>) -> Option<Choice> {
-        self.moves.front().map(|_| Choice { waypoint: view.robot, goal: view.robot })
-    }
-
-    fn route_point(&mut self) -> Option<Point2> {
-        self.moves.pop_front()
+        Some(Choice { waypoint: view.robot, goal: view.robot })
     }
 
     fn clone_box(&self) -> Box<dyn Planner> {
-        Box::new(self.clone())
+        Box::new(*self)
     }
 }
 
@@ -655,43 +666,43 @@ impl Problem {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::episode::{DoneReason, Episode};
-    use crate::planner::PlannerKind;
-    use crate::scenario::{ScenarioSpec, WorldSource};
+    use crate::planners::LabPlanner;
+    use fare_agent::episode::DoneReason;
+    use fare_agent::planner::PlannerKind;
+    use fare_agent::scenario::{ScenarioSpec, WorldSource};
     use fare_sim::generate::WorldSize;
 
     /// Runs `planner` on `world` as bench does; returns the episode's end and distance.
-    fn run(world: &WorldSource, planner: PlannerKind) -> (DoneReason, f64, Option<PlanStats>) {
+    fn run(world: &WorldSource, planner: LabPlanner) -> (DoneReason, f64, Option<PlanStats>) {
         let s = ScenarioSpec::new(world.clone()).build().unwrap();
         let stats =
-            (planner == PlannerKind::Oracle).then(|| Oracle::plan(&s.world, &s.config).stats());
-        let p = planner.build_for(&s.world, &s.config, None).unwrap();
-        let mut ep = Episode::new(s.world, &s.config, p);
-        let done = ep.run_planned(|_| {}).unwrap();
+            (planner == LabPlanner::Oracle).then(|| Oracle::plan(&s.world, &s.config).stats());
+        let mut ep = planner.episode(s.world, &s.config, None).unwrap();
+        let done = ep.run_planned(planner.uses_strategy(), |_| {}).unwrap();
         (done, ep.sim.metrics().distance_m, stats)
     }
 
     fn oracle_beats_greedy(world: WorldSource) {
-        let (done, d, stats) = run(&world, PlannerKind::Oracle);
+        let (done, d, stats) = run(&world, LabPlanner::Oracle);
         let stats = stats.unwrap();
         assert_eq!(done, DoneReason::Complete, "{world}: {stats:?}");
         assert!(stats.completes, "{world}: {stats:?}");
         // The episode drives exactly the planned route, by the same simulator code.
         assert!((d - stats.distance_m).abs() < 1e-6, "{world}: {d} vs {stats:?}");
-        let (g_done, g, _) = run(&world, PlannerKind::Greedy);
+        let (g_done, g, _) = run(&world, LabPlanner::Explorer(PlannerKind::Greedy));
         assert_eq!(g_done, DoneReason::Complete);
         assert!(d <= g, "{world}: oracle {d:.1} m, greedy {g:.1} m");
     }
 
     #[test]
-    fn issue_13_the_oracle_completes_small_worlds_no_longer_than_greedy() {
+    fn the_oracle_completes_small_worlds_no_longer_than_greedy() {
         for kind in ["indoor", "forest", "warehouse"] {
             oracle_beats_greedy(WorldSource::parse(kind, WorldSize::Small, 1).unwrap());
         }
     }
 
     #[test]
-    fn issue_13_the_oracle_completes_a_real_map_no_longer_than_greedy() {
+    fn the_oracle_completes_a_real_map_no_longer_than_greedy() {
         let map = concat!(env!("CARGO_MANIFEST_DIR"), "/../maps/real/stata_basement/map.yaml");
         oracle_beats_greedy(WorldSource::MapFile(map.into()));
     }
@@ -699,13 +710,7 @@ mod tests {
     /// Medium indoor seed 4: a long straight move split in the middle stopped exactly on the
     /// corner it passed, inside an occupied cell, and the planned route ended at 7.7 %.
     #[test]
-    fn issue_13_the_oracle_completes_where_a_split_move_stopped_on_a_corner() {
+    fn the_oracle_completes_where_a_split_move_stopped_on_a_corner() {
         oracle_beats_greedy(WorldSource::parse("indoor", WorldSize::Medium, 4).unwrap());
-    }
-
-    #[test]
-    fn the_oracle_needs_the_ground_truth() {
-        let e = PlannerKind::Oracle.build().unwrap_err().to_string();
-        assert!(e.starts_with("--planner: oracle plans on the ground-truth map"), "{e}");
     }
 }

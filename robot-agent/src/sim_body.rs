@@ -7,9 +7,9 @@
 //!   (transient-local), `map → odom` on `/tf_static` and `odom → base_link` on `/tf`, goals
 //!   on `/goal_pose`. A goal answers the pose whose stamp it carries.
 
-use super::ros2_config::Ros2Config;
-use super::visual;
-use crate::error::{Error, Result};
+use fare_agent::error::{Error, Result};
+use fare_agent::io::Ros2Config;
+use fare_agent::io::visual;
 use fare_protocol::{Header, MapUpdateMsg, Point, PoseMsg, WaypointMsg, decode, encode, keys};
 use fare_ros2::geometry::isometry_to_transform;
 use fare_ros2::msg::{

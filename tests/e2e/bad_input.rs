@@ -1,4 +1,4 @@
-//! Issue 19: bad input never panics, hangs or lies. Each case runs a release or debug binary
+//! bad input never panics, hangs or lies. Each case runs a release or debug binary
 //! as a careless user (or an attacker) would, and asserts a non-zero exit within a few
 //! seconds, a one-line message naming the flag, file or key, and no panic.
 
@@ -39,7 +39,7 @@ fn fifo(dir: &Path, name: &str) -> String {
 }
 
 #[test]
-fn issue_19_robot_agent_refuses_bad_numbers_and_arguments() {
+fn robot_agent_refuses_bad_numbers_and_arguments() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     std::fs::write(d.join("beams.toml"), "[sensor]\nangle_step_deg = 0.0001\n").unwrap();
@@ -82,7 +82,7 @@ fn issue_19_robot_agent_refuses_bad_numbers_and_arguments() {
 }
 
 #[test]
-fn issue_19_sim_refuses_bad_timeouts_and_describes_itself() {
+fn sim_refuses_bad_timeouts_and_describes_itself() {
     let dir = tempfile::tempdir().unwrap();
     for t in ["-1", "NaN", "1e300", "inf"] {
         refused("sim", &["--timeout-s", t], dir.path(), "--timeout-s");
@@ -96,7 +96,7 @@ fn issue_19_sim_refuses_bad_timeouts_and_describes_itself() {
 /// Files that never end or never open: refused before they are opened for reading.
 #[cfg(unix)]
 #[test]
-fn issue_19_devices_and_fifos_are_refused_everywhere() {
+fn devices_and_fifos_are_refused_everywhere() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let pipe = fifo(d, "pipe.json5");
@@ -136,7 +136,7 @@ fn issue_19_devices_and_fifos_are_refused_everywhere() {
 }
 
 #[test]
-fn issue_19_reasoner_refuses_bad_endpoints_urls_and_strategies() {
+fn reasoner_refuses_bad_endpoints_urls_and_strategies() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let long = d.join("long.toml");
@@ -166,7 +166,7 @@ fn issue_19_reasoner_refuses_bad_endpoints_urls_and_strategies() {
 /// An endpoint that cannot be reached is reported while zenoh retries it (it used to run
 /// silently forever).
 #[test]
-fn issue_19_an_unreachable_connect_is_reported() {
+fn an_unreachable_connect_is_reported() {
     let dir = tempfile::tempdir().unwrap();
     let endpoint = format!("tcp/127.0.0.1:{}", free_port());
     let mut p = Proc::start(
@@ -183,7 +183,7 @@ fn issue_19_an_unreachable_connect_is_reported() {
 
 /// The decision cap is a failure scripts can see: exit status 3, outputs still written.
 #[test]
-fn issue_19_a_step_cap_exits_with_status_3() {
+fn a_step_cap_exits_with_status_3() {
     let dir = tempfile::tempdir().unwrap();
     let run = robot_agent(
         &["explore", "--quiet", "--world", "indoor", "--max-steps", "5", "--out", "out"],

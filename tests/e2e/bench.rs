@@ -139,7 +139,7 @@ fn the_default_planners_are_every_planner() {
 }
 
 #[test]
-fn issue_14_the_ablation_planners_run_and_differ_where_they_should() {
+fn the_ablation_planners_run_and_differ_where_they_should() {
     // rl (neither), fare-nopath (strategy only), fare-nostrategy (path only), fare (both).
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
@@ -254,7 +254,7 @@ fn the_ariadne_protocol_needs_dungeon_maps() {
     }
 }
 
-/// Issue 19: one map_server map among DungeonMaps PNGs used to switch the whole folder to the
+/// one map_server map among DungeonMaps PNGs used to switch the whole folder to the
 /// native rules silently; under `--protocol auto` it is an error, and `native` runs them all.
 #[test]
 fn a_folder_mixing_map_formats_needs_an_explicit_protocol() {

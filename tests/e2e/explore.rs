@@ -235,9 +235,9 @@ fn bad_input_fails_with_a_message_naming_the_problem() {
 }
 
 /// CLI choices are value enums: `--help` lists them, so the planners and reasoners a build
-/// offers are documented by the binary itself (issue 18).
+/// offers are documented by the binary itself.
 #[test]
-fn issue_18_the_help_lists_every_choice() {
+fn the_help_lists_every_choice() {
     let dir = tempfile::tempdir().unwrap();
     let run = robot_agent(&["explore", "-h"], dir.path());
     assert!(run.ok(), "{}", run.stderr());
@@ -271,11 +271,11 @@ fn the_readme_demo_command_names_one_binary() {
     assert!(readme.contains("./scripts/test.sh"));
 }
 
-/// Issue 13: a newcomer's first run shows its progress and the summary, not a screen of INFO
+/// a newcomer's first run shows its progress and the summary, not a screen of INFO
 /// logs (stderr is not a terminal here, so progress comes as plain lines); `-v` brings the
 /// logs back.
 #[test]
-fn issue_13_explore_shows_progress_and_its_summary_not_info_logs() {
+fn explore_shows_progress_and_its_summary_not_info_logs() {
     let dir = tempfile::tempdir().unwrap();
     let explore = |extra: &[&str]| {
         let out = std::process::Command::new(fare_e2e::binary("robot-agent"))

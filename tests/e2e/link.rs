@@ -208,11 +208,11 @@ fn agent_runs_a_zenoh_robot_played_by_sim() {
     assert_eq!(m["robot_bad_messages"], 0);
 }
 
-/// Issue 12: a SLAM map at its own resolution (small_house, 0.05 m) comes in through
+/// a SLAM map at its own resolution (small_house, 0.05 m) comes in through
 /// `robot-agent run` from the `sim` binary, which serves it unpooled; the agent plans on it
 /// pooled to 0.4 m cells and explores it without a blocked move.
 #[test]
-fn issue_12_run_pools_a_0_05_m_map_served_by_sim() {
+fn run_pools_a_0_05_m_map_served_by_sim() {
     let mut net = Net::up();
     let (d, cfg) = (net.dir.path(), net.cfg.clone());
     let fine = d.join("fine.toml");

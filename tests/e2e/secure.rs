@@ -1,4 +1,4 @@
-//! The secure deployment (issue 16): a real zenohd with mutual TLS, user/password
+//! The secure deployment: a real zenohd with mutual TLS, user/password
 //! authentication and access control, its certificates and configs written by
 //! `scripts/make-certs.sh` into a temp dir. Who cannot connect at all, what one identity's
 //! credentials cannot reach, and an exploration that completes through the secured router.
@@ -116,7 +116,7 @@ fn publish(puts: &[(&zenoh::Session, &str, &str)], rounds: usize) {
 }
 
 #[test]
-fn issue_16_clients_without_a_valid_certificate_or_password_are_refused() {
+fn clients_without_a_valid_certificate_or_password_are_refused() {
     let net = Secure::up(&["r1"]);
     let other = net.dir.path().join("other-pki");
     make_certs(&other, net.port, &["r1"]);
@@ -183,7 +183,7 @@ fn issue_16_clients_without_a_valid_certificate_or_password_are_refused() {
 }
 
 #[test]
-fn issue_16_a_robots_credentials_cannot_steer_or_watch_another_robot() {
+fn a_robots_credentials_cannot_steer_or_watch_another_robot() {
     let net = Secure::up(&["alpha", "beta"]);
     // beta's agent and hardware adapter (both beta's identity), alpha forging from one
     // session and listening from another, the reasoner as the legitimate path publisher.
@@ -249,7 +249,7 @@ fn issue_16_a_robots_credentials_cannot_steer_or_watch_another_robot() {
 }
 
 #[test]
-fn issue_16_the_reasoner_and_an_operator_reach_only_their_keys() {
+fn the_reasoner_and_an_operator_reach_only_their_keys() {
     let net = Secure::up(&["r1"]);
     let (robot, hw) = (net.open("robot-r1"), net.open("robot-r1"));
     let (reasoner, operator) = (net.open("reasoner"), net.open("operator"));
@@ -288,7 +288,7 @@ fn issue_16_the_reasoner_and_an_operator_reach_only_their_keys() {
 }
 
 #[test]
-fn issue_16_exploration_completes_through_the_secured_router() {
+fn exploration_completes_through_the_secured_router() {
     let net = Secure::up(&["r1"]);
     let (d, pki) = (net.dir.path(), net.pki());
     let cfg = |name: &str| pki.join(format!("{name}.json5")).to_str().unwrap().to_string();

@@ -2,7 +2,7 @@
 //! graph → planner),
 //! measured midway through an exploration (50 % explored) of indoor worlds of three sizes.
 //!
-//! `cargo bench -p fare-robot-agent --bench decision`
+//! `cargo bench -p fare-agent --bench decision`
 //!
 //! The agent is cloned outside the timed section, so each sample is exactly one `decide` on
 //! the scans of the last move.

@@ -1,6 +1,6 @@
 //! Explore a map file: load it, explore it with the greedy planner, print how it went.
 //!
-//! `cargo run -p fare-robot-agent --example explore_map -- [MAP]` with a ROS map_server
+//! `cargo run -p fare-agent --example explore_map -- [MAP]` with a ROS map_server
 //! `.yaml` or a DungeonMaps `.png`; without one, a small generated warehouse is written as a
 //! map_server map first.
 

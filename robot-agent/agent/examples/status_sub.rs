@@ -4,10 +4,10 @@
 //!
 //! ```sh
 //! # a robot and a reasoner, peer to peer (see the README), then:
-//! cargo run -p fare-robot-agent --example status_sub -- \
+//! cargo run -p fare-agent --example status_sub -- \
 //!     --zenoh-config configs/zenoh/peer-reasoner.json5 --count 5
 //! # or, alone: the example explores a small world itself on the same Zenoh session
-//! cargo run -p fare-robot-agent --example status_sub
+//! cargo run -p fare-agent --example status_sub
 //! ```
 
 use clap::Parser;

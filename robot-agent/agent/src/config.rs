@@ -8,10 +8,10 @@ use crate::communities::GlobalGraphConfig;
 use crate::error::{Error, Result};
 use crate::guidance::GuidanceConfig;
 use crate::planner::PlannerParams;
+use fare_protocol::config_file;
 use fare_sim::generate::WorldKind;
 use fare_sim::{LidarConfig, SimConfig};
 use serde::Deserialize;
-use serde::de::DeserializeOwned;
 use std::path::Path;
 
 /// Largest planner or training TOML a user may name, bytes.
@@ -51,16 +51,16 @@ impl ConfigBase {
     fn text(self) -> (&'static str, &'static str) {
         match self {
             ConfigBase::Indoor => {
-                ("embedded indoor.toml", include_str!("../../configs/planner/indoor.toml"))
+                ("embedded indoor.toml", include_str!("../../../configs/planner/indoor.toml"))
             }
             ConfigBase::Forest => {
-                ("embedded forest.toml", include_str!("../../configs/planner/forest.toml"))
+                ("embedded forest.toml", include_str!("../../../configs/planner/forest.toml"))
             }
             ConfigBase::Warehouse => {
-                ("embedded warehouse.toml", include_str!("../../configs/planner/warehouse.toml"))
+                ("embedded warehouse.toml", include_str!("../../../configs/planner/warehouse.toml"))
             }
             ConfigBase::Map => {
-                ("embedded map.toml", include_str!("../../configs/planner/map.toml"))
+                ("embedded map.toml", include_str!("../../../configs/planner/map.toml"))
             }
         }
     }
@@ -355,7 +355,8 @@ impl AgentConfig {
         if let Some(path) = user {
             source_name = path.display().to_string();
             let text = fare_protocol::input::read_text(path, MAX_CONFIG_BYTES)?;
-            merge(&mut table, parse_table(&text, &source_name)?, "", &source_name)?;
+            config_file::overlay(&mut table, parse_table(&text, &source_name)?, "")
+                .map_err(|e| Error::config(&source_name, e))?;
         }
         Self::from_table(table, &source_name)
     }
@@ -366,7 +367,8 @@ impl AgentConfig {
     }
 
     fn from_table(table: toml::Table, source_name: &str) -> Result<Self> {
-        let file: ConfigFile = deserialize_named(toml::Value::Table(table), source_name)?;
+        let file: ConfigFile =
+            config_file::from_table(table).map_err(|e| Error::config(source_name, e))?;
         file.check(source_name)?;
         Ok(file.into_config())
     }
@@ -375,48 +377,6 @@ impl AgentConfig {
     pub fn stride_cells(&self, cell_m: f64) -> u32 {
         (self.node_resolution_m / cell_m).round().max(1.0) as u32
     }
-}
-
-/// `T` from TOML (a parsed value, or a text [`toml::Deserializer`]); an error names the
-/// dotted key it is about (`graph.node_resolution_m is not valid: invalid type: ...`).
-pub(crate) fn deserialize_named<'de, T, D>(de: D, source_name: &str) -> Result<T>
-where
-    T: DeserializeOwned,
-    D: serde::Deserializer<'de, Error = toml::de::Error>,
-{
-    serde_path_to_error::deserialize(de).map_err(|e| {
-        let key = e.path().to_string();
-        let source = e.into_inner();
-        if key.is_empty() || key == "." {
-            Error::ConfigParse { source_name: source_name.into(), source }
-        } else {
-            Error::ConfigValue {
-                source_name: source_name.into(),
-                key,
-                problem: format!("is not valid: {}", source.message()),
-            }
-        }
-    })
-}
-
-/// Deep-merges `over` into `base`; a key `over` has that `base` lacks is an error.
-fn merge(base: &mut toml::Table, over: toml::Table, prefix: &str, source_name: &str) -> Result<()> {
-    for (k, v) in over {
-        let key = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
-        match (base.get_mut(&k), v) {
-            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o, &key, source_name)?,
-            (Some(toml::Value::Table(_)), _) => {
-                return Err(Error::ConfigValue {
-                    source_name: source_name.into(),
-                    key,
-                    problem: "must be a table".into(),
-                });
-            }
-            (Some(slot), v) => *slot = v,
-            (None, _) => return Err(Error::UnknownKey { source_name: source_name.into(), key }),
-        }
-    }
-    Ok(())
 }
 
 #[cfg(test)]
@@ -447,7 +407,7 @@ mod tests {
                 "[graph]\nnode_resolution_m = \"big\"\n",
                 "graph.node_resolution_m is not valid: invalid type",
             ),
-            // issue 19: every key has a bounded range, and it is named
+            // every key has a bounded range, and it is named
             ("[sensor]\nangle_step_deg = 0.0001\n", "sensor.angle_step_deg must be between 0.1"),
             ("[sensor]\nangle_step_deg = nan\n", "sensor.angle_step_deg must be"),
             ("[episode]\nspeed_mps = 1e-300\n", "episode.speed_mps must be between 0.01"),
@@ -486,10 +446,10 @@ mod tests {
         assert!(e.contains("nope.toml"), "{e}");
     }
 
-    /// Issue 19: a config that is a device or a FIFO is refused before it is opened.
+    /// a config that is a device or a FIFO is refused before it is opened.
     #[cfg(unix)]
     #[test]
-    fn issue_19_special_files_are_refused_without_reading() {
+    fn special_files_are_refused_without_reading() {
         let e = AgentConfig::load(ConfigBase::Indoor, Some(Path::new("/dev/zero"))).unwrap_err();
         assert!(e.to_string().contains("/dev/zero: not a regular file"), "{e}");
         let dir = tempfile::tempdir().unwrap();

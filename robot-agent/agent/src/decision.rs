@@ -110,20 +110,9 @@ impl Agent {
         self.planner.name()
     }
 
-    /// The point a planner on the ground truth (the oracle) moves to next, taken off its route
-    /// ([`Planner::route_point`]); `None` for every explorer.
-    pub fn route_point(&mut self) -> Option<Point2> {
-        self.planner.route_point()
-    }
-
     /// Whether the planner follows the reasoner's path.
     pub fn follows_reasoner(&self) -> bool {
         self.planner.follows_reasoner()
-    }
-
-    /// Whether the reasoner the planner follows is told the environment's description.
-    pub fn uses_strategy(&self) -> bool {
-        self.planner.uses_strategy()
     }
 
     /// Integrates `scans` (taken since the last decision) and picks the next waypoint, at

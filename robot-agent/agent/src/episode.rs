@@ -19,6 +19,7 @@ use crate::planner::Planner;
 use fare_sim::{Point2, Scan, Simulator, World};
 use serde::Serialize;
 use std::collections::HashSet;
+use std::fmt;
 use std::time::Duration;
 
 /// Why an episode ended.
@@ -44,6 +45,24 @@ impl DoneReason {
     }
 }
 
+/// A route of straight moves planned outside the viewpoint graph, which an episode drives
+/// one point per decision in place of the chosen waypoint ([`Episode::driven_by`]). The lab's
+/// known-map limit is one: a route planned on the ground truth, which no robot has.
+pub trait Route: Send + fmt::Debug {
+    /// The next point to move to; `None` once the route is driven (the episode then ends
+    /// `no_utility`).
+    fn next_point(&mut self) -> Option<Point2>;
+
+    /// A boxed copy (an episode is cloned with its route).
+    fn clone_box(&self) -> Box<dyn Route>;
+}
+
+impl Clone for Box<dyn Route> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}
+
 /// A running episode.
 #[derive(Debug, Clone)]
 pub struct Episode {
@@ -64,6 +83,7 @@ pub struct Episode {
     max_steps: u32,
     complete_coverage: f64,
     done: Option<DoneReason>,
+    route: Option<Box<dyn Route>>,
 }
 
 impl Episode {
@@ -85,7 +105,15 @@ impl Episode {
             max_steps: cfg.max_steps,
             complete_coverage: cfg.complete_coverage,
             done: None,
+            route: None,
         }
+    }
+
+    /// Drives `route` instead of the planner's waypoints: each decision still runs (and is
+    /// timed), and the robot moves to the route's next point.
+    pub fn driven_by(mut self, route: Box<dyn Route>) -> Self {
+        self.route = Some(route);
+        self
     }
 
     /// Scans taken since the last decision (what the next decision will integrate).
@@ -122,18 +150,20 @@ impl Episode {
         } else {
             let d = self.agent.decide(&self.pending, self.now());
             self.decisions.push(d.timings);
-            match d.choice {
+            // An explorer moves to a neighbouring viewpoint; a route, to its next point.
+            let next = match (d.choice, &mut self.route) {
+                (None, _) => None,
+                (Some(c), None) => Some((self.agent.model.graph.node(c.waypoint).pos, Some(c))),
+                (Some(_), Some(r)) => r.next_point().map(|p| (p, None)),
+            };
+            match next {
                 None => self.done = Some(DoneReason::NoUtility),
-                Some(c) => {
-                    // The oracle drives its own route on the ground truth; every explorer
-                    // moves to a neighbouring viewpoint.
-                    let planned = self.agent.route_point();
-                    let to = planned.unwrap_or_else(|| self.agent.model.graph.node(c.waypoint).pos);
+                Some((to, choice)) => {
                     let from = self.sim.pose();
                     self.pending = self.sim.move_along(&[to])?;
-                    match planned {
-                        Some(p) => self.agent.relocate(p),
-                        None => self.agent.arrive(c.waypoint),
+                    match choice {
+                        Some(c) => self.agent.arrive(c.waypoint),
+                        None => self.agent.relocate(to),
                     }
                     self.trajectory.push(to);
                     self.record_move(from, to);
@@ -181,11 +211,15 @@ impl Episode {
     }
 
     /// Steps until done; a planner that follows the reasoner gets the deterministic
-    /// [`InlineReasoner`], its strategy from the world's description (as in bench and
-    /// training; the default heuristic for a map file, or for a planner that does not use the
-    /// strategy).
-    pub fn run_planned(&mut self, on_step: impl FnMut(&Episode)) -> Result<DoneReason> {
-        let description = self.sim.world().description().filter(|_| self.agent.uses_strategy());
+    /// [`InlineReasoner`], its strategy from the world's description when `tell_environment`
+    /// (as in bench and training; the default heuristic for a map file, or when not told: the
+    /// `fare-nostrategy` ablation, see [`PlannerKind::uses_strategy`](crate::planner::PlannerKind::uses_strategy)).
+    pub fn run_planned(
+        &mut self,
+        tell_environment: bool,
+        on_step: impl FnMut(&Episode),
+    ) -> Result<DoneReason> {
+        let description = self.sim.world().description().filter(|_| tell_environment);
         let mut inline =
             self.agent.follows_reasoner().then(|| InlineReasoner::for_environment(description));
         self.run_with(inline.as_mut().map(|r| r as &mut dyn GuidanceSource), on_step)

@@ -1,4 +1,4 @@
-//! The FARE robot agent: the fast-thinking loop that runs on the robot.
+//! The FARE robot agent: the fast-thinking loop that runs on the robot, and its edges.
 //!
 //! One decision visits these modules in order (see [`decision::Agent::decide`]); data flows
 //! one way, world model → guidance → planners and policy:
@@ -16,15 +16,15 @@
 //!    over Zenoh (or runs the reasoner's core inline); the time it is judged on is passed in
 //!    ([`clock`]);
 //! 7. [`planner`] — the next waypoint (`nearest`, `greedy`, `guided`, `tare`, `dsvp`, and the
-//!    attention [`policy`] as `rl` and `fare`; `oracle`, no explorer, drives a route planned
-//!    on the ground-truth map: the benchmark's known-map limit);
-//! 8. motion — the simulator moves along the chosen edge, sensing on the way.
+//!    attention [`policy`] as `rl` and `fare`);
+//! 8. motion — the simulator moves along the chosen edge, sensing on the way; a robot gets
+//!    the waypoint as a goal for its own navigation stack ([`io`]).
 //!
 //! [`scenario`] turns a world spec (a generated kind, size and seed, or a map file) into a
-//! world and its [`config`]; [`episode`] runs one in the simulator. The lab side — [`report`]
-//! (metrics, pictures, charts), [`train`] (the policy's training) and the `explore`, `graph`,
-//! `bench` and `train` [`commands`] — is the cargo feature `lab` (on by default; a robot's
-//! build leaves it out, see the README). [`cli`] holds the command line.
+//! world and its [`config`]; [`episode`] runs one in the simulator, [`run`] on a robot
+//! through one of the [`io`] faces. Benchmarks, training, reports, the known-map oracle and
+//! the command line are not here: they are the lab (`fare-robot-agent`), which builds on this
+//! crate, and the robot's own binary is `fare-agent-cli`.
 //!
 //! ```
 //! use fare_agent::{episode::Episode, planner::PlannerKind, scenario::{ScenarioSpec, WorldSource}};
@@ -44,9 +44,7 @@
 #![cfg_attr(not(test), warn(clippy::unwrap_used))]
 
 pub mod belief;
-pub mod cli;
 pub mod clock;
-pub mod commands;
 pub mod communities;
 pub mod config;
 pub mod decision;
@@ -56,16 +54,12 @@ pub mod graph;
 pub mod guidance;
 pub mod io;
 pub mod link;
-pub mod parallel;
 pub mod planner;
 pub mod policy;
-#[cfg(feature = "lab")]
-pub mod report;
+pub mod run;
 pub mod scenario;
 #[cfg(test)]
 pub(crate) mod testutil;
-#[cfg(feature = "lab")]
-pub mod train;
 pub mod world_model;
 
 pub use error::{Error, Result};

@@ -4,7 +4,7 @@
 //!
 //! This is the one place that turns a world's name into a world and picks the embedded
 //! planner defaults for it (by what the world is, [`World::kind`]): `explore`, `graph`,
-//! `bench`, `train`, `run` and the `sim` binary all come through here.
+//! `bench`, `train` and the `sim` binary all come through here.
 
 use crate::config::{AgentConfig, ConfigBase};
 use crate::error::{Error, Result};
@@ -170,35 +170,6 @@ pub fn parse_start(s: &str) -> std::result::Result<Point2, String> {
     }
 }
 
-/// Whether `p` names a map file by its extension.
-fn is_map_file(p: &Path) -> bool {
-    p.is_file()
-        && p.extension()
-            .and_then(|e| e.to_str())
-            .is_some_and(|e| matches!(e, "png" | "yaml" | "yml"))
-}
-
-/// Map files in `dir`, sorted by path: every `.png`, `.yaml` and `.yml` file in it, and each
-/// subfolder's `map.yaml` (the layout of `maps/real/`: one map per folder with its image and
-/// README).
-///
-/// # Errors
-/// [`Error::MapFolder`] when `dir` cannot be listed, [`Error::NoMaps`] when it holds none.
-pub fn map_files(dir: &Path) -> Result<Vec<PathBuf>> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map_err(|source| Error::MapFolder { path: dir.into(), source })?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .map(|p| if p.is_dir() { p.join("map.yaml") } else { p })
-        .filter(|p| is_map_file(p))
-        .filter(|p| p.to_str().is_some())
-        .collect();
-    v.sort();
-    if v.is_empty() {
-        return Err(Error::NoMaps { path: dir.into() });
-    }
-    Ok(v)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -220,20 +191,13 @@ mod tests {
         let name = yaml.to_str().unwrap();
         let m = WorldSource::parse(name, WorldSize::Small, 3).unwrap();
         assert_eq!((m.to_string().as_str(), m.seed()), (name, 0));
-        // A map file named after a generated kind gets the map defaults (issue 18).
+        // A map file named after a generated kind gets the map defaults.
         let s = ScenarioSpec { max_steps: Some(0), ..ScenarioSpec::new(m) }.build().unwrap();
         assert_eq!(s.world.kind, None);
         let map_defaults = AgentConfig::embedded(ConfigBase::Map).unwrap();
         assert_eq!(s.config, AgentConfig { max_steps: 1, ..map_defaults });
         let g = ScenarioSpec::new(w).build().unwrap();
         assert_eq!(g.config, AgentConfig::embedded(ConfigBase::Forest).unwrap());
-        assert_eq!(map_files(dir.path()).unwrap(), vec![yaml.clone()]);
-        // One map per subfolder, as maps/real/ holds them.
-        let sub = dir.path().join("house");
-        std::fs::create_dir(&sub).unwrap();
-        fare_sim::mapfile::ros::save(&generated, &sub.join("map.yaml")).unwrap();
-        assert_eq!(map_files(dir.path()).unwrap(), vec![yaml, sub.join("map.yaml")]);
-        assert!(matches!(map_files(&dir.path().join("none")), Err(Error::MapFolder { .. })));
         assert_eq!(parse_start(" 1.5, -2").unwrap(), Point2::new(1.5, -2.0));
         for bad in ["1", "1,2,3", "a,b", "nan,1", "1,inf"] {
             assert!(parse_start(bad).is_err(), "{bad}");
@@ -255,7 +219,7 @@ mod tests {
     }
 
     #[test]
-    fn issue_19_the_same_map_at_two_origins_gives_identical_episodes() {
+    fn the_same_map_at_two_origins_gives_identical_episodes() {
         let world = generate(WorldKind::Indoor, WorldSize::Small, 2).unwrap();
         let dir = tempfile::tempdir().unwrap();
         let a = greedy_on(&world, Point2::new(0.0, 0.0), dir.path());

@@ -4,6 +4,7 @@
 
 use crate::util::episode;
 use fare_agent::episode::Episode;
+use fare_agent::guidance::EventKind;
 use fare_agent::guidance::{Guidance, GuidanceConfig, Mode};
 use fare_agent::link::graph_msg::to_msg;
 use fare_agent::planner::PlannerKind;
@@ -73,7 +74,7 @@ fn invalid_or_unanswerable_paths_are_rejected_and_change_nothing() {
     assert_eq!(gd.target(ep.agent.model.global.current(), T0), None);
     assert_eq!(gd.mode(), Mode::Fallback);
     assert!(
-        gd.events.iter().filter(|e| e.event == "path_rejected").count() as u64
+        gd.events.iter().filter(|e| e.event == EventKind::PathRejected).count() as u64
             == gd.counters.paths_rejected
     );
 }
@@ -90,8 +91,8 @@ fn losing_the_reasoner_falls_back_in_the_same_decision() {
     gd.set_reasoner_alive(false);
     assert_eq!(gd.target(ep.agent.model.global.current(), T0), None);
     assert_eq!(gd.mode(), Mode::Fallback);
-    let lost = gd.events.iter().find(|e| e.event == "reasoner_lost").unwrap().decision;
-    let fell = gd.events.iter().find(|e| e.event == "switch_to_fallback").unwrap().decision;
+    let lost = gd.events.iter().find(|e| e.event == EventKind::ReasonerLost).unwrap().decision;
+    let fell = gd.events.iter().find(|e| e.event == EventKind::SwitchToFallback).unwrap().decision;
     assert_eq!(lost, fell);
 }
 
@@ -120,7 +121,7 @@ fn stale_paths_stop_guiding() {
 /// Time is passed in, not read: a path's age is the difference of the times given, so the
 /// same calls give the same verdict on any machine, and the clock the caller passes decides.
 #[test]
-fn issue_18_paths_go_stale_on_the_clock_passed_in() {
+fn paths_go_stale_on_the_clock_passed_in() {
     let (ep, msg, path) = setup();
     let mut gd = Guidance::new(GuidanceConfig { stale_ms: 100, stale_decisions: 60 });
     gd.record_published(msg);

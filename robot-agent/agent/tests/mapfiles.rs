@@ -1,4 +1,4 @@
-//! Real SLAM maps (issue 12): the planning resolution does not change what exploration
+//! Real SLAM maps: the planning resolution does not change what exploration
 //! achieves, and bad map input is one clear error.
 
 use fare_agent::episode::{DoneReason, Episode};
@@ -7,7 +7,7 @@ use fare_agent::scenario::{ScenarioSpec, WorldSource};
 use std::path::{Path, PathBuf};
 
 fn small_house() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../maps/real/small_house/map.yaml")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../maps/real/small_house/map.yaml")
 }
 
 /// Greedy on the map pooled to `cell_m`: (done reason, distance m, observable m², cell m).
@@ -30,7 +30,7 @@ fn greedy(map: &Path, cell_m: f64, dir: &Path) -> (DoneReason, f64, f64, f64) {
 /// the distances differ by at most a quarter (the 0.05 m robot plans around the same walls
 /// with finer cells and a footprint inflated by 6 cells instead of none).
 #[test]
-fn issue_12_a_0_05_m_map_and_the_same_map_pooled_to_0_4_m_end_alike() {
+fn a_0_05_m_map_and_the_same_map_pooled_to_0_4_m_end_alike() {
     let dir = tempfile::tempdir().unwrap();
     let fine = greedy(&small_house(), 0.05, dir.path());
     let coarse = greedy(&small_house(), 0.4, dir.path());
@@ -50,8 +50,8 @@ fn issue_12_a_0_05_m_map_and_the_same_map_pooled_to_0_4_m_end_alike() {
 /// `greedy` and with `fare` from the automatic start: one-cell doors and one-cell passages off
 /// the lattice (ipa_office's rooms and ring, ucsd_6f's last rooms) are reached and seen.
 #[test]
-fn issue_12_every_repository_map_ends_complete_with_greedy_and_fare() {
-    let maps = Path::new(env!("CARGO_MANIFEST_DIR")).join("../maps/real");
+fn every_repository_map_ends_complete_with_greedy_and_fare() {
+    let maps = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../maps/real");
     let mut names: Vec<_> = std::fs::read_dir(&maps)
         .unwrap()
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -70,7 +70,7 @@ fn issue_12_every_repository_map_ends_complete_with_greedy_and_fare() {
                 s.spawn(move || {
                     let sc = ScenarioSpec::new(WorldSource::MapFile(map.clone())).build().unwrap();
                     let mut ep = Episode::new(sc.world, &sc.config, planner.build().unwrap());
-                    let done = ep.run_planned(|_| {}).unwrap();
+                    let done = ep.run_planned(planner.uses_strategy(), |_| {}).unwrap();
                     (map.clone(), *planner, done, ep.sim.coverage())
                 })
             })

@@ -1,16 +1,19 @@
 //! `sim`: plays a robot over Zenoh for tests and demos of `robot-agent run`, with either face
-//! ([`fare_agent::io::sim_body`]): `--io fare` publishes map updates and poses on
+//! ([`fare_lab::sim_body`]): `--io fare` publishes map updates and poses on
 //! `fare/<robot>/map` and `/pose` and drives to the waypoints on `fare/<robot>/waypoint`;
 //! `--io ros2` is a ROS 2 node `fare_sim` with `/map`, `/tf`, `/tf_static` and `/goal_pose`,
 //! as a SLAM + Nav2 robot on rmw_zenoh would be.
 
 use clap::Parser;
-use fare_agent::cli::WorldArgs;
-use fare_agent::io::sim_body::{FareBody, Ros2Body, SimBody};
+use fare_agent::episode::DoneReason;
 use fare_agent::io::{IoKind, Ros2Config};
 use fare_agent::link::{open_session, zenoh_config};
 use fare_agent::scenario::Scenario;
+use fare_agent_cli::{LogArgs, choice, init_logging, one_line, timeout_s};
+use fare_lab::cli::WorldArgs;
+use fare_lab::sim_body::{FareBody, Ros2Body, SimBody};
 use fare_sim::Simulator;
+use serde::Serialize;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
@@ -27,7 +30,7 @@ struct Cli {
     #[command(flatten)]
     world: WorldArgs,
     /// The face to show: `fare` (FARE's messages) or `ros2` (a ROS 2 node over rmw_zenoh).
-    #[arg(long, value_enum, default_value_t = IoKind::Fare)]
+    #[arg(long, value_parser = choice(&IoKind::ALL, IoKind::name), default_value = "fare")]
     io: IoKind,
     /// The `[ros2]` table overriding the embedded configs/ros2.toml (with `--io ros2`).
     #[arg(long)]
@@ -39,31 +42,51 @@ struct Cli {
     #[arg(long, default_value = "robot")]
     robot_id: String,
     /// Give up when no waypoint arrives for this long, seconds (0.1 to 86400).
-    #[arg(long, default_value_t = 30.0, value_parser = fare_agent::cli::timeout_s, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 30.0, value_parser = timeout_s, allow_negative_numbers = true)]
     timeout_s: f64,
     /// Folder for metrics.json.
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Log filter.
-    #[arg(long, default_value = "info", env = "FARE_LOG")]
-    log: String,
+    /// Logging (default: info).
+    #[command(flatten)]
+    log: LogArgs,
+}
+
+/// Why the simulated robot stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+enum SimEnd {
+    /// The episode ended as an in-process one would: complete, decision cap, or the agent
+    /// sent the robot to where it stands (no utility left).
+    Episode(DoneReason),
+    /// No goal arrived within `--timeout-s`.
+    AgentSilent,
+}
+
+impl SimEnd {
+    fn name(self) -> &'static str {
+        match self {
+            SimEnd::Episode(d) => d.name(),
+            SimEnd::AgentSilent => "agent_silent",
+        }
+    }
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    fare_agent::cli::init_logging(&cli.log);
+    init_logging(&cli.log.filter("info"));
     match run(&cli) {
-        Ok(true) => ExitCode::SUCCESS,
-        Ok(false) => ExitCode::from(3),
+        Ok(SimEnd::Episode(DoneReason::Complete)) => ExitCode::SUCCESS,
+        Ok(_) => ExitCode::from(3),
         Err(e) => {
-            eprintln!("error: {}", fare_agent::error::one_line(e.chain()));
+            eprintln!("error: {}", one_line(e.chain()));
             ExitCode::FAILURE
         }
     }
 }
 
-/// Runs until complete (true), or until the agent stops sending waypoints (false).
-fn run(cli: &Cli) -> anyhow::Result<bool> {
+/// Runs until the episode ends or the agent stops sending waypoints.
+fn run(cli: &Cli) -> anyhow::Result<SimEnd> {
     let Scenario { world, config: cfg } = cli.world.spec()?.build()?;
     let session = open_session(zenoh_config(cli.zenoh_config.as_deref())?)?;
     let mut body: Box<dyn SimBody> = match cli.io {
@@ -75,16 +98,16 @@ fn run(cli: &Cli) -> anyhow::Result<bool> {
     let name = world.name.clone();
     let mut sim = Simulator::new(world, cfg.sim);
     sim.scan();
-    let (mut seq, mut blocked, mut done, mut yaw) = (0u64, 0u64, "agent_silent", 0.0f64);
+    let (mut seq, mut blocked, mut done, mut yaw) = (0u64, 0u64, SimEnd::AgentSilent, 0.0f64);
     'episode: loop {
         seq += 1;
         body.publish(&sim, seq, yaw)?;
         if sim.coverage() >= cfg.complete_coverage {
-            done = "complete";
+            done = SimEnd::Episode(DoneReason::Complete);
             break;
         }
         if sim.metrics().steps >= cfg.max_steps {
-            done = "step_cap";
+            done = SimEnd::Episode(DoneReason::StepCap);
             break;
         }
         // Wait for the goal answering this observation, publishing it again twice a second
@@ -108,7 +131,7 @@ fn run(cli: &Cli) -> anyhow::Result<bool> {
         };
         let from = sim.pose();
         if to.distance(from) < 1e-6 {
-            done = "no_utility";
+            done = SimEnd::Episode(DoneReason::NoUtility);
             break;
         }
         match sim.move_along(&[to]) {
@@ -121,7 +144,7 @@ fn run(cli: &Cli) -> anyhow::Result<bool> {
     }
     let m = sim.metrics();
     let report = serde_json::json!({
-        "world": name, "seed": cli.world.seed, "robot_id": cli.robot_id, "done_reason": done,
+        "world": name, "seed": cli.world.seed, "robot_id": cli.robot_id, "done_reason": done.name(),
         "coverage": sim.coverage(), "distance_m": m.distance_m, "time_s": m.time_s, "steps": m.steps,
         "blocked_moves": blocked,
     });
@@ -132,11 +155,11 @@ fn run(cli: &Cli) -> anyhow::Result<bool> {
     println!(
         "sim {}: {} at {:.1}% coverage, {:.1} m, {} steps, {} blocked moves",
         cli.robot_id,
-        done,
+        done.name(),
         sim.coverage() * 100.0,
         m.distance_m,
         m.steps,
         blocked
     );
-    Ok(done == "complete")
+    Ok(done)
 }

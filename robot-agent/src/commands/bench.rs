@@ -13,13 +13,14 @@
 
 use super::create_out_dir;
 use crate::cli::{BenchArgs, ProtocolChoice};
-use crate::config::AgentConfig;
-use crate::episode::{DoneReason, Episode};
 use crate::error::{Error, Result};
-use crate::planner::PlannerKind;
+use crate::maps::map_files;
+use crate::planners::LabPlanner;
 use crate::report::chart::{Series, coverage_chart};
 use crate::report::{RunSummary, draw_trajectory};
-use crate::scenario::{Scenario, ScenarioSpec, WorldSource, map_files};
+use fare_agent::config::AgentConfig;
+use fare_agent::episode::DoneReason;
+use fare_agent::scenario::{Scenario, ScenarioSpec, WorldSource};
 use fare_sim::World;
 use fare_sim::mapfile::dungeon::DungeonOptions;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -123,7 +124,7 @@ struct Job {
     /// The table row group: the world's name, or the maps folder's.
     group: String,
     seed: u64,
-    planner: PlannerKind,
+    planner: LabPlanner,
 }
 
 /// An exploration curve: (distance m, explored fraction) samples.
@@ -135,7 +136,7 @@ type Outcome = std::result::Result<(RunSummary, Curve), String>;
 /// Refuses arguments that would make a table that lies: no runs, a planner or world listed
 /// twice (two rows for one thing), seeds past `u64::MAX`, no threads, a `--model` no listed
 /// planner reads.
-fn check_args(args: &BenchArgs, planners: &[PlannerKind]) -> Result<()> {
+fn check_args(args: &BenchArgs, planners: &[LabPlanner]) -> Result<()> {
     let bad = |flag, problem: String| Err(Error::Argument { flag, problem });
     if args.runs == 0 {
         return bad("--runs", "must be at least 1".into());
@@ -177,7 +178,7 @@ fn first_repeat<T: PartialEq>(items: &[T]) -> Option<&T> {
 
 /// Runs the benchmark; returns the per-episode summaries in job order.
 pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
-    let planners: Vec<PlannerKind> = args.planners.clone().unwrap_or(PlannerKind::ALL.to_vec());
+    let planners: Vec<LabPlanner> = args.planners.clone().unwrap_or(LabPlanner::ALL.to_vec());
     check_args(args, &planners)?;
     let (worlds, jobs) = plan(args, &planners)?;
     let protocol = Protocol::resolve(args.protocol, &worlds, args.maps.as_deref())?;
@@ -201,7 +202,7 @@ pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
 
 /// The worlds (generated kinds on the first seed, or the maps) and every episode: each world
 /// × seed × planner, in that order.
-fn plan(args: &BenchArgs, planners: &[PlannerKind]) -> Result<(Vec<WorldSource>, Vec<Job>)> {
+fn plan(args: &BenchArgs, planners: &[LabPlanner]) -> Result<(Vec<WorldSource>, Vec<Job>)> {
     let seeds: Vec<u64> = if args.maps.is_some() {
         vec![0]
     } else {
@@ -214,7 +215,7 @@ fn plan(args: &BenchArgs, planners: &[PlannerKind]) -> Result<(Vec<WorldSource>,
             .worlds
             .iter()
             .map(|w| WorldSource::parse(w.trim(), args.size, seeds[0]))
-            .collect::<Result<_>>()?,
+            .collect::<fare_agent::Result<_>>()?,
     };
     let group_of = |w: &WorldSource| match &args.maps {
         Some(dir) => format!(
@@ -256,7 +257,8 @@ fn run_jobs(
     );
     let threads = args.jobs.unwrap_or_else(crate::parallel::cores);
     let results = crate::parallel::map_in_order(jobs, threads, |job| {
-        let r = episode(args, protocol, job, first_world).map_err(|e| format!("{e:#}"));
+        let r =
+            episode(args, protocol, job, first_world).map_err(|e| fare_agent_cli::error_line(&e));
         bar.inc(1);
         bar.set_message(format!("{} {} seed {}", job.world, job.planner, job.seed));
         r
@@ -338,9 +340,8 @@ fn episode(
     let spec = ScenarioSpec { config: args.config.clone(), ..ScenarioSpec::new(job.world.clone()) };
     let Scenario { world, config: mut cfg } = spec.build()?;
     protocol.apply(&mut cfg, &world);
-    let planner = job.planner.build_for(&world, &cfg, args.model.as_deref())?;
-    let mut ep = Episode::new(world, &cfg, planner);
-    let done = ep.run_planned(|_| {})?;
+    let mut ep = job.planner.episode(world, &cfg, args.model.as_deref())?;
+    let done = ep.run_planned(job.planner.uses_strategy(), |_| {})?;
     let summary = RunSummary::from_episode(&ep, job.seed, done, cfg.node_resolution_m);
     let first = match first_world {
         WorldSource::MapFile(_) => job.world == *first_world,
@@ -368,10 +369,10 @@ const PALETTE: [[u8; 3]; 8] = [
     [90, 90, 90],
 ];
 
-/// Line colour of a planner: its position in [`PlannerKind::ALL`] picks a palette entry, so
+/// Line colour of a planner: its position in [`LabPlanner::ALL`] picks a palette entry, so
 /// a planner keeps its colour whichever planners a run compares.
-fn planner_color(p: PlannerKind) -> [u8; 3] {
-    let i = PlannerKind::ALL.iter().position(|&k| k == p).unwrap_or(0);
+fn planner_color(p: LabPlanner) -> [u8; 3] {
+    let i = LabPlanner::ALL.iter().position(|&k| k == p).unwrap_or(0);
     PALETTE[i % PALETTE.len()]
 }
 
@@ -379,7 +380,7 @@ fn planner_color(p: PlannerKind) -> [u8; 3] {
 fn charts(
     jobs: &[Job],
     curves: &[Option<Curve>],
-    planners: &[PlannerKind],
+    planners: &[LabPlanner],
     out: &Path,
 ) -> Result<()> {
     let mut groups: Vec<&str> = jobs.iter().map(|j| j.group.as_str()).collect();
@@ -427,7 +428,7 @@ fn mean_std(v: &[f64]) -> (f64, f64) {
 fn table(
     jobs: &[Job],
     runs: &[(Job, RunSummary)],
-    planners: &[PlannerKind],
+    planners: &[LabPlanner],
     protocol: Protocol,
     args: &BenchArgs,
 ) -> String {
@@ -463,7 +464,7 @@ fn table(
         t,
         "Distance and time: mean ± std over successful runs: {success}. Retraced: mean distance travelled along edges the robot had already travelled (either way), and its mean share of the distance. Success: successful runs / runs (failures and errors count against it). Decision time per stage, mean ms: graph = viewpoint graph + utility + shortest paths; policy = the planner's choice.\n"
     );
-    let oracle = planners.contains(&PlannerKind::Oracle);
+    let oracle = planners.contains(&LabPlanner::Oracle);
     if oracle {
         let _ = writeln!(
             t,
@@ -539,10 +540,10 @@ fn table(
 fn oracle_ratio(
     runs: &[(Job, RunSummary)],
     g: &str,
-    planner: PlannerKind,
+    planner: LabPlanner,
     protocol: Protocol,
 ) -> Option<f64> {
-    let ok = |p: PlannerKind| {
+    let ok = |p: LabPlanner| {
         runs.iter().filter(move |(j, s)| {
             j.group == g && j.planner == p && protocol.succeeded(s.done_reason)
         })
@@ -551,7 +552,7 @@ fn oracle_ratio(
     let mut n = 0;
     for (j, s) in ok(planner) {
         if let Some((_, o)) =
-            ok(PlannerKind::Oracle).find(|(o, _)| o.world == j.world && o.seed == j.seed)
+            ok(LabPlanner::Oracle).find(|(o, _)| o.world == j.world && o.seed == j.seed)
         {
             mine += s.distance_m;
             theirs += o.distance_m;
@@ -575,9 +576,9 @@ mod tests {
         }
     }
 
-    /// Issue 19: arguments that would make the table lie are refused before anything runs.
+    /// arguments that would make the table lie are refused before anything runs.
     #[test]
-    fn issue_19_senseless_bench_arguments_are_refused() {
+    fn senseless_bench_arguments_are_refused() {
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("out");
         let out = out.to_str().unwrap();
@@ -596,15 +597,15 @@ mod tests {
         assert!(!dir.path().join("out").exists(), "nothing written for refused arguments");
         // The last seed may be u64::MAX itself.
         let a = args(&["--seed-base", "18446744073709551615", "--runs", "1"]);
-        let planners = PlannerKind::ALL.to_vec();
+        let planners = LabPlanner::ALL.to_vec();
         check_args(&a, &planners).unwrap();
         assert_eq!(plan(&a, &planners).unwrap().1[0].seed, u64::MAX);
     }
 
-    /// Issue 13: "× oracle" is the ratio of the mean distances in results.csv (every run
+    /// "× oracle" is the ratio of the mean distances in results.csv (every run
     /// succeeds here, so the same episodes are the table's), and the oracle's own row is 1.
     #[test]
-    fn issue_13_times_oracle_is_the_ratio_of_the_csv_means() {
+    fn times_oracle_is_the_ratio_of_the_csv_means() {
         let dir = tempfile::tempdir().unwrap();
         // Small forests, `runs` seeds of `planners`, into `out`.
         let forests = |runs: &str, planners: &str, out: &std::path::Path| {

@@ -8,10 +8,10 @@
 //! "modularity": Q, "community_q": […], "louvain_ms_mean": …, "repeat": n}`.
 
 use crate::cli::CommunitiesArgs;
-use crate::communities::{
+use crate::error::{Error, Result};
+use fare_agent::communities::{
     community_shares, community_terms, edge_count, louvain, total_modularity,
 };
-use crate::error::{Error, Result};
 use fare_protocol::input::{MIB, read_text};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -133,12 +133,12 @@ mod tests {
             (r#"{"nodes": [1, 1], "edges": []}"#, "not unique"),
             (r#"{"nodes": 3}"#, "missing field `edges`"),
             (r#"{"nodes": 3, "edges": [[0]]}"#, "invalid length"),
-            // issue 19: a count is never trusted with an allocation
+            // a count is never trusted with an allocation
             (r#"{"nodes": 4000000000, "edges": []}"#, "more than the limit of 1000000"),
             (r#"{"nodes": 1e300, "edges": []}"#, "did not match any variant"),
             (r#"{"nodes": -1, "edges": []}"#, "did not match any variant"),
         ] {
-            let e = parse(text, "g.json").unwrap_err().to_string();
+            let e = fare_agent::error::error_line(&parse(text, "g.json").unwrap_err());
             assert!(e.contains(want) && e.contains("g.json"), "{e}");
         }
         let (adj, ids) =

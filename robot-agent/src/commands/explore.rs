@@ -12,13 +12,18 @@
 
 use super::create_out_dir;
 use crate::cli::{ExploreArgs, ReasonerMode};
-use crate::episode::{DoneReason, Episode};
 use crate::error::{Error, Result};
-use crate::io::record::RunRecorder;
-use crate::link::{GuidanceSource, InlineReasoner, Link, LinkStats, open_session, zenoh_config};
-use crate::planner::PlannerKind;
+use crate::planners::LabPlanner;
 use crate::report::{RunSummary, draw_trajectory, write_coverage_csv};
-use crate::scenario::Scenario;
+use fare_agent::Error as AgentError;
+use fare_agent::episode::{DoneReason, Episode};
+use fare_agent::io::record::RunRecorder;
+use fare_agent::link::{
+    EmbeddedHandle, GuidanceSource, InlineReasoner, Link, LinkStats, open_session,
+    start_embedded_reasoner, zenoh_config,
+};
+use fare_agent::planner::PlannerKind;
+use fare_agent::scenario::Scenario;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::time::{Duration, Instant};
@@ -28,7 +33,7 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
     let reasoner = args.reasoner;
     let default_planner =
         if reasoner == ReasonerMode::None { PlannerKind::Rl } else { PlannerKind::Fare };
-    let planner = args.planner.unwrap_or(default_planner);
+    let planner = args.planner.unwrap_or(LabPlanner::Explorer(default_planner));
     if args.model.is_some() && !planner.uses_model() {
         return Err(Error::Argument {
             flag: "--model",
@@ -36,7 +41,7 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
         });
     }
     if reasoner != ReasonerMode::None && reasoner != ReasonerMode::Inline {
-        fare_protocol::keys::check_robot_id(&args.robot_id).map_err(Error::RobotId)?;
+        fare_protocol::keys::check_robot_id(&args.robot_id).map_err(AgentError::RobotId)?;
     }
     if let Some(d) = &args.env_description {
         check_description(d)?;
@@ -52,8 +57,8 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
     let Scenario { world, config: cfg } = spec.build()?;
     tracing::info!(world = %world.name, planner = %planner, node_resolution_m = cfg.node_resolution_m, "exploring");
 
-    let planner = planner.build_for(&world, &cfg, args.model.as_deref())?;
-    let mut ep = Episode::new(world, &cfg, planner);
+    let uses_strategy = planner.uses_strategy();
+    let mut ep = planner.episode(world, &cfg, args.model.as_deref())?;
     if let Some(p) = period {
         ep = ep.paced(p);
     }
@@ -62,7 +67,7 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
     let description =
         args.env_description.as_deref().or(ep.sim.world().description()).map(String::from);
     // `fare-nostrategy` runs its reasoner without the description (the default weights).
-    let description = description.filter(|_| ep.agent.uses_strategy());
+    let description = description.filter(|_| uses_strategy);
     if reasoner == ReasonerMode::None && args.env_description.is_some() {
         tracing::warn!(
             "--env-description has no effect without a reasoner (--reasoner inline|embedded|remote)"
@@ -93,7 +98,7 @@ pub fn run(args: &ExploreArgs) -> Result<RunSummary> {
 fn check_description(d: &str) -> Result<()> {
     let max = fare_protocol::validate::MAX_DESCRIPTION_BYTES;
     if d.len() > max {
-        return Err(Error::DescriptionTooLong { bytes: d.len(), max });
+        return Err(AgentError::DescriptionTooLong { bytes: d.len(), max }.into());
     }
     Ok(())
 }
@@ -105,8 +110,7 @@ enum ReasonerLink {
     Inline(InlineReasoner),
     Linked {
         // Stopped before the link closes (fields drop in order).
-        #[cfg(feature = "embedded-reasoner")]
-        _embedded: Option<crate::link::EmbeddedReasoner>,
+        _embedded: Option<EmbeddedHandle>,
         link: Link,
     },
 }
@@ -126,19 +130,14 @@ impl ReasonerLink {
             (_, Some(cfg)) => open_session(cfg)?,
             (_, None) => open_session(zenoh_config(None)?)?,
         };
-        #[cfg(feature = "embedded-reasoner")]
         let embedded = (args.reasoner == ReasonerMode::Embedded)
-            .then(|| crate::link::EmbeddedReasoner::start_default(session.clone()))
+            .then(|| start_embedded_reasoner(session.clone()))
             .transpose()?;
         let mut link = Link::open(session, &args.robot_id)?;
         if let Some(d) = description {
             link.set_description(d)?;
         }
-        Ok(Self::Linked {
-            #[cfg(feature = "embedded-reasoner")]
-            _embedded: embedded,
-            link,
-        })
+        Ok(Self::Linked { _embedded: embedded, link })
     }
 
     fn source(&mut self) -> Option<&mut dyn GuidanceSource> {
@@ -227,5 +226,5 @@ fn record_step(rec: &mut RunRecorder, ep: &Episode) -> Result<()> {
         }
         _ => 0.0,
     };
-    rec.decision(&ep.agent, t_ns, pose, yaw, goal)
+    Ok(rec.decision(&ep.agent, t_ns, pose, yaw, goal)?)
 }

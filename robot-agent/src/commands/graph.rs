@@ -3,12 +3,12 @@
 
 use super::create_out_dir;
 use crate::cli::GraphArgs;
-use crate::episode::Episode;
 use crate::error::{Error, Result};
-use crate::planner::PlannerKind;
 use crate::report::draw_communities;
 use crate::report::graph_json::GraphExport;
-use crate::scenario::Scenario;
+use fare_agent::episode::Episode;
+use fare_agent::planner::PlannerKind;
+use fare_agent::scenario::Scenario;
 
 /// Runs the command; returns what was written to `graph.json`.
 pub fn run(args: &GraphArgs) -> Result<GraphExport> {

@@ -1,15 +1,11 @@
 //! The subcommands, each a function of its parsed arguments; `main` only dispatches. Worlds
-//! and their configurations come from [`crate::scenario`].
+//! and their configurations come from [`fare_agent::scenario`]; `run` is the robot's own
+//! ([`fare_agent_cli::run_command`]).
 
-#[cfg(feature = "lab")]
 pub mod bench;
 pub mod communities;
-#[cfg(feature = "lab")]
 pub mod explore;
-#[cfg(feature = "lab")]
 pub mod graph;
-pub mod run;
-#[cfg(feature = "lab")]
 pub mod train;
 
 use crate::error::{Error, Result};

@@ -2,10 +2,10 @@
 //! the robot publishes it to the reasoner (the wire message, [`to_msg`]), with how each global
 //! node was made. External tools (the networkx checks, the prompt tests) read this file.
 
-use crate::communities::{GlobalGraph, community_shares, edge_count};
-use crate::decision::Agent;
 use crate::error::{Error, Result};
-use crate::link::graph_msg::to_msg;
+use fare_agent::communities::{GlobalGraph, community_shares, edge_count};
+use fare_agent::decision::Agent;
+use fare_agent::link::graph_msg::to_msg;
 use fare_protocol::{GlobalGraphMsg, encode};
 use serde::Serialize;
 use std::path::Path;

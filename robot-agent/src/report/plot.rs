@@ -5,12 +5,12 @@
 //! Cells are filled straight into an RGB buffer ([`Canvas`]); plotters draws lines and
 //! markers on top; the image crate encodes the PNG.
 
-use crate::belief::CellState;
-use crate::communities::GlobalGraph;
-use crate::decision::Agent;
-use crate::episode::Episode;
 use crate::error::{Error, Result};
 use crate::report::text::{draw_text, text_width};
+use fare_agent::belief::CellState;
+use fare_agent::communities::GlobalGraph;
+use fare_agent::decision::Agent;
+use fare_agent::episode::Episode;
 use fare_sim::{GridSpec, Point2};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -275,7 +275,7 @@ pub fn draw_trajectory(ep: &Episode, path: &Path) -> Result<()> {
 
 /// A colour per community index, well spread around the hue circle.
 fn community_color(k: usize) -> RGBColor {
-    let (r, g, b) = crate::communities::community_hue(k);
+    let (r, g, b) = fare_agent::communities::community_hue(k);
     let c = |v: f64| (40.0 + v * 180.0) as u8;
     RGBColor(c(r), c(g), c(b))
 }
@@ -320,7 +320,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn issue_13_caption_legend_and_scale_bar_sit_outside_the_map() {
+    fn caption_legend_and_scale_bar_sit_outside_the_map() {
         // 100 × 50 cells of 0.4 m: 6 px per cell, a 600 × 300 px map area.
         let spec =
             GridSpec { width: 100, height: 50, resolution_m: 0.4, origin: Point2::default() };

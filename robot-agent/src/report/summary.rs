@@ -1,9 +1,9 @@
 //! The run summary (`metrics.json`) and the exploration curve (`coverage.csv`).
 
-use crate::decision::StageTimings;
-use crate::episode::{DoneReason, Episode};
 use crate::error::{Error, Result};
-use crate::guidance::GuidanceCounters;
+use fare_agent::decision::StageTimings;
+use fare_agent::episode::{DoneReason, Episode};
+use fare_agent::guidance::GuidanceCounters;
 use serde::Serialize;
 use std::io::Write;
 use std::path::Path;
@@ -90,7 +90,7 @@ pub struct RunSummary {
     /// Payloads on the robot's path key that did not decode (logged and dropped).
     pub link_bad_messages: u64,
     /// Liveliness changes, switches and rejections with their decision index.
-    pub guidance_events: Vec<crate::guidance::GuidanceEvent>,
+    pub guidance_events: Vec<fare_agent::guidance::GuidanceEvent>,
 }
 
 fn percentile(sorted: &[f64], p: f64) -> f64 {

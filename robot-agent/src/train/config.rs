@@ -2,7 +2,8 @@
 //! fully described by its file.
 
 use crate::error::{Error, Result};
-use crate::policy::NetConfig;
+use fare_agent::Error as AgentError;
+use fare_agent::policy::NetConfig;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -125,7 +126,7 @@ pub struct SacConfig {
     pub checkpoint_every: u64,
     /// Rollout threads beside the learner (0 = one per core).
     pub workers: usize,
-    /// Whether the critics read the ground truth ([`crate::policy::privileged`]).
+    /// Whether the critics read the ground truth ([`crate::train::privileged`]).
     pub privileged_critic: bool,
 }
 
@@ -147,19 +148,17 @@ pub struct RewardConfig {
 impl TrainConfig {
     /// Reads and checks a config file.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = fare_protocol::input::read_text(path, crate::config::MAX_CONFIG_BYTES)?;
+        let text = fare_protocol::input::read_text(path, fare_agent::config::MAX_CONFIG_BYTES)?;
         Self::parse(&text, &path.display().to_string())
     }
 
     /// Parses and checks config text; `name` labels errors.
     pub fn parse(text: &str, name: &str) -> Result<Self> {
-        let err = |key: &str, problem: String| Error::ConfigValue {
-            source_name: name.into(),
-            key: key.into(),
-            problem,
+        let err = |key: &str, problem: String| -> Error {
+            AgentError::ConfigValue { source_name: name.into(), key: key.into(), problem }.into()
         };
         let cfg: TrainConfig =
-            crate::config::deserialize_named(toml::Deserializer::new(text), name)?;
+            fare_protocol::config_file::from_toml(text).map_err(|e| AgentError::config(name, e))?;
         cfg.net.validate().map_err(|m| err("net", m))?;
         let positive = [
             ("window_m", cfg.window_m),

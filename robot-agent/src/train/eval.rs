@@ -14,13 +14,14 @@
 //! while it evaluates.
 
 use super::config::EvalConfig;
-use crate::episode::{DoneReason, Episode};
+use super::planner::{Trace, TrainingPlanner};
 use crate::error::Result;
-use crate::guidance::Follow;
-use crate::planner::rl::{RlPlanner, Trace};
-use crate::planner::{Planner, PlannerKind};
-use crate::policy::{Policy, PolicyModel};
-use crate::scenario::{Scenario, ScenarioSpec, WorldSource};
+use fare_agent::episode::{DoneReason, Episode};
+use fare_agent::guidance::Follow;
+use fare_agent::planner::rl::RlPlanner;
+use fare_agent::planner::{Planner, PlannerKind};
+use fare_agent::policy::{Policy, PolicyModel};
+use fare_agent::scenario::{Scenario, ScenarioSpec, WorldSource};
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
@@ -137,7 +138,7 @@ impl EvalSet {
         let trace: Trace = Arc::new(Mutex::new(Vec::new()));
         let planner = make(&s, trace.clone())?;
         let mut ep = Episode::new(s.world, &s.config, planner);
-        let done = ep.run_planned(|_| {})?;
+        let done = ep.run_planned(true, |_| {})?;
         let (deviation, traced) = match trace.lock() {
             Ok(t) => (t.iter().map(|s| s.deviation).sum::<f64>(), t.len()),
             Err(_) => (0.0, 0),
@@ -170,7 +171,7 @@ impl EvalSet {
     /// The greedy and guided planners on the set.
     pub fn baselines(&self) -> Result<Baselines> {
         let teacher = |kind: PlannerKind| {
-            move |s: &Scenario, _: Trace| kind.build_for(&s.world, &s.config, None)
+            move |s: &Scenario, _: Trace| Ok(kind.build_with(&s.config.planner, None)?)
         };
         Ok(Baselines {
             greedy: self.run(&teacher(PlannerKind::Greedy))?,
@@ -191,7 +192,7 @@ impl EvalSet {
             let device = device.clone();
             move |_: &Scenario, trace: Trace| -> Result<Box<dyn Planner>> {
                 let policy = Policy::from_model(model.clone(), device.clone());
-                Ok(Box::new(RlPlanner::new(policy, follow).recording(trace)))
+                Ok(Box::new(TrainingPlanner::recording(RlPlanner::new(policy, follow), trace)))
             }
         };
         let rl = self.run(&make(Follow::Local))?;

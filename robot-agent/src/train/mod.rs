@@ -5,8 +5,8 @@
 //! `worlds.seed_base` (and DungeonMaps from a folder, when given), half of them (by
 //! `worlds.reasoner_share`) with guideposts from the inline reasoner and the rest with local
 //! frontier guidance only, so the policy works in both modes. The planner that acts is the
-//! same [`RlPlanner`](crate::planner::rl::RlPlanner) that `explore` and `bench` run, with
-//! sampling on.
+//! same [`RlPlanner`](fare_agent::planner::rl::RlPlanner) that `explore` and `bench` run, with
+//! sampling on ([`planner::TrainingPlanner`]).
 //!
 //! Rollouts run on `sac.workers` threads beside the learner. Every `eval.every` episodes the
 //! policy is evaluated greedily on held-out worlds ([`eval`]) against the greedy and guided
@@ -22,8 +22,11 @@
 //! `models/policy.fpm` is this `best.fpm`).
 
 pub mod config;
+pub mod critic;
 pub mod curve;
 pub mod eval;
+pub mod planner;
+pub mod privileged;
 pub mod replay;
 pub mod rollout;
 pub mod sac;
@@ -31,9 +34,10 @@ pub mod sac;
 pub use config::{EMBEDDED_CONFIG, TrainConfig};
 
 use crate::error::{Error, Result};
-use crate::policy::{ModelMeta, Policy};
-use crate::scenario::{Scenario, ScenarioSpec, WorldSource, map_files};
+use crate::maps::map_files;
 use eval::{Baselines, EvalResult, EvalSet};
+use fare_agent::policy::{ModelMeta, Policy};
+use fare_agent::scenario::{Scenario, ScenarioSpec, WorldSource};
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -175,7 +179,7 @@ fn train_device() -> burn::prelude::Device {
     #[cfg(feature = "cuda")]
     let d = burn::prelude::Device::cuda(0);
     #[cfg(not(feature = "cuda"))]
-    let d = crate::policy::cpu();
+    let d = fare_agent::policy::cpu();
     d.autodiff()
 }
 
@@ -189,7 +193,6 @@ type Finished = Result<(u64, EpisodePlan, bool, Rollout)>;
 /// episode into gradient steps; episodes may therefore finish out of order, and a resumed run
 /// starts after the last episode of an unbroken run of finished ones.
 pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> {
-    let out = &opts.out;
     let maps = opts.maps.as_deref().map(map_files).transpose()?.unwrap_or_default();
     if cfg.eval.every > 0 && cfg.eval.maps > 0 && maps.len() <= cfg.eval.maps {
         return Err(Error::Argument {
@@ -203,48 +206,15 @@ pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> 
     }
     let held_out = if cfg.eval.every > 0 { cfg.eval.maps.min(maps.len()) } else { 0 };
     let (train_maps, eval_maps) = maps.split_at(maps.len() - held_out);
-    let ck = out.join("checkpoint");
-    let (mut learner, csv_path) = open_run(cfg, out, &ck)?;
-    let total = cfg.imitation.episodes + cfg.sac.episodes;
-    let first = learner.state.episodes;
-    let last = opts.max_episodes.map_or(total, |m| total.min(first + m));
-    let bar = if opts.quiet { ProgressBar::hidden() } else { ProgressBar::new(total) };
-    bar.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} episodes  {msg}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    bar.set_position(first);
-    let meta = |l: &Learner| ModelMeta {
-        net: cfg.net,
-        window_m: cfg.window_m,
-        episodes: l.state.episodes,
-        updates: l.state.updates,
-        note: format!("robot-agent train --config {}", opts.config_name),
-    };
-    let evals = EvalSet::new(&cfg.eval, eval_maps)?;
-    // Every `eval.every` episodes, and once at the end of the warm-up: the imitated teacher
-    // is then the candidate a SAC checkpoint has to beat.
-    let eval_due = |done: u64| {
-        cfg.eval.every > 0
-            && !evals.is_empty()
-            && (done.is_multiple_of(cfg.eval.every) || done == cfg.imitation.episodes)
-    };
-    let baselines = match (first + 1..=last).any(&eval_due) {
-        true => Some(evals.baselines()?),
-        false => None,
-    };
-    let mut best = read_best(out);
-    // The replay buffer is not checkpointed: a resumed run refills it before SAC steps.
-    let mut replay = Replay::new(cfg.sac.buffer);
-    let mut logs = Vec::new();
-    let started = Instant::now();
+    let mut run = Run::open(cfg, opts, eval_maps)?;
     let workers = match cfg.sac.workers {
         0 => crate::parallel::cores(),
         n => n,
     };
-    let published = Mutex::new(learner.model(meta(&learner)));
-    let next = AtomicU64::new(first);
-    let policy_device = learner.device().clone().without_autodiff();
+    let published = Mutex::new(run.model());
+    let next = AtomicU64::new(run.first);
+    let policy_device = run.learner.device().clone().without_autodiff();
+    let (first, last) = (run.first, run.last);
     std::thread::scope(|scope| -> Result<()> {
         // Bounded: rollouts wait for a learner that is behind rather than act on a stale policy.
         let (tx, rx) = mpsc::sync_channel::<Finished>(workers);
@@ -269,106 +239,221 @@ pub fn train(cfg: &TrainConfig, opts: &TrainOptions) -> Result<Vec<EpisodeLog>> 
             });
         }
         drop(tx);
-        let mut finished = std::collections::BTreeSet::new();
-        let mut unbroken = first;
         for (received, msg) in (1u64..).zip(rx) {
-            let (e, plan, follow, r) = msg?;
-            for t in &r.transitions {
-                replay.push(t.clone());
-            }
-            let mut rng =
-                ChaCha8Rng::seed_from_u64(cfg.seed ^ e.wrapping_mul(0x9E37_79B9_7F4A_7C15));
-            let imitation = e < cfg.imitation.episodes;
-            let stats = learn(
-                cfg,
-                &mut learner,
-                &replay,
-                &mut rng,
-                imitation,
-                aux_weight(cfg, e),
-                r.decisions,
-            );
-            finished.insert(e);
-            while finished.remove(&unbroken) {
-                unbroken += 1;
-            }
-            learner.state.episodes = unbroken;
+            run.learn_from(msg?, received)?;
             if let Ok(mut m) = published.lock() {
-                *m = learner.model(meta(&learner));
+                *m = run.model();
             }
-            let log = EpisodeLog {
-                episode: e,
-                phase: if imitation { "imitation" } else { "sac" },
-                world: plan.name,
-                size: plan.size,
-                seed: plan.seed,
-                mode: if follow { "fare" } else { "rl" },
-                ret: r.ret,
-                distance_m: r.distance_m,
-                decisions: r.decisions,
-                done: r.done.name(),
-                mean_deviation: r.mean_deviation,
-                stats,
-                alpha: learner.state.log_alpha.exp(),
-                wall_s: started.elapsed().as_secs_f64(),
-            };
-            append(&csv_path, &log.csv_row())?;
-            let per_min = received as f64 / (started.elapsed().as_secs_f64() / 60.0).max(1e-9);
-            bar.inc(1);
-            bar.set_message(format!(
-                "{per_min:.1} episodes/min  {} {} {:.0} m ret {:.1} H {:.2}",
-                log.phase, log.mode, log.distance_m, log.ret, log.stats.entropy
-            ));
-            tracing::debug!(?log, "episode");
-            logs.push(log);
             let done = first + received;
             if done.is_multiple_of(cfg.sac.checkpoint_every) || done == last {
-                save(&learner, &ck, out, &meta(&learner), &csv_path)?;
+                run.save()?;
             }
-            if let (true, Some(base)) = (eval_due(done), &baselines) {
-                let model = learner.model(meta(&learner));
-                let result = evals.evaluate(&model, &policy_device, base)?;
-                let row =
-                    eval_row(done, &cfg.eval.size, &result, base, started.elapsed().as_secs_f64());
-                append(&csv_path, &row)?;
-                let line = format!(
-                    "eval after {done} episodes: rl {:.1} m (greedy {:.1}), fare {:.1} m (guided {:.1}), score {}{}",
-                    result.rl.mean_m(),
-                    base.greedy.mean_m(),
-                    result.fare.mean_m(),
-                    base.guided.mean_m(),
-                    result.score.map_or("incomplete".into(), |s| format!("{s:.4}")),
-                    if result.eligible { "" } else { " (longer than a teacher)" },
-                );
-                tracing::info!("{line}");
-                match (opts.quiet, bar.is_hidden()) {
-                    (true, _) => {}
-                    (false, true) => eprintln!("{line}"),
-                    (false, false) => bar.println(line),
-                }
-                // The warm-up's copy of the teachers is the first best; a SAC checkpoint
-                // replaces it only when it is no longer than the teachers and scores better.
-                let warm_up = done == cfg.imitation.episodes && best.is_none();
-                if warm_up {
-                    model.save(&out.join("warmup.fpm"))?;
-                }
-                if let Some(score) = result.score
-                    && (warm_up || (result.eligible && best.is_none_or(|b| score < b)))
-                {
-                    best = Some(score);
-                    model.save(&out.join("best.fpm"))?;
-                    let note = format!("{score}\n{done}\n");
-                    std::fs::write(out.join("best.txt"), note).map_err(|e| Error::write(out, e))?;
-                }
-                curve::draw(&csv_path, &out.join("learning_curve.png"))?;
+            if run.eval_due(done) {
+                run.evaluate(done, &policy_device)?;
             }
         }
         Ok(())
     })?;
-    save(&learner, &ck, out, &meta(&learner), &csv_path)?;
-    bar.finish_and_clear();
+    run.save()?;
+    run.bar.finish_and_clear();
+    let mut logs = run.logs;
     logs.sort_by_key(|l| l.episode);
     Ok(logs)
+}
+
+/// One invocation of the training: the learner and what it writes and keeps.
+struct Run<'a> {
+    cfg: &'a TrainConfig,
+    opts: &'a TrainOptions,
+    learner: Learner,
+    /// `train.csv`.
+    csv: PathBuf,
+    /// The checkpoint folder.
+    ck: PathBuf,
+    /// The first episode of this invocation, and one past its last.
+    first: u64,
+    last: u64,
+    bar: ProgressBar,
+    evals: EvalSet,
+    /// The teachers on the held-out set, when an evaluation is due in this invocation.
+    baselines: Option<Baselines>,
+    /// The best held-out score so far (of this or an earlier invocation).
+    best: Option<f64>,
+    /// Not checkpointed: a resumed run refills it before SAC steps.
+    replay: Replay,
+    /// Finished episodes not yet part of an unbroken run from the start.
+    finished: std::collections::BTreeSet<u64>,
+    logs: Vec<EpisodeLog>,
+    started: Instant,
+}
+
+impl<'a> Run<'a> {
+    /// The output folder, the learner (resumed from its checkpoint when there is one), the
+    /// progress bar, the held-out set and the teachers' distances on it.
+    fn open(cfg: &'a TrainConfig, opts: &'a TrainOptions, eval_maps: &[PathBuf]) -> Result<Self> {
+        let out = &opts.out;
+        let ck = out.join("checkpoint");
+        let (learner, csv) = open_run(cfg, out, &ck)?;
+        let total = cfg.imitation.episodes + cfg.sac.episodes;
+        let first = learner.state.episodes;
+        let last = opts.max_episodes.map_or(total, |m| total.min(first + m));
+        let bar = if opts.quiet { ProgressBar::hidden() } else { ProgressBar::new(total) };
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:40}] {pos}/{len} episodes  {msg}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        bar.set_position(first);
+        let mut run = Self {
+            cfg,
+            opts,
+            learner,
+            csv,
+            ck,
+            first,
+            last,
+            bar,
+            evals: EvalSet::new(&cfg.eval, eval_maps)?,
+            baselines: None,
+            best: read_best(out),
+            replay: Replay::new(cfg.sac.buffer),
+            finished: std::collections::BTreeSet::new(),
+            logs: Vec::new(),
+            started: Instant::now(),
+        };
+        if (first + 1..=last).any(|d| run.eval_due(d)) {
+            run.baselines = Some(run.evals.baselines()?);
+        }
+        Ok(run)
+    }
+
+    /// Every `eval.every` episodes, and once at the end of the warm-up: the imitated teacher
+    /// is then the candidate a SAC checkpoint has to beat.
+    fn eval_due(&self, done: u64) -> bool {
+        let e = &self.cfg.eval;
+        e.every > 0
+            && !self.evals.is_empty()
+            && (done.is_multiple_of(e.every) || done == self.cfg.imitation.episodes)
+    }
+
+    /// The model file's metadata now.
+    fn meta(&self) -> ModelMeta {
+        ModelMeta {
+            net: self.cfg.net,
+            window_m: self.cfg.window_m,
+            episodes: self.learner.state.episodes,
+            updates: self.learner.state.updates,
+            note: format!("robot-agent train --config {}", self.opts.config_name),
+        }
+    }
+
+    /// The current policy with its metadata.
+    fn model(&self) -> fare_agent::policy::PolicyModel {
+        self.learner.model(self.meta())
+    }
+
+    /// Checkpoint, `policy.fpm` and the learning curve.
+    fn save(&self) -> Result<()> {
+        save(&self.learner, &self.ck, &self.opts.out, &self.meta(), &self.csv)
+    }
+
+    /// The `received`-th finished episode: into the replay buffer, then its gradient steps,
+    /// its `train.csv` row and the progress bar.
+    fn learn_from(
+        &mut self,
+        (e, plan, follow, r): (u64, EpisodePlan, bool, Rollout),
+        received: u64,
+    ) -> Result<()> {
+        let cfg = self.cfg;
+        for t in &r.transitions {
+            self.replay.push(t.clone());
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed ^ e.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        let imitation = e < cfg.imitation.episodes;
+        let stats = learn(
+            cfg,
+            &mut self.learner,
+            &self.replay,
+            &mut rng,
+            imitation,
+            aux_weight(cfg, e),
+            r.decisions,
+        );
+        self.finished.insert(e);
+        let mut unbroken = self.learner.state.episodes.max(self.first);
+        while self.finished.remove(&unbroken) {
+            unbroken += 1;
+        }
+        self.learner.state.episodes = unbroken;
+        let log = EpisodeLog {
+            episode: e,
+            phase: if imitation { "imitation" } else { "sac" },
+            world: plan.name,
+            size: plan.size,
+            seed: plan.seed,
+            mode: if follow { "fare" } else { "rl" },
+            ret: r.ret,
+            distance_m: r.distance_m,
+            decisions: r.decisions,
+            done: r.done.name(),
+            mean_deviation: r.mean_deviation,
+            stats,
+            alpha: self.learner.state.log_alpha.exp(),
+            wall_s: self.started.elapsed().as_secs_f64(),
+        };
+        append(&self.csv, &log.csv_row())?;
+        let per_min = received as f64 / (self.started.elapsed().as_secs_f64() / 60.0).max(1e-9);
+        self.bar.inc(1);
+        self.bar.set_message(format!(
+            "{per_min:.1} episodes/min  {} {} {:.0} m ret {:.1} H {:.2}",
+            log.phase, log.mode, log.distance_m, log.ret, log.stats.entropy
+        ));
+        tracing::debug!(?log, "episode");
+        self.logs.push(log);
+        Ok(())
+    }
+
+    /// The held-out evaluation after `done` episodes: its `train.csv` row and line, and the
+    /// best policy kept (see the module docs).
+    fn evaluate(&mut self, done: u64, device: &burn::prelude::Device) -> Result<()> {
+        let Some(base) = &self.baselines else { return Ok(()) };
+        let out = &self.opts.out;
+        let model = self.model();
+        let result = self.evals.evaluate(&model, device, base)?;
+        let wall = self.started.elapsed().as_secs_f64();
+        append(&self.csv, &eval_row(done, &self.cfg.eval.size, &result, base, wall))?;
+        let line = format!(
+            "eval after {done} episodes: rl {:.1} m (greedy {:.1}), fare {:.1} m (guided {:.1}), score {}{}",
+            result.rl.mean_m(),
+            base.greedy.mean_m(),
+            result.fare.mean_m(),
+            base.guided.mean_m(),
+            result.score.map_or("incomplete".into(), |s| format!("{s:.4}")),
+            if result.eligible { "" } else { " (longer than a teacher)" },
+        );
+        tracing::info!("{line}");
+        match (self.opts.quiet, self.bar.is_hidden()) {
+            (true, _) => {}
+            (false, true) => eprintln!("{line}"),
+            (false, false) => self.bar.println(line),
+        }
+        // The warm-up's copy of the teachers is the first best; a SAC checkpoint replaces it
+        // only when it is no longer than the teachers and scores better.
+        let warm_up = done == self.cfg.imitation.episodes && self.best.is_none();
+        if warm_up {
+            model.save(&out.join("warmup.fpm"))?;
+        }
+        if let Some(score) = result.score
+            && (warm_up || (result.eligible && self.best.is_none_or(|b| score < b)))
+        {
+            self.best = Some(score);
+            model.save(&out.join("best.fpm"))?;
+            let note = format!("{score}\n{done}\n");
+            std::fs::write(out.join("best.txt"), note).map_err(|e| Error::write(out, e))?;
+        }
+        curve::draw(&self.csv, &out.join("learning_curve.png"))
+    }
 }
 
 /// Checkpoint, `policy.fpm` and the learning curve.

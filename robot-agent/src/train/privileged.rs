@@ -7,8 +7,8 @@
 //! it must guess from frontier shapes. Only the actor ships: these features are never an
 //! input of a planner's decision.
 
-use crate::graph::NodeId;
-use crate::world_model::PlanView;
+use fare_agent::graph::NodeId;
+use fare_agent::world_model::PlanView;
 use fare_sim::{CellIndex, GridSpec, World};
 use std::sync::Arc;
 

@@ -1,6 +1,6 @@
 //! The replay buffer: a FIFO of transitions, sampled uniformly.
 
-use crate::policy::Observation;
+use fare_agent::policy::Observation;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use std::collections::VecDeque;

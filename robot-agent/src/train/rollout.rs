@@ -2,14 +2,16 @@
 //! recording, then the recorded decisions turned into rewarded transitions.
 
 use super::config::RewardConfig;
+use super::planner::{Trace, TrainingPlanner};
+use super::privileged::Privileged;
 use super::replay::Transition;
-use crate::config::AgentConfig;
-use crate::episode::{DoneReason, Episode};
-use crate::error::Result;
-use crate::guidance::Follow;
-use crate::planner::rl::{RlPlanner, Trace};
-use crate::policy::deviation::deviation_reward;
-use crate::policy::{Policy, Privileged};
+use crate::error::{Error, Result};
+use fare_agent::config::AgentConfig;
+use fare_agent::episode::{DoneReason, Episode};
+use fare_agent::guidance::Follow;
+use fare_agent::planner::rl::RlPlanner;
+use fare_agent::policy::Policy;
+use fare_agent::policy::deviation::deviation_reward;
 use fare_sim::World;
 use rand_chacha::ChaCha8Rng;
 use std::collections::HashSet;
@@ -58,8 +60,7 @@ pub fn rollout(
     let trace: Trace = Arc::new(Mutex::new(Vec::new()));
     // The same guideposts as the `fare` and `rl` planners (one definition, `guidance`).
     let follow = if follow_reasoner { Follow::Path } else { Follow::Local };
-    let mut planner = RlPlanner::new(policy, follow)
-        .for_training(rng, trace.clone())
+    let mut planner = TrainingPlanner::sampling(RlPlanner::new(policy, follow), rng, trace.clone())
         .teacher_forcing(acting == Acting::Teacher);
     if privileged {
         planner = planner.with_privileged(Privileged::new(&world, cfg.utility_range_m));
@@ -67,11 +68,11 @@ pub fn rollout(
     let mut ep = Episode::new(world, cfg, Box::new(planner));
     // After every step: the frontier points the last decision saw and the distance so far.
     let mut after: Vec<(HashSet<(i64, i64)>, f64)> = Vec::new();
-    let done = ep.run_planned(|e| {
+    let done = ep.run_planned(true, |e| {
         let pts = e.agent.model.frontiers.points().map(|c| (c.x, c.y)).collect();
         after.push((pts, e.sim.metrics().distance_m));
     })?;
-    let steps = std::mem::take(&mut *trace.lock().map_err(|_| crate::error::Error::TracePoisoned)?);
+    let steps = std::mem::take(&mut *trace.lock().map_err(|_| Error::TracePoisoned)?);
     let distance_m = ep.sim.metrics().distance_m;
     // `after[t]` follows decision t (the last entry may follow no decision when the episode
     // ended by coverage). A transition t is rewarded with the distance of its move and the

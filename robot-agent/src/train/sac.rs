@@ -2,17 +2,18 @@
 //! hard-copied targets, a policy over the neighbour slots, automatic entropy temperature
 //! aiming at a fraction of log |A| over the valid neighbours — and the imitation loss, alone
 //! in the warm-up and as a decaying auxiliary term after it. The critics may be privileged
-//! (cao2024deep): they read the ground-truth features of [`crate::policy::privileged`] that
+//! (cao2024deep): they read the ground-truth features of [`crate::train::privileged`] that
 //! the actor never sees.
 
 use super::config::SacConfig;
+use super::critic::{QNet, critic_batch};
 use super::replay::Transition;
 use crate::error::{Error, Result};
-use crate::policy::{Batch, ModelMeta, NetConfig, PolicyModel, PolicyNet, QNet};
 use burn::grad_clipping::GradientClippingConfig;
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::prelude::*;
+use fare_agent::policy::{Batch, ModelMeta, NetConfig, PolicyModel, PolicyNet};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -126,8 +127,8 @@ impl Learner {
         let truth: Vec<&[f32]> = batch.iter().map(|t| t.privileged.as_ref()).collect();
         let next_truth: Vec<&[f32]> = batch.iter().map(|t| t.next_privileged.as_ref()).collect();
         Batches {
-            critic: Batch::with_privileged(&obs, &truth, &self.device),
-            next_critic: Batch::with_privileged(&next, &next_truth, &self.device),
+            critic: critic_batch(&obs, &truth, &self.device),
+            next_critic: critic_batch(&next, &next_truth, &self.device),
             actor,
             next_actor,
         }

@@ -131,7 +131,7 @@ mod tests {
     use fare_sim::{GridSpec, OccupancyGrid, Point2, Truth};
 
     #[test]
-    fn issue_12_a_beam_stopped_by_unknown_territory_kills_its_frontier() {
+    fn a_beam_stopped_by_unknown_territory_kills_its_frontier() {
         // Unknown territory from column 20 on: beams stop there without a return; the belief
         // marks the cell they stopped at occupied, so no frontier faces it.
         let spec = GridSpec { width: 30, height: 30, resolution_m: 0.4, origin: Point2::default() };

@@ -43,7 +43,7 @@ mod tests {
     }
 
     #[test]
-    fn issue_12_motion_keeps_the_body_off_walls_and_sight_does_not() {
+    fn motion_keeps_the_body_off_walls_and_sight_does_not() {
         // At 0.2 m cells the 8 neighbours count: a segment along row 4, next to the wall,
         // is in sight but not passable; along row 3 it is both.
         let b = belief(0.2);

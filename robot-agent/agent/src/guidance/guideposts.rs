@@ -181,7 +181,7 @@ mod tests {
     }
 
     #[test]
-    fn issue_14_only_the_path_planners_follow_the_target() {
+    fn only_the_path_planners_follow_the_target() {
         let mut x = explored_episode("indoor", 30);
         x.ep.agent.model.refresh_global();
         let view = plan_view(&x);

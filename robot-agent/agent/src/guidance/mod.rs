@@ -36,16 +36,67 @@ pub enum Mode {
     Fallback,
 }
 
+/// What happened to the guidance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EventKind {
+    /// The reasoner's liveliness token appeared.
+    ReasonerAlive,
+    /// The reasoner's liveliness token went.
+    ReasonerLost,
+    /// A usable reasoner path steers the decisions from now on.
+    SwitchToGuided,
+    /// Local frontier guidance steers the decisions from now on.
+    SwitchToFallback,
+    /// A path was refused (invalid for the graph it answers, or answering an unknown graph).
+    PathRejected,
+}
+
+impl EventKind {
+    /// The name in logs, recordings and `metrics.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            EventKind::ReasonerAlive => "reasoner_alive",
+            EventKind::ReasonerLost => "reasoner_lost",
+            EventKind::SwitchToGuided => "switch_to_guided",
+            EventKind::SwitchToFallback => "switch_to_fallback",
+            EventKind::PathRejected => "path_rejected",
+        }
+    }
+}
+
 /// Something that happened to the guidance, with the decision it happened in.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct GuidanceEvent {
     /// Decision index (0-based) during which it happened.
     pub decision: u64,
-    /// `reasoner_alive`, `reasoner_lost`, `switch_to_guided`, `switch_to_fallback`,
-    /// `path_rejected`.
-    pub event: &'static str,
+    /// What happened.
+    pub event: EventKind,
     /// Why (for switches and rejections).
     pub reason: String,
+}
+
+/// Why no reasoner path steers a decision: the verdict of a fallback decision.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum Unusable {
+    /// The reasoner's liveliness token is not there.
+    #[error("reasoner not alive")]
+    ReasonerNotAlive,
+    /// No valid path has arrived yet.
+    #[error("no path from the reasoner yet")]
+    NoPath,
+    /// The path is older than the staleness bounds.
+    #[error(transparent)]
+    Stale(#[from] Staleness),
+    /// The path has no node.
+    #[error("empty path")]
+    EmptyPath,
+    /// The path's target global node is not in the current global graph.
+    #[error("target global node {0} no longer exists")]
+    TargetGone(u32),
+    /// The path's target global node has nothing left to explore.
+    #[error("target global node {0} is explored")]
+    TargetExplored(u32),
 }
 
 /// Decision counts per mode and path bookkeeping.
@@ -127,8 +178,8 @@ impl Guidance {
         self.decision
     }
 
-    fn event(&mut self, event: &'static str, reason: String) {
-        tracing::info!(decision = self.decision, event, %reason, "guidance");
+    fn event(&mut self, event: EventKind, reason: String) {
+        tracing::info!(decision = self.decision, event = event.name(), %reason, "guidance");
         self.events.push(GuidanceEvent { decision: self.decision, event, reason });
     }
 
@@ -136,7 +187,8 @@ impl Guidance {
     pub fn set_reasoner_alive(&mut self, alive: bool) {
         if alive != self.alive {
             self.alive = alive;
-            self.event(if alive { "reasoner_alive" } else { "reasoner_lost" }, String::new());
+            let kind = if alive { EventKind::ReasonerAlive } else { EventKind::ReasonerLost };
+            self.event(kind, String::new());
         }
     }
 
@@ -154,14 +206,14 @@ impl Guidance {
         let Some(graph) = self.published.iter().find(|g| g.header.seq == msg.graph_seq) else {
             self.counters.paths_rejected += 1;
             self.event(
-                "path_rejected",
+                EventKind::PathRejected,
                 format!("answers graph {} which this robot no longer holds", msg.graph_seq),
             );
             return;
         };
         if let Err(e) = check_path_against_graph(&msg, graph) {
             self.counters.paths_rejected += 1;
-            self.event("path_rejected", e.to_string());
+            self.event(EventKind::PathRejected, e.to_string());
             return;
         }
         self.counters.paths_received += 1;
@@ -193,27 +245,31 @@ impl Guidance {
                 Ok(t) => format!("following the reasoner's path to global node {}", t.0),
                 Err(r) => r.to_string(),
             };
-            self.event(
-                if want == Mode::Guided { "switch_to_guided" } else { "switch_to_fallback" },
-                reason,
-            );
+            let kind = match want {
+                Mode::Guided => EventKind::SwitchToGuided,
+                Mode::Fallback => EventKind::SwitchToFallback,
+            };
+            self.event(kind, reason);
         }
         verdict.ok()
     }
 
-    fn usable(&self, global: Option<&GlobalGraph>, now: Duration) -> Result<GlobalId, String> {
+    /// The target of the path to follow at `now`, or why there is none.
+    pub fn usable(
+        &self,
+        global: Option<&GlobalGraph>,
+        now: Duration,
+    ) -> Result<GlobalId, Unusable> {
         if !self.alive {
-            return Err("reasoner not alive".into());
+            return Err(Unusable::ReasonerNotAlive);
         }
-        let Some(p) = &self.path else { return Err("no path from the reasoner yet".into()) };
+        let Some(p) = &self.path else { return Err(Unusable::NoPath) };
         let age = now.saturating_sub(p.at);
-        self.cfg.check(age, self.decision - p.decision).map_err(|s| s.to_string())?;
-        let target = GlobalId(*p.msg.nodes.last().ok_or("empty path")?);
-        let node = global
-            .and_then(|g| g.node(target))
-            .ok_or_else(|| format!("target global node {} no longer exists", target.0))?;
+        self.cfg.check(age, self.decision - p.decision)?;
+        let target = GlobalId(*p.msg.nodes.last().ok_or(Unusable::EmptyPath)?);
+        let node = global.and_then(|g| g.node(target)).ok_or(Unusable::TargetGone(target.0))?;
         if node.explored {
-            return Err(format!("target global node {} is explored", target.0));
+            return Err(Unusable::TargetExplored(target.0));
         }
         Ok(target)
     }

@@ -2,21 +2,29 @@
 //! `/pose`), waypoints out (`fare/<robot>/waypoint`). A payload that does not decode is
 //! logged, counted and dropped.
 
-use super::{IoReport, Observation, RobotIo};
+use super::{IoReport, RobotIo, RobotReading};
 use crate::error::{Error, Result};
 use fare_protocol::{Header, MapUpdateMsg, PoseMsg, WaypointMsg, decode, encode, keys};
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
 use std::time::{Duration, Instant};
 use zenoh::Wait;
-use zenoh::handlers::FifoChannelHandler;
 use zenoh::pubsub::Subscriber;
-use zenoh::sample::Sample;
+
+/// A payload from the robot, as it arrived.
+enum Incoming {
+    Map(Vec<u8>),
+    Pose(Vec<u8>),
+}
 
 /// The robot's body as seen over Zenoh.
 pub struct FareRobot {
     session: zenoh::Session,
     robot: String,
-    maps: Subscriber<FifoChannelHandler<Sample>>,
-    poses: Subscriber<FifoChannelHandler<Sample>>,
+    /// Map updates and poses, in arrival order, through one channel: one blocking receive
+    /// waits for either.
+    incoming: Receiver<Incoming>,
+    _subscribers: [Subscriber<()>; 2],
+    latest_map: Option<MapUpdateMsg>,
     latest_pose: Option<PoseMsg>,
     /// Payloads that failed to decode.
     pub bad_messages: u64,
@@ -34,68 +42,80 @@ impl std::fmt::Debug for FareRobot {
 impl FareRobot {
     /// Subscribes to the robot's map and pose keys.
     pub fn open(session: zenoh::Session, robot: &str) -> Result<Self> {
-        let sub = |k: String| {
+        let (tx, incoming) = mpsc::channel();
+        let sub = |k: String, wrap: fn(Vec<u8>) -> Incoming| {
+            let tx = tx.clone();
             session
                 .declare_subscriber(k)
+                .callback(move |s| {
+                    // The receiver is gone only once the robot face is dropped.
+                    let _ = tx.send(wrap(s.payload().to_bytes().into_owned()));
+                })
                 .wait()
                 .map_err(|source| Error::Zenoh { action: "subscribing to the robot", source })
         };
+        let maps = sub(keys::map(robot), Incoming::Map)?;
+        let poses = sub(keys::pose(robot), Incoming::Pose)?;
         Ok(Self {
-            maps: sub(keys::map(robot))?,
-            poses: sub(keys::pose(robot))?,
             session: session.clone(),
             robot: robot.into(),
+            incoming,
+            _subscribers: [maps, poses],
+            latest_map: None,
             latest_pose: None,
             bad_messages: 0,
         })
     }
 
-    fn drain_poses(&mut self) {
-        while let Ok(Some(s)) = self.poses.try_recv() {
-            match decode::<PoseMsg>(&s.payload().to_bytes()) {
+    /// Decodes one payload into the newest map or pose; refuses (logs, counts) what does not
+    /// decode or names another robot.
+    fn take(&mut self, msg: Incoming) {
+        match msg {
+            Incoming::Map(bytes) => match decode::<MapUpdateMsg>(&bytes) {
+                Ok(m) if m.header.robot_id == self.robot => self.latest_map = Some(m),
+                Ok(_) => self.bad_messages += 1,
+                Err(e) => {
+                    self.bad_messages += 1;
+                    tracing::warn!("rejected map update: {e}");
+                }
+            },
+            Incoming::Pose(bytes) => match decode::<PoseMsg>(&bytes) {
                 Ok(p) if p.header.robot_id == self.robot => self.latest_pose = Some(p),
                 Ok(_) => self.bad_messages += 1,
                 Err(e) => {
                     self.bad_messages += 1;
                     tracing::warn!("rejected pose: {e}");
                 }
-            }
+            },
         }
     }
 
-    /// The newest map update and a pose at least as new, waiting up to `timeout`.
+    /// The newest map update and a pose at least as new, waiting up to `timeout`; a map is
+    /// handed out once.
     fn next_pair(&mut self, timeout: Duration) -> Option<(MapUpdateMsg, PoseMsg)> {
-        let t0 = Instant::now();
-        let mut map: Option<MapUpdateMsg> = None;
+        let deadline = Instant::now() + timeout;
         loop {
-            // Take the newest map that decodes.
-            while let Ok(Some(s)) = self.maps.try_recv() {
-                match decode::<MapUpdateMsg>(&s.payload().to_bytes()) {
-                    Ok(m) if m.header.robot_id == self.robot => map = Some(m),
-                    Ok(_) => self.bad_messages += 1,
-                    Err(e) => {
-                        self.bad_messages += 1;
-                        tracing::warn!("rejected map update: {e}");
-                    }
-                }
+            while let Ok(msg) = self.incoming.try_recv() {
+                self.take(msg);
             }
-            self.drain_poses();
-            if let (Some(m), Some(p)) = (&map, &self.latest_pose)
+            if let (Some(m), Some(p)) = (&self.latest_map, &self.latest_pose)
                 && p.header.seq >= m.header.seq
             {
-                return Some((m.clone(), p.clone()));
+                let pose = p.clone();
+                return self.latest_map.take().map(|m| (m, pose));
             }
-            if t0.elapsed() >= timeout {
-                return None;
+            let left = deadline.saturating_duration_since(Instant::now());
+            match self.incoming.recv_timeout(left) {
+                Ok(msg) => self.take(msg),
+                Err(RecvTimeoutError::Timeout | RecvTimeoutError::Disconnected) => return None,
             }
-            std::thread::sleep(Duration::from_millis(1));
         }
     }
 }
 
 impl RobotIo for FareRobot {
-    fn next(&mut self, timeout: Duration) -> Option<Observation> {
-        self.next_pair(timeout).map(|(map, pose)| Observation { map, pose })
+    fn next(&mut self, timeout: Duration) -> Option<RobotReading> {
+        self.next_pair(timeout).map(|(map, pose)| RobotReading { map, pose })
     }
 
     fn send_goal(&mut self, seq: u64, node: u32, x: f64, y: f64) -> Result<()> {

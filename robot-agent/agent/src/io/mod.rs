@@ -3,16 +3,15 @@
 //!
 //! In simulation the decision loop drives the in-process [`fare_sim::Simulator`] directly
 //! ([`crate::episode`]); on a robot, a [`RobotIo`] gives the loop the newest map and pose and
-//! takes its goals. [`FareRobot`] (`--io fare`) speaks FARE's own bincode messages on
-//! `fare/<robot>/map`, `/pose` and `/waypoint`; [`Ros2Robot`] (`--io ros2`) is a ROS 2 node
-//! over rmw_zenoh (`/map`, TF, `/goal_pose`, RViz markers). The `sim` binary plays the robot
-//! for either face ([`sim_body`]).
+//! takes its goals ([`crate::run`]). [`FareRobot`] (`--io fare`) speaks FARE's own bincode
+//! messages on `fare/<robot>/map`, `/pose` and `/waypoint`; [`Ros2Robot`] (`--io ros2`) is a
+//! ROS 2 node over rmw_zenoh (`/map`, TF, `/goal_pose`, RViz markers). The lab's `sim` binary
+//! plays the robot for either face.
 
 pub mod fare;
 pub mod record;
 pub mod ros2;
 pub mod ros2_config;
-pub mod sim_body;
 pub mod visual;
 
 pub use fare::FareRobot;
@@ -20,14 +19,15 @@ pub use ros2::Ros2Robot;
 pub use ros2_config::Ros2Config;
 
 use crate::decision::Agent;
-use crate::error::Result;
-use clap::ValueEnum;
+use crate::error::{Error, Result};
 use fare_protocol::{MapUpdateMsg, PoseMsg};
 use serde::Serialize;
+use std::fmt;
+use std::str::FromStr;
 use std::time::Duration;
 
 /// Which face the robot's body shows (`--io`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum IoKind {
     /// FARE's bincode messages on `fare/<robot>/…` (a hand-written bridge, or `sim`).
     #[default]
@@ -37,10 +37,41 @@ pub enum IoKind {
     Ros2,
 }
 
+impl IoKind {
+    /// Both faces, in the order `--help` lists them.
+    pub const ALL: [IoKind; 2] = [IoKind::Fare, IoKind::Ros2];
+
+    /// The name on the command line and in metrics.
+    pub fn name(self) -> &'static str {
+        match self {
+            IoKind::Fare => "fare",
+            IoKind::Ros2 => "ros2",
+        }
+    }
+}
+
+impl FromStr for IoKind {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == s).ok_or_else(|| Error::UnknownName {
+            what: "robot face",
+            name: s.into(),
+            known: "fare, ros2".into(),
+        })
+    }
+}
+
+impl fmt::Display for IoKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// What a decision reads from the robot: the newest map (in FARE's internal form, the same
 /// for both faces, so map handling lands once) and a pose resolved in the map's frame.
 #[derive(Debug, Clone)]
-pub struct Observation {
+pub struct RobotReading {
     /// The occupancy map.
     pub map: MapUpdateMsg,
     /// The robot's pose in the map frame.
@@ -93,7 +124,7 @@ pub struct IoReport {
 pub trait RobotIo {
     /// The next observation to decide on, waiting up to `timeout`; `None` when the robot
     /// stayed silent (or sent nothing usable) that long.
-    fn next(&mut self, timeout: Duration) -> Option<Observation>;
+    fn next(&mut self, timeout: Duration) -> Option<RobotReading>;
 
     /// Sends the robot to viewpoint `node` at (x, y) metres in the map frame, answering the
     /// observation whose map carried `seq`.
@@ -114,7 +145,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn issue_12_a_fine_slam_grid_is_pooled_like_a_map_file() {
+    fn a_fine_slam_grid_is_pooled_like_a_map_file() {
         // 16 × 8 cells of 0.05 m: the left 0.4 m block free but for one occupied cell, the
         // right one mostly unknown → one occupied and one unknown cell of 0.4 m.
         let mut cells = vec![0i8; 128];

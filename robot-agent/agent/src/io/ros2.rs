@@ -7,12 +7,12 @@
 //!
 //! [`Ros2Inputs`] is the wire-free half: it takes decoded messages, checks them and turns a
 //! grid into the same [`MapUpdateMsg`] `--io fare` receives (so map handling lands once for
-//! both faces), and answers an [`Observation`] only with a pose it could resolve. Every
+//! both faces), and answers an [`RobotReading`] only with a pose it could resolve. Every
 //! refusal — a bad grid, a bad transform, a pose it cannot resolve or that is stale — is
 //! logged with its reason and counted in [`Ros2Counters`] (`metrics.json`), never a panic.
 
 use super::ros2_config::{PoseSource, Ros2Config};
-use super::{IoReport, Observation, RobotIo, visual};
+use super::{IoReport, RobotIo, RobotReading, visual};
 use crate::decision::Agent;
 use crate::error::Result;
 use fare_protocol::{Header as FareHeader, MapUpdateMsg, Message, Point as FarePoint, PoseMsg};
@@ -55,6 +55,104 @@ impl From<SubscriptionStats> for SampleCounts {
     }
 }
 
+/// Why the ROS 2 face refused an input, or could not resolve the robot's pose: what it counts
+/// by [`reason`](Refusal::reason) in [`Ros2Counters`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Refusal {
+    /// A grid whose `data` length is not `width × height`.
+    DataLength,
+    /// A grid with no cells.
+    Empty,
+    /// A grid with more cells than the face takes.
+    TooLarge,
+    /// A grid resolution that is not a positive finite number.
+    BadResolution,
+    /// A grid origin that is not finite.
+    BadOrigin,
+    /// A grid cell outside −1..=100.
+    BadCell,
+    /// A grid in another frame than the map frame.
+    WrongFrame,
+    /// A grid whose origin is rotated (only axis-aligned grids are taken).
+    RotatedOrigin,
+    /// A grid beyond the belief's own limits.
+    BeyondBeliefLimits,
+    /// A frame the transform tree does not hold.
+    UnknownFrame,
+    /// Two frames the transform tree does not connect.
+    NotConnected,
+    /// A transform that would close a loop in the tree.
+    Loop,
+    /// A transform whose frame ids are empty or equal.
+    BadFrameIds,
+    /// A transform that is not finite or not a rotation.
+    BadTransform,
+    /// A chain of transforms deeper than the tree allows.
+    TooDeep,
+    /// A pose from a chain with a transform older than `max_pose_age_s`.
+    Stale,
+    /// A pose message that is not a finite pose.
+    BadPose,
+    /// A refusal of a kind newer than this face.
+    Other,
+}
+
+impl Refusal {
+    /// The reason's name in logs and `metrics.json`.
+    pub fn reason(self) -> &'static str {
+        match self {
+            Refusal::DataLength => "data_length",
+            Refusal::Empty => "empty",
+            Refusal::TooLarge => "too_large",
+            Refusal::BadResolution => "bad_resolution",
+            Refusal::BadOrigin => "bad_origin",
+            Refusal::BadCell => "bad_cell",
+            Refusal::WrongFrame => "wrong_frame",
+            Refusal::RotatedOrigin => "rotated_origin",
+            Refusal::BeyondBeliefLimits => "beyond_belief_limits",
+            Refusal::UnknownFrame => "unknown_frame",
+            Refusal::NotConnected => "not_connected",
+            Refusal::Loop => "loop",
+            Refusal::BadFrameIds => "bad_frame_ids",
+            Refusal::BadTransform => "bad_transform",
+            Refusal::TooDeep => "too_deep",
+            Refusal::Stale => "stale",
+            Refusal::BadPose => "bad_pose",
+            Refusal::Other => "other",
+        }
+    }
+
+    /// The reason of a grid check's error.
+    pub fn of_grid(e: &GridError) -> Self {
+        match e {
+            GridError::Empty { .. } => Refusal::Empty,
+            GridError::TooLarge { .. } => Refusal::TooLarge,
+            GridError::DataLength { .. } => Refusal::DataLength,
+            GridError::BadResolution(_) => Refusal::BadResolution,
+            GridError::BadOrigin(_) => Refusal::BadOrigin,
+            GridError::BadCell { .. } => Refusal::BadCell,
+            #[allow(unreachable_patterns)]
+            _ => Refusal::Other,
+        }
+    }
+
+    /// The reason of a transform tree's error.
+    pub fn of_tf(e: &TfError) -> Self {
+        match e {
+            TfError::UnknownFrame { .. } => Refusal::UnknownFrame,
+            TfError::NotConnected { .. } => Refusal::NotConnected,
+            TfError::Loop { .. } => Refusal::Loop,
+            TfError::BadFrameIds { .. } => Refusal::BadFrameIds,
+            TfError::BadTransform { .. } => Refusal::BadTransform,
+            TfError::TooDeep { .. } => Refusal::TooDeep,
+            _ => Refusal::Other,
+        }
+    }
+}
+
+/// Counts by [`Refusal::reason`].
+pub type RefusalCounts = BTreeMap<&'static str, u64>;
+
 /// What the ROS 2 face counted, by reason (`metrics.json` → `io.ros2`).
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct Ros2Counters {
@@ -62,14 +160,13 @@ pub struct Ros2Counters {
     pub samples: BTreeMap<String, SampleCounts>,
     /// Grids turned into map updates.
     pub maps_accepted: u64,
-    /// Grids refused, by reason (`data_length`, `empty`, `too_large`, `bad_resolution`,
-    /// `bad_origin`, `bad_cell`, `wrong_frame`, `rotated_origin`, `beyond_belief_limits`).
-    pub grids_rejected: BTreeMap<String, u64>,
-    /// Transforms refused, by reason (`loop`, `bad_transform`, `bad_frame_ids`, …).
-    pub transforms_rejected: BTreeMap<String, u64>,
-    /// Poses that could not be resolved when new data arrived, by reason (`unknown_frame`,
-    /// `not_connected`, `too_deep`, `stale`, `bad_pose`, `no_map`): no decision, no goal.
-    pub poses_unresolved: BTreeMap<String, u64>,
+    /// Grids refused, by reason.
+    pub grids_rejected: RefusalCounts,
+    /// Transforms refused, by reason.
+    pub transforms_rejected: RefusalCounts,
+    /// Poses that could not be resolved when new data arrived, by reason: no decision, no
+    /// goal.
+    pub poses_unresolved: RefusalCounts,
     /// Goals published.
     pub goals_sent: u64,
 }
@@ -85,33 +182,8 @@ impl Ros2Counters {
     }
 }
 
-fn bump(map: &mut BTreeMap<String, u64>, reason: &str) {
-    *map.entry(reason.to_string()).or_default() += 1;
-}
-
-fn grid_reason(e: &GridError) -> &'static str {
-    match e {
-        GridError::Empty { .. } => "empty",
-        GridError::TooLarge { .. } => "too_large",
-        GridError::DataLength { .. } => "data_length",
-        GridError::BadResolution(_) => "bad_resolution",
-        GridError::BadOrigin(_) => "bad_origin",
-        GridError::BadCell { .. } => "bad_cell",
-        #[allow(unreachable_patterns)]
-        _ => "other",
-    }
-}
-
-fn tf_reason(e: &TfError) -> &'static str {
-    match e {
-        TfError::UnknownFrame { .. } => "unknown_frame",
-        TfError::NotConnected { .. } => "not_connected",
-        TfError::Loop { .. } => "loop",
-        TfError::BadFrameIds { .. } => "bad_frame_ids",
-        TfError::BadTransform { .. } => "bad_transform",
-        TfError::TooDeep { .. } => "too_deep",
-        _ => "other",
-    }
+fn bump(map: &mut RefusalCounts, r: Refusal) {
+    *map.entry(r.reason()).or_default() += 1;
 }
 
 /// A robot pose resolved in the map frame.
@@ -144,7 +216,7 @@ pub struct Ros2Inputs {
     pose: Option<ResolvedPose>,
     /// Whether a transform or pose arrived since the pose was last resolved.
     pose_dirty: bool,
-    last_reason: Option<&'static str>,
+    last_reason: Option<Refusal>,
     /// Counters.
     pub counters: Ros2Counters,
 }
@@ -176,9 +248,9 @@ impl Ros2Inputs {
                 self.map = Some(m);
                 Ok(())
             }
-            Err((reason, why)) => {
-                bump(&mut self.counters.grids_rejected, reason);
-                tracing::warn!(reason, "refused occupancy grid: {why}");
+            Err((r, why)) => {
+                bump(&mut self.counters.grids_rejected, r);
+                tracing::warn!(reason = r.reason(), "refused occupancy grid: {why}");
                 Err(why)
             }
         }
@@ -187,12 +259,12 @@ impl Ros2Inputs {
     fn convert(
         &mut self,
         grid: &OccupancyGrid,
-    ) -> std::result::Result<MapUpdateMsg, (&'static str, String)> {
-        let geo = validate_grid(grid).map_err(|e| (grid_reason(&e), e.to_string()))?;
+    ) -> std::result::Result<MapUpdateMsg, (Refusal, String)> {
+        let geo = validate_grid(grid).map_err(|e| (Refusal::of_grid(&e), e.to_string()))?;
         let frame = grid.header.frame_id.trim_start_matches('/');
         if frame != self.frames.map.trim_start_matches('/') {
             return Err((
-                "wrong_frame",
+                Refusal::WrongFrame,
                 format!(
                     "grid in frame {:?}, the map frame is {:?}",
                     grid.header.frame_id, self.frames.map
@@ -203,7 +275,7 @@ impl Ros2Inputs {
         let tilt = geo.origin.rotation.angle();
         if yaw.abs() > 1e-6 || tilt > 1e-6 {
             return Err((
-                "rotated_origin",
+                Refusal::RotatedOrigin,
                 format!("grid origin rotated by {tilt} rad: only axis-aligned grids are supported"),
             ));
         }
@@ -217,7 +289,7 @@ impl Ros2Inputs {
             cells: grid.data.clone(),
         };
         // The belief's own limits (today: fare_protocol's map rules, MAX_MAP_CELLS).
-        msg.validate().map_err(|e| ("beyond_belief_limits", e.to_string()))?;
+        msg.validate().map_err(|e| (Refusal::BeyondBeliefLimits, e.to_string()))?;
         Ok(msg)
     }
 
@@ -234,7 +306,7 @@ impl Ros2Inputs {
                     }
                 }
                 Err(e) => {
-                    bump(&mut self.counters.transforms_rejected, tf_reason(&e));
+                    bump(&mut self.counters.transforms_rejected, Refusal::of_tf(&e));
                     tracing::warn!("refused transform: {e}");
                 }
             }
@@ -248,18 +320,18 @@ impl Ros2Inputs {
             Ok(iso) => self.topic_pose = Some((frame.trim_start_matches('/').into(), iso, stamp)),
             Err(e) => {
                 self.topic_pose = None;
-                self.unresolved("bad_pose", &e.to_string());
+                self.unresolved(Refusal::BadPose, &e.to_string());
             }
         }
         self.pose_dirty = true;
     }
 
-    fn unresolved(&mut self, reason: &'static str, why: &str) {
-        bump(&mut self.counters.poses_unresolved, reason);
-        if self.last_reason != Some(reason) {
-            tracing::warn!(reason, "robot pose not resolved: {why}");
+    fn unresolved(&mut self, r: Refusal, why: &str) {
+        bump(&mut self.counters.poses_unresolved, r);
+        if self.last_reason != Some(r) {
+            tracing::warn!(reason = r.reason(), "robot pose not resolved: {why}");
         }
-        self.last_reason = Some(reason);
+        self.last_reason = Some(r);
         self.pose = None;
     }
 
@@ -301,18 +373,18 @@ impl Ros2Inputs {
         match found {
             Ok((iso, stamp, lookup)) => {
                 if let Some(why) = lookup.as_ref().and_then(|l| self.stale(l)) {
-                    return self.unresolved("stale", &why);
+                    return self.unresolved(Refusal::Stale, &why);
                 }
                 let (x, y, yaw) = planar(&iso);
                 self.pose = Some(ResolvedPose { x, y, yaw, stamp });
                 self.last_reason = None;
             }
-            Err(e) => self.unresolved(tf_reason(&e), &e.to_string()),
+            Err(e) => self.unresolved(Refusal::of_tf(&e), &e.to_string()),
         }
     }
 
     /// The map and pose to decide on, when both are there.
-    pub fn observation(&self) -> Option<(Observation, ResolvedPose)> {
+    pub fn reading(&self) -> Option<(RobotReading, ResolvedPose)> {
         let (map, p) = (self.map.as_ref()?, self.pose?);
         let pose = PoseMsg {
             header: FareHeader::now(self.robot_id.clone(), self.map_seq),
@@ -320,7 +392,7 @@ impl Ros2Inputs {
             y: p.y,
             yaw: p.yaw,
         };
-        Some((Observation { map: map.clone(), pose }, p))
+        Some((RobotReading { map: map.clone(), pose }, p))
     }
 
     /// Sequence number of the current map (0 before the first).
@@ -467,7 +539,7 @@ impl RobotIo for Ros2Robot {
     /// A new observation once the map or the pose changed (a new grid, a newer pose stamp),
     /// or `replan_period_s` after the last one when nothing changed but the robot still
     /// publishes; `None` once nothing usable arrived for `timeout`.
-    fn next(&mut self, timeout: Duration) -> Option<Observation> {
+    fn next(&mut self, timeout: Duration) -> Option<RobotReading> {
         let t0 = Instant::now();
         let replan = Duration::from_secs_f64(self.cfg.replan_period_s);
         loop {
@@ -478,7 +550,7 @@ impl RobotIo for Ros2Robot {
             if self.last_input.elapsed() >= timeout {
                 return None;
             }
-            if let Some((obs, pose)) = self.inputs.observation() {
+            if let Some((obs, pose)) = self.inputs.reading() {
                 let key = (self.inputs.map_seq(), pose.stamp.as_nanos());
                 let due = match self.last {
                     None => true,
@@ -582,7 +654,7 @@ mod tests {
     #[test]
     fn a_good_grid_and_tf_give_the_map_update_of_the_fare_face_and_a_composed_pose() {
         let i = ready();
-        let (obs, pose) = i.observation().expect("an observation");
+        let (obs, pose) = i.reading().expect("an observation");
         assert_eq!((obs.map.width, obs.map.height, obs.map.cells.len()), (40, 30, 1200));
         assert!(
             (obs.map.resolution_m - 0.05).abs() < 1e-7 && (obs.map.origin.x + 1.0).abs() < 1e-12
@@ -649,7 +721,7 @@ mod tests {
         ] {
             assert_eq!(c[r], 1, "{r}: {c:?}");
         }
-        let (obs, _) = i.observation().expect("the last good map stays");
+        let (obs, _) = i.reading().expect("the last good map stays");
         assert_eq!((obs.map.width, obs.map.height), (40, 30));
         assert_eq!(i.counters.refused(), n as u64);
     }
@@ -657,7 +729,7 @@ mod tests {
     #[test]
     fn bad_transforms_are_counted_and_an_unresolved_pose_gives_no_observation() {
         let mut i = ready();
-        assert!(i.observation().is_some());
+        assert!(i.reading().is_some());
         // a loop, a zero quaternion, a NaN translation: refused, the chain stays
         let mut zero = tf("odom", "wheel", 0.0, 0.0, 6);
         zero.transform.rotation = Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 0.0 };
@@ -667,7 +739,7 @@ mod tests {
         i.resolve(PoseSource::Tf);
         let c = &i.counters.transforms_rejected;
         assert_eq!((c["loop"], c["bad_transform"]), (1, 2), "{c:?}");
-        assert!(i.observation().is_some(), "refused transforms change nothing");
+        assert!(i.reading().is_some(), "refused transforms change nothing");
 
         // a stale chain: odometry runs on, SLAM's map → odom stopped 5 s ago
         let mut i = Ros2Inputs::new("r1", &cfg());
@@ -677,10 +749,10 @@ mod tests {
             false,
         );
         i.resolve(PoseSource::Tf);
-        assert!(i.observation().is_some());
+        assert!(i.reading().is_some());
         i.on_tf(&tfs(vec![tf("odom", "base_link", 0.5, 0.0, 6)]), false);
         i.resolve(PoseSource::Tf);
-        assert!(i.observation().is_none(), "never a decision from a stale pose");
+        assert!(i.reading().is_none(), "never a decision from a stale pose");
         assert_eq!(i.counters.poses_unresolved["stale"], 1);
 
         // missing frames: no base_link yet, then two trees that do not meet
@@ -688,10 +760,10 @@ mod tests {
         i.on_grid(&grid(40, 30)).unwrap();
         i.on_tf(&tfs(vec![tf("map", "odom", 0.0, 0.0, 1)]), true);
         i.resolve(PoseSource::Tf);
-        assert!(i.observation().is_none());
+        assert!(i.reading().is_none());
         i.on_tf(&tfs(vec![tf("world", "base_link", 0.0, 0.0, 1)]), false);
         i.resolve(PoseSource::Tf);
-        assert!(i.observation().is_none());
+        assert!(i.reading().is_none());
         let u = &i.counters.poses_unresolved;
         assert_eq!((u["unknown_frame"], u["not_connected"]), (1, 1), "{u:?}");
     }
@@ -707,13 +779,13 @@ mod tests {
             Time { sec: 2, nanosec: 0 },
         );
         i.resolve(PoseSource::Odometry);
-        let (_, p) = i.observation().unwrap();
+        let (_, p) = i.reading().unwrap();
         assert!((p.x - 4.0).abs() < 1e-9 && (p.y - 2.0).abs() < 1e-9 && p.stamp.sec == 2);
         let mut bad = fare_ros2::geometry::planar_pose(1.0, 2.0, 0.0);
         bad.orientation = Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 0.0 };
         i.on_pose("odom", &bad, Time { sec: 3, nanosec: 0 });
         i.resolve(PoseSource::Odometry);
-        assert!(i.observation().is_none(), "no decision from a pose that did not resolve");
+        assert!(i.reading().is_none(), "no decision from a pose that did not resolve");
         assert_eq!(i.counters.poses_unresolved["bad_pose"], 1);
         let mut inf = fare_ros2::geometry::planar_pose(1.0, 2.0, 0.0);
         inf.position.x = f64::INFINITY;

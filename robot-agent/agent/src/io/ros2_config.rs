@@ -10,7 +10,7 @@ use serde::Deserialize;
 use std::path::Path;
 
 /// The shipped defaults.
-pub const DEFAULT_TOML: &str = include_str!("../../../configs/ros2.toml");
+pub const DEFAULT_TOML: &str = include_str!("../../../../configs/ros2.toml");
 
 /// Largest `--ros2-config` file read, bytes.
 const MAX_FILE_BYTES: u64 = 256 * 1024;
@@ -101,26 +101,6 @@ fn parse(text: &str, source_name: &str) -> Result<toml::Table> {
     Ok(file.ros2)
 }
 
-/// Overlays `over` on `base`, refusing keys `base` does not have.
-fn overlay(base: &mut toml::Table, over: toml::Table, prefix: &str, source: &str) -> Result<()> {
-    for (k, v) in over {
-        let key = format!("{prefix}{k}");
-        match (base.get_mut(&k), v) {
-            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => {
-                overlay(b, o, &format!("{key}."), source)?
-            }
-            (Some(slot), v) => *slot = v,
-            (None, _) => {
-                return Err(Error::UnknownKey {
-                    source_name: source.into(),
-                    key: format!("ros2.{key}"),
-                });
-            }
-        }
-    }
-    Ok(())
-}
-
 impl Ros2Config {
     /// The embedded defaults with `user`'s keys on top, then `ROS_DOMAIN_ID` (when set).
     ///
@@ -133,7 +113,8 @@ impl Ros2Config {
         if let Some(path) = user {
             source = path.display().to_string();
             let text = fare_protocol::input::read_text(path, MAX_FILE_BYTES)?;
-            overlay(&mut table, parse(&text, &source)?, "", &source)?;
+            fare_protocol::config_file::overlay(&mut table, parse(&text, &source)?, "ros2.")
+                .map_err(|e| Error::config(&source, e))?;
         }
         let env = fare_ros2::node::domain_id_from_env().map_err(|e| Error::ConfigValue {
             source_name: "environment".into(),
@@ -144,9 +125,8 @@ impl Ros2Config {
     }
 
     fn from_table(table: toml::Table, source: &str, env_domain: Option<u32>) -> Result<Self> {
-        let mut cfg: Ros2Config = toml::Value::Table(table)
-            .try_into()
-            .map_err(|e| Error::ConfigParse { source_name: source.into(), source: e })?;
+        let mut cfg: Ros2Config =
+            fare_protocol::config_file::from_table(table).map_err(|e| Error::config(source, e))?;
         if let Some(id) = env_domain {
             cfg.domain_id = id;
         }
@@ -232,7 +212,8 @@ mod tests {
 
     fn load_text(text: &str, env: Option<u32>) -> Result<Ros2Config> {
         let mut table = parse(DEFAULT_TOML, "default")?;
-        overlay(&mut table, parse(text, "user")?, "", "user")?;
+        fare_protocol::config_file::overlay(&mut table, parse(text, "user")?, "ros2.")
+            .map_err(|e| Error::config("user", e))?;
         Ros2Config::from_table(table, "user", env)
     }
 

@@ -53,10 +53,10 @@ impl Drop for EmbeddedReasoner {
 mod tests {
     use super::*;
 
-    /// Issue 19: stopping at once (as a failed start of the run after it does) ends the
+    /// stopping at once (as a failed start of the run after it does) ends the
     /// thread cleanly; it used to panic when the session was dropped in its runtime.
     #[test]
-    fn issue_19_a_reasoner_stopped_at_once_does_not_panic() {
+    fn a_reasoner_stopped_at_once_does_not_panic() {
         let session = crate::link::open_session(crate::link::zenoh_config(None).unwrap()).unwrap();
         let mut r = EmbeddedReasoner::start_default(session).unwrap();
         // The reasoner's clone is the last one now: it is dropped inside its runtime.

@@ -17,6 +17,40 @@ pub mod session;
 #[cfg(feature = "embedded-reasoner")]
 pub use embedded::EmbeddedReasoner;
 pub use inline::InlineReasoner;
+
+/// Whether this build runs the reasoner service in-process (cargo feature
+/// `embedded-reasoner`).
+pub const EMBEDDED_REASONER: bool = cfg!(feature = "embedded-reasoner");
+
+/// A running in-process reasoner; it stops when dropped. Opaque, so that code around the run
+/// needs no feature gate of its own.
+pub struct EmbeddedHandle {
+    #[cfg(feature = "embedded-reasoner")]
+    _reasoner: EmbeddedReasoner,
+}
+
+impl std::fmt::Debug for EmbeddedHandle {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("EmbeddedHandle")
+    }
+}
+
+/// Starts the reasoner service with its defaults on `session` in this process.
+///
+/// # Errors
+/// [`Error::NoEmbeddedReasoner`] in a build without it; [`Error::EmbeddedReasoner`] when its
+/// runtime or thread cannot start.
+pub fn start_embedded_reasoner(session: zenoh::Session) -> Result<EmbeddedHandle> {
+    #[cfg(feature = "embedded-reasoner")]
+    {
+        Ok(EmbeddedHandle { _reasoner: EmbeddedReasoner::start_default(session)? })
+    }
+    #[cfg(not(feature = "embedded-reasoner"))]
+    {
+        drop(session);
+        Err(Error::NoEmbeddedReasoner)
+    }
+}
 pub use session::{Link, LinkStats};
 
 use crate::decision::Agent;
@@ -42,59 +76,15 @@ pub trait GuidanceSource {
     );
 }
 
-/// Largest Zenoh session config file, bytes.
-pub const MAX_ZENOH_CONFIG_BYTES: u64 = fare_protocol::input::MIB;
-
-/// A Zenoh config from a JSON5 file (read as every file a user names is, capped at
-/// [`MAX_ZENOH_CONFIG_BYTES`]), or — without one — a peer that listens nowhere and does not
-/// scout (everything in one process, as for `--reasoner embedded`).
+/// A Zenoh config from a JSON5 file (read as every file a user names is), or — without one —
+/// a peer that listens nowhere and does not scout (everything in one process, as for
+/// `--reasoner embedded`): [`fare_protocol::session::zenoh_config`], the one loader of every
+/// process.
 pub fn zenoh_config(file: Option<&Path>) -> Result<zenoh::Config> {
-    match file {
-        Some(p) => {
-            let text = fare_protocol::input::read_text(p, MAX_ZENOH_CONFIG_BYTES)?;
-            let yaml = p.extension().is_some_and(|e| e == "yaml" || e == "yml");
-            // Zenoh reads YAML only from a path; the check above has vetted that path.
-            let parsed =
-                if yaml { zenoh::Config::from_file(p) } else { zenoh::Config::from_json5(&text) };
-            parsed.map_err(|source| Error::ZenohConfig { what: p.display().to_string(), source })
-        }
-        None => {
-            let mut c = zenoh::Config::default();
-            for (k, v) in [
-                ("mode", r#""peer""#),
-                ("scouting/multicast/enabled", "false"),
-                ("listen/endpoints", "[]"),
-            ] {
-                c.insert_json5(k, v)
-                    .map_err(|source| Error::ZenohConfig { what: k.to_string(), source })?;
-            }
-            Ok(c)
-        }
-    }
+    Ok(fare_protocol::session::zenoh_config(file, &Default::default())?)
 }
 
 /// Opens a Zenoh session on `cfg`.
 pub fn open_session(cfg: zenoh::Config) -> Result<zenoh::Session> {
     zenoh::open(cfg).wait().map_err(|source| Error::Zenoh { action: "opening the session", source })
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn every_shipped_zenoh_config_parses() {
-        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../configs/zenoh");
-        let mut n = 0;
-        for entry in std::fs::read_dir(dir).unwrap() {
-            let p = entry.unwrap().path();
-            if p.extension().is_some_and(|e| e == "json5") {
-                super::zenoh_config(Some(&p)).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-                n += 1;
-            }
-        }
-        assert!(n >= 6, "only {n} configs found");
-        assert!(super::zenoh_config(Some(std::path::Path::new("/nonexistent.json5"))).is_err());
-        // issue 19: a device is refused before it is opened, not read forever
-        let e = super::zenoh_config(Some(std::path::Path::new("/dev/zero"))).unwrap_err();
-        assert!(e.to_string().contains("/dev/zero: not a regular file"), "{e}");
-    }
 }

@@ -17,12 +17,13 @@
 //!   of driven path; when local gain is exhausted, the robot relocates to the frontier near
 //!   the most recent place it stood that has some;
 //! - [`rl`]: the attention policy (`rl` on local guidance only, `fare` steered by the
-//!   reasoner's global path; the ablations `fare-nopath` and `fare-nostrategy`);
-//! - [`oracle`]: no explorer but the known-map limit: given the whole ground-truth map, it
-//!   drives a set cover of the observable area toured by path length (the "× oracle" of the
-//!   benchmark table).
+//!   reasoner's global path; the ablations `fare-nopath` and `fare-nostrategy`).
 //!
-//! Helpers shared by planners: [`tour`] (open travelling-salesman tours) and [`visibility`]
+//! The benchmark's known-map limit (`oracle`) is no explorer and not here: it is handed the
+//! ground truth, so it lives in the lab (`fare-robot-agent`), out of the robot's reach.
+//!
+//! Helpers shared by planners: [`tour`] (open travelling-salesman tours, the one solver the
+//! reasoner uses too: [`fare_reasoner::tour`]) and [`visibility`]
 //! (which frontier points a position sees).
 
 pub mod dsvp;
@@ -30,21 +31,19 @@ pub mod greedy;
 pub mod guided;
 pub mod loop_guard;
 pub mod nearest;
-pub mod oracle;
 pub mod rl;
 pub mod tare;
-pub mod tour;
+pub use fare_reasoner::tour;
 pub mod visibility;
 
-use crate::config::AgentConfig;
 use crate::error::{Error, Result};
 use crate::graph::NodeId;
 use crate::guidance::Follow;
 use crate::policy::Policy;
 use crate::world_model::PlanView;
-use fare_sim::{Point2, World};
 use std::fmt;
 use std::path::Path;
+use std::str::FromStr;
 
 /// A planner's answer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -69,19 +68,6 @@ pub trait Planner: Send {
         false
     }
 
-    /// For a planner that plans on the ground truth instead of the viewpoint graph (only
-    /// [`oracle`]): the point to move to in a straight line for the choice just made, taken
-    /// off its route. `None` (the default, every explorer): move to the chosen waypoint.
-    fn route_point(&mut self) -> Option<Point2> {
-        None
-    }
-
-    /// Whether the reasoner it follows is told the environment's description (and so runs
-    /// the description's strategy); `false` only for the `fare-nostrategy` ablation.
-    fn uses_strategy(&self) -> bool {
-        true
-    }
-
     /// A boxed copy (planners may keep state between decisions).
     fn clone_box(&self) -> Box<dyn Planner>;
 }
@@ -98,9 +84,8 @@ impl fmt::Debug for dyn Planner {
     }
 }
 
-/// The planners this build offers (`--planner`, `--planners`: clap lists them in `--help`
-/// and refuses any other name).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, clap::ValueEnum)]
+/// The explorers: every planner a robot can run (`--planner`; the lab adds the oracle).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum PlannerKind {
     /// The nearest frontier by path length (Yamauchi 1997; `nearest::NearestFrontier`).
     Nearest,
@@ -121,10 +106,6 @@ pub enum PlannerKind {
     FareNopath,
     /// Ablation: `fare` on the path of a reasoner not told the environment (default weights).
     FareNostrategy,
-    /// No explorer: the known-map limit. Given the whole ground-truth map in advance, it
-    /// drives a set cover of the observable area toured by path length (`oracle::Oracle`);
-    /// the simulator only (explore, bench).
-    Oracle,
 }
 
 /// Parameters of the planners that have any (`[planner.*]` in the planner TOML).
@@ -139,7 +120,7 @@ pub struct PlannerParams {
 
 impl PlannerKind {
     /// All planners, in a fixed order (the order of tables and chart colours).
-    pub const ALL: [PlannerKind; 10] = [
+    pub const ALL: [PlannerKind; 9] = [
         PlannerKind::Nearest,
         PlannerKind::Greedy,
         PlannerKind::Guided,
@@ -149,7 +130,6 @@ impl PlannerKind {
         PlannerKind::Fare,
         PlannerKind::FareNopath,
         PlannerKind::FareNostrategy,
-        PlannerKind::Oracle,
     ];
 
     /// Name on the command line.
@@ -164,8 +144,13 @@ impl PlannerKind {
             PlannerKind::Fare => "fare",
             PlannerKind::FareNopath => "fare-nopath",
             PlannerKind::FareNostrategy => "fare-nostrategy",
-            PlannerKind::Oracle => "oracle",
         }
+    }
+
+    /// Whether the reasoner this planner follows is told the environment's description (and
+    /// so runs the description's strategy); `false` only for the `fare-nostrategy` ablation.
+    pub fn uses_strategy(self) -> bool {
+        self != PlannerKind::FareNostrategy
     }
 
     /// Whether this planner runs the policy (and so reads `--model`).
@@ -185,30 +170,11 @@ impl PlannerKind {
         self.build_with(&PlannerParams::default(), None)
     }
 
-    /// A fresh planner of this kind for an episode on `world` under `cfg` (its planner
-    /// parameters, sensor and episode rules); learned planners load `model` (or the shipped
-    /// one). Only the oracle reads `world`: the ground truth reaches no other planner.
-    ///
-    /// # Errors
-    /// A model that cannot be loaded.
-    pub fn build_for(
-        self,
-        world: &World,
-        cfg: &AgentConfig,
-        model: Option<&Path>,
-    ) -> Result<Box<dyn Planner>> {
-        match self {
-            PlannerKind::Oracle => Ok(Box::new(oracle::Oracle::plan(world, cfg))),
-            _ => self.build_with(&cfg.planner, model),
-        }
-    }
-
     /// A fresh planner of this kind with the given parameters (from the planner TOML);
     /// learned planners load `model` (or the shipped one).
     ///
     /// # Errors
-    /// A model that cannot be loaded; [`Error::Argument`] for the oracle, which needs the
-    /// ground-truth map ([`build_for`](Self::build_for)).
+    /// A model that cannot be loaded.
     pub fn build_with(
         self,
         params: &PlannerParams,
@@ -230,14 +196,19 @@ impl PlannerKind {
             PlannerKind::FareNostrategy => {
                 Box::new(rl::RlPlanner::new(policy()?, Follow::Path).without_strategy())
             }
-            PlannerKind::Oracle => {
-                return Err(Error::Argument {
-                    flag: "--planner",
-                    problem: "oracle plans on the ground-truth map, so it runs only in the \
-                          simulator (explore, bench)"
-                        .into(),
-                });
-            }
+        })
+    }
+}
+
+impl FromStr for PlannerKind {
+    type Err = Error;
+
+    /// A planner by its command-line name ([`PlannerKind::name`]).
+    fn from_str(s: &str) -> Result<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == s).ok_or_else(|| Error::UnknownName {
+            what: "planner",
+            name: s.into(),
+            known: Self::ALL.iter().map(|k| k.name()).collect::<Vec<_>>().join(", "),
         })
     }
 }

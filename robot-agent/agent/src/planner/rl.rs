@@ -9,38 +9,46 @@
 //!
 //! Acting is greedy (the most probable slot). The [`LoopGuard`] keeps episodes finite: an
 //! A-B-A-B loop — the policy's, or the guidance's — makes the robot commit to the best local
-//! frontier. Training uses the same planner with sampling on and a [`Trace`] that records
-//! every decision.
+//! frontier. A decision is two halves, [`RlPlanner::propose`] (guideposts, observation,
+//! probabilities) and [`RlPlanner::commit`] (the slot taken, checked by the guard), so that a
+//! training planner can pick the slot its own way between them and still decide by the same
+//! rules.
 
 use super::loop_guard::LoopGuard;
 use super::{Choice, Planner};
+use crate::graph::NodeId;
 use crate::guidance::guideposts::{Follow, Guideposts, guideposts};
 use crate::policy::deviation::deviation;
-use crate::policy::observation::MAX_NODES;
-use crate::policy::{Observation, Policy, Privileged, argmax, observe};
+use crate::policy::{Observation, Policy, argmax, observe};
 use crate::world_model::PlanView;
-use rand::Rng;
-use rand_chacha::ChaCha8Rng;
-use std::sync::{Arc, Mutex};
 
-/// One decision as training needs it.
+/// The first half of a decision: what the policy sees and what it would do.
 #[derive(Debug, Clone)]
-pub struct TraceStep {
-    /// What the policy saw.
+pub struct Proposal {
+    /// The guideposts the observation flags (towards the loop guard's escape, if any).
+    pub guideposts: Guideposts,
+    /// What the policy sees.
     pub obs: Observation,
-    /// The slot taken.
-    pub action: usize,
+    /// The policy's probabilities of the observation's real slots.
+    pub probabilities: Vec<f32>,
     /// The slot of the guidepost waypoint w_t*, if it is a neighbour.
     pub teacher: Option<usize>,
-    /// d_t of the step (0 when there is no guidepost).
-    pub deviation: f64,
-    /// The critics' ground-truth features of `obs`'s nodes (empty unless the planner was
-    /// given [`Privileged`] truth).
-    pub privileged: Vec<f32>,
+    /// The loop guard's escape goal, when it has taken over this decision.
+    escape: Option<NodeId>,
 }
 
-/// Where a training run collects decisions.
-pub type Trace = Arc<Mutex<Vec<TraceStep>>>;
+/// The second half of a decision: the slot taken and where it leads.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Committed {
+    /// The choice.
+    pub choice: Choice,
+    /// The slot taken (after the guard's corrections).
+    pub action: usize,
+    /// The slot of the waypoint the guideposts (or the guard) pointed to, if a neighbour.
+    pub teacher: Option<usize>,
+    /// d_t of the move: how far it strays from the guidepost waypoint (0 without one).
+    pub deviation: f64,
+}
 
 /// The attention-policy planner.
 #[derive(Debug, Clone)]
@@ -48,10 +56,6 @@ pub struct RlPlanner {
     policy: Policy,
     follow: Follow,
     strategy: bool,
-    sampling: Option<ChaCha8Rng>,
-    trace: Option<Trace>,
-    teacher_forcing: bool,
-    privileged: Option<Privileged>,
     guard: LoopGuard,
 }
 
@@ -59,49 +63,78 @@ impl RlPlanner {
     /// A planner acting greedily with `policy` on guideposts that use the reasoner's answer
     /// as `follow` says (`Local`: `rl`; `Path`: `fare`; `Weights`: `fare-nopath`).
     pub fn new(policy: Policy, follow: Follow) -> Self {
-        Self {
-            policy,
-            follow,
-            strategy: true,
-            sampling: None,
-            trace: None,
-            teacher_forcing: false,
-            privileged: None,
-            guard: LoopGuard::default(),
-        }
+        Self { policy, follow, strategy: true, guard: LoopGuard::default() }
     }
 
-    /// Samples actions from the policy with `rng` and records every decision into `trace`.
-    pub fn for_training(mut self, rng: ChaCha8Rng, trace: Trace) -> Self {
-        self.sampling = Some(rng);
-        self.trace = Some(trace);
-        self
-    }
-
-    /// Records every decision into `trace` while acting greedily (held-out evaluation).
-    pub fn recording(mut self, trace: Trace) -> Self {
-        self.trace = Some(trace);
-        self
-    }
-
-    /// Records the critics' ground-truth features with every traced decision (training only:
-    /// they never change the choice).
-    pub fn with_privileged(mut self, truth: Privileged) -> Self {
-        self.privileged = Some(truth);
-        self
-    }
-
-    /// Runs with a reasoner that is not told the environment (its default weights): the
-    /// `fare-nostrategy` ablation.
+    /// Named as the run with a reasoner that is not told the environment (its default
+    /// weights): the `fare-nostrategy` ablation.
     pub fn without_strategy(mut self) -> Self {
         self.strategy = false;
         self
     }
 
-    /// Takes the guidepost waypoint instead of the policy's choice (imitation warm-up).
-    pub fn teacher_forcing(mut self, on: bool) -> Self {
-        self.teacher_forcing = on;
-        self
+    /// The policy it acts with.
+    pub fn policy(&self) -> &Policy {
+        &self.policy
+    }
+
+    /// How much of the reasoner's answer its guideposts use.
+    pub fn follow(&self) -> Follow {
+        self.follow
+    }
+
+    /// Guideposts (or the guard's escape), observation and the policy's probabilities;
+    /// `None` when nothing is worth visiting or the robot has no neighbour.
+    pub fn propose(&mut self, view: &PlanView<'_>) -> Option<Proposal> {
+        let escape = self.guard.escape(view);
+        let gp = match escape {
+            Some(g) => Guideposts::towards(view, g),
+            None => guideposts(view, self.follow),
+        };
+        gp.path.last()?;
+        let obs = observe(view, &gp.path, self.policy.meta().window_m)?;
+        let probabilities = self.policy.probabilities(&obs);
+        let teacher = gp.next().and_then(|n| obs.slot_of(n));
+        Some(Proposal { guideposts: gp, obs, probabilities, teacher, escape })
+    }
+
+    /// Takes slot `action` of `p` (or the teacher's when `force_teacher`, and always while the
+    /// guard's escape is on), lets the guard break a loop, and records the move with the
+    /// guard. `None` when the slot is out of range.
+    pub fn commit(
+        &mut self,
+        view: &PlanView<'_>,
+        p: &Proposal,
+        mut action: usize,
+        force_teacher: bool,
+    ) -> Option<Committed> {
+        // With an escape, the guideposts lead to it, so the path's end is the goal either way.
+        let mut goal = *p.guideposts.path.last()?;
+        let mut teacher = p.teacher;
+        if let Some(t) = teacher
+            && (force_teacher || p.escape.is_some())
+        {
+            action = t;
+        }
+        if p.escape.is_none()
+            && let Some(g) = self.guard.check(view, *p.obs.slot_nodes.get(action)?)
+            && let Some(t) = view.paths.first_hop(g).and_then(|n| p.obs.slot_of(n))
+        {
+            teacher = Some(t);
+            action = t;
+            goal = g;
+        }
+        self.guard.record(view);
+        let waypoint = *p.obs.slot_nodes.get(action)?;
+        let d = p
+            .guideposts
+            .next()
+            .map(|g| {
+                let node_res = view.graph.stride() as f64 * view.graph.spec().resolution_m;
+                deviation(view.graph.node(waypoint).pos, view.graph.node(g).pos, node_res)
+            })
+            .unwrap_or(0.0);
+        Some(Committed { choice: Choice { waypoint, goal }, action, teacher, deviation: d })
     }
 }
 
@@ -119,66 +152,10 @@ impl Planner for RlPlanner {
         self.follow != Follow::Local
     }
 
-    fn uses_strategy(&self) -> bool {
-        self.strategy
-    }
-
     fn choose(&mut self, view: &PlanView<'_>) -> Option<Choice> {
-        let escape = self.guard.escape(view);
-        let gp = match escape {
-            Some(g) => Guideposts::towards(view, g),
-            None => guideposts(view, self.follow),
-        };
-        // With an escape, the guideposts lead to it, so the path's end is the goal either way.
-        let mut goal = *gp.path.last()?;
-        let obs = observe(view, &gp.path, self.policy.meta().window_m)?;
-        let p = self.policy.probabilities(&obs);
-        let mut action = match &mut self.sampling {
-            Some(rng) => {
-                let x: f32 = rng.random();
-                let mut acc = 0.0;
-                p.iter()
-                    .position(|&q| {
-                        acc += q;
-                        x < acc
-                    })
-                    .unwrap_or(p.len().saturating_sub(1))
-            }
-            None => argmax(&p)?,
-        };
-        let mut teacher = gp.next().and_then(|n| obs.slot_of(n));
-        if let Some(t) = teacher
-            && (self.teacher_forcing || escape.is_some())
-        {
-            action = t;
-        }
-        if escape.is_none()
-            && let Some(g) = self.guard.check(view, obs.slot_nodes[action])
-            && let Some(t) = view.paths.first_hop(g).and_then(|n| obs.slot_of(n))
-        {
-            teacher = Some(t);
-            action = t;
-            goal = g;
-        }
-        self.guard.record(view);
-        let waypoint = *obs.slot_nodes.get(action)?;
-        let d = gp
-            .next()
-            .map(|g| {
-                let node_res = view.graph.stride() as f64 * view.graph.spec().resolution_m;
-                deviation(view.graph.node(waypoint).pos, view.graph.node(g).pos, node_res)
-            })
-            .unwrap_or(0.0);
-        if let Some(trace) = &self.trace {
-            let privileged = match &mut self.privileged {
-                Some(p) => p.features(view, &obs.local_nodes, MAX_NODES),
-                None => Vec::new(),
-            };
-            if let Ok(mut t) = trace.lock() {
-                t.push(TraceStep { obs, action, teacher, deviation: d, privileged });
-            }
-        }
-        Some(Choice { waypoint, goal })
+        let p = self.propose(view)?;
+        let action = argmax(&p.probabilities)?;
+        self.commit(view, &p, action, false).map(|c| c.choice)
     }
 
     fn clone_box(&self) -> Box<dyn Planner> {

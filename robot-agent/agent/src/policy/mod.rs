@@ -5,8 +5,7 @@
 //!   guidepost flag g_i on the path the guidance points along
 //!   ([`crate::guidance::guideposts`]);
 //! - [`deviation`]: how far a move strays from the guidepost waypoint (d_t, r_dev);
-//! - [`network`]: the burn networks (policy pointer and SAC critics);
-//! - [`privileged`]: the ground truth only the training critics see;
+//! - [`network`]: the burn network (encoder and policy pointer);
 //! - [`model`]: the model file (metadata + burnpack weights) and the shipped weights.
 //!
 //! Inference runs on burn's `flex` CPU backend by default.
@@ -15,12 +14,10 @@ pub mod deviation;
 pub mod model;
 pub mod network;
 pub mod observation;
-pub mod privileged;
 
 pub use model::{ModelMeta, PolicyModel};
-pub use network::{Batch, NetConfig, PolicyNet, QNet};
+pub use network::{Batch, Encoder, NetConfig, PolicyNet};
 pub use observation::{Observation, observe};
-pub use privileged::{PRIVILEGED_FEATURES, Privileged};
 
 use crate::error::Result;
 use burn::prelude::*;

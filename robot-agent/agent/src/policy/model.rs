@@ -32,7 +32,7 @@ const DIGEST_LEN: usize = 32;
 pub const MAX_MODEL_BYTES: u64 = 256 * fare_protocol::input::MIB;
 
 /// The shipped model file.
-pub const SHIPPED: &[u8] = include_bytes!("../../../models/policy.fpm");
+pub const SHIPPED: &[u8] = include_bytes!("../../../../models/policy.fpm");
 
 /// What a model file says about itself.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -64,6 +64,15 @@ fn err(path: &Path, source: impl Into<BoxError>) -> Error {
 }
 
 impl PolicyModel {
+    /// A freshly initialised policy of size `net` on `device` for observations windowed at
+    /// `window_m`, noted as `note` (no training behind it yet).
+    pub fn untrained(net: NetConfig, window_m: f64, note: &str, device: &Device) -> Self {
+        Self {
+            net: PolicyNet::new(&net, device),
+            meta: ModelMeta { net, window_m, episodes: 0, updates: 0, note: note.into() },
+        }
+    }
+
     /// Encodes the model.
     pub fn to_bytes(&self) -> Result<Vec<u8>> {
         let meta = serde_json::to_vec(&self.meta).map_err(|e| err(Path::new("<memory>"), e))?;
@@ -145,9 +154,9 @@ mod tests {
     use super::*;
     use crate::policy::cpu;
 
-    /// Issue 19: one flipped byte anywhere in the weights is refused, not loaded.
+    /// one flipped byte anywhere in the weights is refused, not loaded.
     #[test]
-    fn issue_19_corrupted_weights_are_refused() {
+    fn corrupted_weights_are_refused() {
         let dev = cpu();
         let good = SHIPPED.to_vec();
         let p = Path::new("m.fpm");
@@ -157,14 +166,15 @@ mod tests {
         for at in [weights, weights + (good.len() - weights) / 2, good.len() - 1] {
             let mut bad = good.clone();
             bad[at] ^= 0x10;
-            let e = PolicyModel::from_bytes(&bad, p, &dev).unwrap_err().to_string();
+            let e = crate::error::error_line(&PolicyModel::from_bytes(&bad, p, &dev).unwrap_err());
             assert!(e.contains("m.fpm") && e.contains("do not match their checksum"), "{e}");
         }
         let mut v1 = good.clone();
         v1[..8].copy_from_slice(MAGIC_V1);
-        let e = PolicyModel::from_bytes(&v1, p, &dev).unwrap_err().to_string();
+        let e = crate::error::error_line(&PolicyModel::from_bytes(&v1, p, &dev).unwrap_err());
         assert!(e.contains("old FAREPOL1 model"), "{e}");
-        let e = PolicyModel::from_bytes(&good[..weights - 1], p, &dev).unwrap_err().to_string();
+        let e = PolicyModel::from_bytes(&good[..weights - 1], p, &dev).unwrap_err();
+        let e = crate::error::error_line(&e);
         assert!(e.contains("truncated or corrupt header"), "{e}");
     }
 

@@ -1,9 +1,9 @@
-//! The attention networks (burn): a graph-masked encoder over the local graph, a decoder that
-//! attends from the robot's node, and either a pointer over the neighbour slots (the policy)
-//! or one Q value per slot (the critics of discrete SAC).
+//! The attention network (burn): a graph-masked [`Encoder`] over the local graph, a decoder
+//! that attends from the robot's node, and a pointer over the neighbour slots ([`PolicyNet`]).
+//! The training's critics reuse the encoder on the same [`Batch`] with more features per node
+//! (the lab's `train::critic`).
 
 use super::observation::{FEATURES, MAX_NODES, MAX_SLOTS, Observation};
-use super::privileged::PRIVILEGED_FEATURES;
 use burn::nn::attention::{MhaInput, MultiHeadAttention, MultiHeadAttentionConfig};
 use burn::nn::{LayerNorm, LayerNormConfig, Linear, LinearConfig};
 use burn::prelude::*;
@@ -74,30 +74,34 @@ impl Batch {
         Self::stack(obs, None, device)
     }
 
-    /// Stacks `obs` with each node's privileged features appended (`privileged[i]` holds
-    /// `MAX_NODES × PRIVILEGED_FEATURES` values for `obs[i]`): the critics' input.
-    pub fn with_privileged(obs: &[&Observation], privileged: &[&[f32]], device: &Device) -> Self {
-        Self::stack(obs, Some(privileged), device)
+    /// Stacks `obs` with `width` more features per node appended (`extra[i]` holds
+    /// `MAX_NODES × width` values for `obs[i]`; missing rows are zeros).
+    pub fn with_extra_features(
+        obs: &[&Observation],
+        extra: &[&[f32]],
+        width: usize,
+        device: &Device,
+    ) -> Self {
+        Self::stack(obs, Some((extra, width)), device)
     }
 
-    fn stack(obs: &[&Observation], privileged: Option<&[&[f32]]>, device: &Device) -> Self {
+    fn stack(obs: &[&Observation], extra: Option<(&[&[f32]], usize)>, device: &Device) -> Self {
         let b = obs.len();
-        let width = FEATURES + privileged.map_or(0, |_| PRIVILEGED_FEATURES);
+        let width = FEATURES + extra.map_or(0, |(_, w)| w);
         let mut f = Vec::with_capacity(b * MAX_NODES * width);
         let mut adj = Vec::with_capacity(b * MAX_NODES * MAX_NODES);
         let mut pad = Vec::with_capacity(b * MAX_NODES);
         let mut slots = Vec::with_capacity(b * MAX_SLOTS);
         let mut smask = Vec::with_capacity(b * MAX_SLOTS);
         for (k, o) in obs.iter().enumerate() {
-            match privileged {
+            match extra {
                 None => f.extend_from_slice(&o.features),
-                Some(p) => {
+                Some((p, w)) => {
                     for i in 0..MAX_NODES {
                         f.extend_from_slice(&o.features[i * FEATURES..(i + 1) * FEATURES]);
-                        let row = p[k].get(i * PRIVILEGED_FEATURES..(i + 1) * PRIVILEGED_FEATURES);
-                        match row {
+                        match p[k].get(i * w..(i + 1) * w) {
                             Some(r) => f.extend_from_slice(r),
-                            None => f.extend([0.0; PRIVILEGED_FEATURES]),
+                            None => f.extend(std::iter::repeat_n(0.0, w)),
                         }
                     }
                 }
@@ -164,16 +168,17 @@ pub struct Encoder {
 }
 
 /// What the encoder gives the heads.
-struct Encoded {
+#[derive(Debug)]
+pub struct Encoded {
     /// `[B, 1, d]` decoded state of the robot's node.
-    state: Tensor<3>,
+    pub state: Tensor<3>,
     /// `[B, K, d]` embeddings of the slot nodes.
-    slots: Tensor<3>,
+    pub slots: Tensor<3>,
 }
 
 impl Encoder {
     /// An encoder of nodes with `inputs` features each.
-    fn new(cfg: &NetConfig, inputs: usize, device: &Device) -> Self {
+    pub fn new(cfg: &NetConfig, inputs: usize, device: &Device) -> Self {
         let d = cfg.embed_dim;
         Self {
             embed: LinearConfig::new(inputs, d).init(device),
@@ -187,7 +192,8 @@ impl Encoder {
         }
     }
 
-    fn forward(&self, b: &Batch) -> Encoded {
+    /// The robot's decoded state and the slot nodes' embeddings of batch `b`.
+    pub fn forward(&self, b: &Batch) -> Encoded {
         let mut h = self.embed.forward(b.features.clone());
         for layer in &self.layers {
             h = layer.forward(h, b.adjacency_mask.clone());
@@ -237,33 +243,5 @@ impl PolicyNet {
         let u = q.matmul(key.swap_dims(1, 2)).div_scalar((d as f64).sqrt()).tanh().mul_scalar(10.0);
         let u = u.reshape([batch, k]).mask_fill(b.slot_mask.clone(), MASKED_LOGIT);
         log_softmax(u, 1)
-    }
-}
-
-/// A critic: Q value of moving to each neighbour slot. A privileged critic reads
-/// [`PRIVILEGED_FEATURES`] more per node ([`Batch::with_privileged`]).
-#[derive(Module, Debug)]
-pub struct QNet {
-    encoder: Encoder,
-    head: Linear,
-}
-
-impl QNet {
-    /// A freshly initialised critic; `privileged` says whether it reads ground truth.
-    pub fn new(cfg: &NetConfig, privileged: bool, device: &Device) -> Self {
-        let inputs = FEATURES + if privileged { PRIVILEGED_FEATURES } else { 0 };
-        Self {
-            encoder: Encoder::new(cfg, inputs, device),
-            head: LinearConfig::new(2 * cfg.embed_dim, 1).init(device),
-        }
-    }
-
-    /// `[B, K]` Q values; padding slots are 0.
-    pub fn forward(&self, b: &Batch) -> Tensor<2> {
-        let e = self.encoder.forward(b);
-        let [batch, k, d] = e.slots.dims();
-        let state = e.state.expand([batch, k, d]);
-        let q = self.head.forward(Tensor::cat(vec![state, e.slots], 2));
-        q.reshape([batch, k]).mask_fill(b.slot_mask.clone(), 0.0)
     }
 }

@@ -8,8 +8,8 @@
 use super::in_square;
 use crate::graph::NodeId;
 use crate::graph::paths::distances_within;
-use crate::planner::tour::{TourCosts, open_tour};
 use crate::world_model::PlanView;
+use fare_reasoner::tour::{TourCosts, open_tour};
 use fare_sim::Point2;
 use std::collections::BTreeMap;
 

@@ -34,13 +34,13 @@
 pub mod global;
 pub mod set_cover;
 
-use super::tour::{TourCosts, improve, insert_cheapest, open_tour};
 use super::visibility::visible_frontier;
 use super::{Choice, Planner, keep_goal, towards};
 use crate::belief::CellBox;
 use crate::graph::NodeId;
 use crate::graph::paths::distances_within;
 use crate::world_model::PlanView;
+use fare_reasoner::tour::{TourCosts, improve, insert_cheapest, open_tour};
 use fare_sim::{CellIndex, Point2};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
