@@ -5,10 +5,8 @@ use crate::error::{Error, Result};
 use crate::footprint::Footprint;
 use crate::generate::WorldKind;
 use crate::grid::{CellIndex, GridSpec};
-use crate::mapfile::MapOptions;
 use crate::math::Point2;
 use std::collections::VecDeque;
-use std::path::Path;
 
 /// What the ground truth says about one cell.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -210,12 +208,6 @@ impl World {
     /// A world the generator of `kind` made, named after it.
     pub fn generated(kind: WorldKind, grid: OccupancyGrid, start: Point2) -> Result<Self> {
         Ok(Self { kind: Some(kind), ..Self::new(kind.name(), grid, start)? })
-    }
-
-    /// Reads a map file: `.yaml`/`.yml` (ROS map_server) or `.png` (DungeonMaps), pooled and
-    /// checked as [`MapOptions`] says.
-    pub fn from_path(path: &Path, opts: &MapOptions) -> Result<Self> {
-        crate::mapfile::load(path, opts)
     }
 
     /// Mask of cells the robot of `footprint` can reach from the start

@@ -239,3 +239,11 @@ pub(crate) fn nearest_traversable(
     }
     None
 }
+
+impl World {
+    /// Reads a map file: `.yaml`/`.yml` (ROS map_server) or `.png` (DungeonMaps), pooled and
+    /// checked as [`MapOptions`] says ([`load`]).
+    pub fn from_path(path: &Path, opts: &MapOptions) -> Result<Self> {
+        load(path, opts)
+    }
+}
