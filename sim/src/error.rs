@@ -41,6 +41,13 @@ pub enum Error {
     },
 }
 
+impl Error {
+    /// A [`MapFileError`] about the file at `path`.
+    pub(crate) fn map_file(path: &std::path::Path, source: MapFileError) -> Self {
+        Error::MapFile { path: path.to_path_buf(), source }
+    }
+}
+
 /// What is wrong with a map file.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]

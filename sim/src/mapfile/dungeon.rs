@@ -7,9 +7,11 @@
 //! occupied when any of its pixels is, [`super::pool`]). State the scale with every reported
 //! figure.
 
+use super::MapOptions;
 use super::pool::{self, Raster};
-use super::{MapOptions, check_cells, err, finish, nearest_traversable, read_image};
-use crate::error::{MapFileError, Result};
+use super::read::read_image;
+use super::start::{nearest_traversable, world_with_start};
+use crate::error::{Error, MapFileError, Result};
 use crate::footprint::Footprint;
 use crate::grid::{CellIndex, GridSpec};
 use crate::math::Point2;
@@ -41,7 +43,7 @@ fn pixels_per_cell(cell_m: f64, pixel_m: f64, path: &Path) -> Result<u32> {
     let ratio = cell_m / pixel_m;
     let k = ratio.round();
     if !(pixel_m > 0.0 && k >= 1.0 && (ratio - k).abs() < 1e-6) {
-        return Err(err(
+        return Err(Error::map_file(
             path,
             MapFileError::Value(format!(
                 "cell size {cell_m} m must be a whole multiple of the pixel size {pixel_m} m"
@@ -51,18 +53,17 @@ fn pixels_per_cell(cell_m: f64, pixel_m: f64, path: &Path) -> Result<u32> {
     Ok(k as u32)
 }
 
-/// Reads a DungeonMaps PNG, pooled to `opts.cell_m` (`map` gives the robot's radius and an
-/// optional start) (see [`super::pool`]) — the pooled grid
-/// is the same as before pooling had a module of its own: a cell is an obstacle when any of
-/// its pixels is. The start cell is the marker's, or the nearest one within 2 cells the robot
-/// fits on; a marker with nowhere to go (inside a wall) is an error ([`super::finish`]).
+/// Reads a DungeonMaps PNG, pooled to `opts.cell_m` by [`super::pool`]'s rule (a cell is an
+/// obstacle when any of its pixels is); `map` gives the robot's radius and an optional start.
+/// The start cell is the marker's, or the nearest one within 2 cells the robot fits on; a
+/// marker with nowhere to go (inside a wall) is an error (the start checks of [`super`]).
 pub fn load(path: &Path, opts: &DungeonOptions, map: &MapOptions) -> Result<World> {
     let cell_m = opts.cell_m;
     pixels_per_cell(cell_m, opts.pixel_m, path)?;
     let img = read_image(path)?.into_rgb8();
     let (w, h) = img.dimensions();
     let cells = |px: u32| (px as f64 * opts.pixel_m / cell_m).ceil() as u64;
-    check_cells(path, cells(w), cells(h), cell_m)?;
+    pool::check_planning_cells(path, cells(w), cells(h), cell_m)?;
     let mut marker_seen = 0usize;
     let mut start_px = None;
     let spec =
@@ -81,7 +82,7 @@ pub fn load(path: &Path, opts: &DungeonOptions, map: &MapOptions) -> Result<Worl
         }
     }
     let (sx, sy) = start_px.ok_or_else(|| {
-        err(path, MapFileError::NoStart(format!(
+        Error::map_file(path, MapFileError::NoStart(format!(
             "found {marker_seen} start-marker pixels (grey 208), need the 16 × 16 marker (≥ 128)"
         )))
     })?;
@@ -101,7 +102,7 @@ pub fn load(path: &Path, opts: &DungeonOptions, map: &MapOptions) -> Result<Worl
         }
     };
     let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("dungeon").to_string();
-    finish(path, name, grid, Some(requested), map.robot_radius_m)
+    world_with_start(path, name, grid, Some(requested), map.robot_radius_m)
 }
 
 /// Writes `world` as a DungeonMaps PNG: each cell becomes `cell_m / pixel_m` pixels square,
@@ -129,7 +130,7 @@ pub fn save(world: &World, path: &Path, opts: &DungeonOptions) -> Result<()> {
         .filter_map(|(sx, sy)| Some((sx.checked_sub(15)?, sy.checked_sub(7)?)))
         .find(|&(x0, y0)| fits(x0, y0));
     let Some((x0, y0)) = placement else {
-        return Err(err(path, MapFileError::NoStart(
+        return Err(Error::map_file(path, MapFileError::NoStart(
             "the 16 × 16 px start marker would cover an obstacle; the start needs more clearance".into(),
         )));
     };
@@ -139,7 +140,7 @@ pub fn save(world: &World, path: &Path, opts: &DungeonOptions) -> Result<()> {
         }
     }
     img.save_with_format(path, image::ImageFormat::Png)
-        .map_err(|e| err(path, MapFileError::Image(e.to_string())))
+        .map_err(|e| Error::map_file(path, MapFileError::Image(e.to_string())))
 }
 
 #[cfg(test)]

@@ -9,10 +9,15 @@
 //! free cell with a few unknown pixels, e.g. behind furniture, stays free), else **free**.
 //! Cells are aligned to the source's lower-left corner, so the origin does not move; partial
 //! cells at the top and right edges are judged by the pixels they have.
+//!
+//! A map file's planning grid may have at most [`MAX_PLANNING_CELLS`] cells; the readers check
+//! their estimate of it before they pool.
 
+use crate::error::{Error, MapFileError, Result};
 use crate::grid::GridSpec;
 use crate::math::Point2;
 use crate::world::{OccupancyGrid, Truth};
+use std::path::Path;
 
 /// A grid at its source resolution, before pooling.
 #[derive(Debug, Clone, PartialEq)]
@@ -34,6 +39,31 @@ pub fn pooled_size(spec: &GridSpec, cell_m: f64) -> (u64, u64) {
         ((px.max(1) as f64 - 0.5) * spec.resolution_m / cell_m).floor().max(0.0) as u64 + 1
     };
     (n(spec.width), n(spec.height))
+}
+
+/// Most cells the pooled planning grid of a map file may have (e.g. 800 m × 800 m at 0.4 m).
+pub const MAX_PLANNING_CELLS: u64 = 4_000_000;
+
+/// Refuses a map file (`path`) whose planning grid would be `width` × `height` cells of
+/// `cell_m` metres when that is more than [`MAX_PLANNING_CELLS`]; the error says how to pool
+/// coarser or crop.
+pub(crate) fn check_planning_cells(
+    path: &Path,
+    width: u64,
+    height: u64,
+    cell_m: f64,
+) -> Result<()> {
+    if width * height > MAX_PLANNING_CELLS {
+        return Err(Error::map_file(
+            path,
+            MapFileError::TooLarge(format!(
+                "{width} × {height} planning cells of {cell_m} m is more than the limit of \
+                 {MAX_PLANNING_CELLS} cells; pool to a larger cell (`graph.map_cell_m` in the \
+                 planner TOML) or crop the map"
+            )),
+        ));
+    }
+    Ok(())
 }
 
 /// Pools `src` to cells of `cell_m` metres by the rule above. A source as coarse as `cell_m`

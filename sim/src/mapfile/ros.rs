@@ -15,9 +15,11 @@
 //! 0.65/0.196 — with 0.25, unknown 205 would read back as free — keys in its order), plus
 //! `start`.
 
+use super::MapOptions;
 use super::pool::{self, Raster};
-use super::{MapOptions, check_cells, err, finish, read_image, read_yaml};
-use crate::error::{MapFileError, Result};
+use super::read::{MAX_SOURCE_PIXELS, read_image, read_yaml};
+use super::start::world_with_start;
+use crate::error::{Error, MapFileError, Result};
 use crate::grid::{CellIndex, GridSpec};
 use crate::math::Point2;
 use crate::world::{Truth, World};
@@ -46,9 +48,9 @@ struct MapYaml {
 /// Reads a map_server YAML and its image, pooled to `opts.cell_m`.
 pub fn load(path: &Path, opts: &MapOptions) -> Result<World> {
     let text = read_yaml(path)?;
-    let y: MapYaml =
-        serde_yaml_ng::from_str(&text).map_err(|e| err(path, MapFileError::Yaml(e.to_string())))?;
-    let bad = |m: String| err(path, MapFileError::Value(m));
+    let y: MapYaml = serde_yaml_ng::from_str(&text)
+        .map_err(|e| Error::map_file(path, MapFileError::Yaml(e.to_string())))?;
+    let bad = |m: String| Error::map_file(path, MapFileError::Value(m));
     if !(y.resolution.is_finite() && y.resolution > 0.0 && y.resolution <= MAX_RESOLUTION_M) {
         return Err(bad(format!(
             "resolution must be a number of metres per pixel in (0, {MAX_RESOLUTION_M}], got {}",
@@ -90,18 +92,18 @@ pub fn load(path: &Path, opts: &MapOptions) -> Result<World> {
     let yaw = y.origin[2];
     let diag = (w as f64).hypot(h as f64);
     let (rw, rh) = if yaw.abs() < 1e-12 { (w as f64, h as f64) } else { (diag, diag) };
-    if rw * rh > super::MAX_SOURCE_PIXELS as f64 {
-        return Err(err(
+    if rw * rh > MAX_SOURCE_PIXELS as f64 {
+        return Err(Error::map_file(
             &image_path,
             MapFileError::TooLarge(format!(
                 "{w} × {h} pixels rotated by the yaw {yaw} is more than the limit of {} pixels; crop the image",
-                super::MAX_SOURCE_PIXELS
+                MAX_SOURCE_PIXELS
             )),
         ));
     }
     let cell_m = opts.cell_m;
     let cells_of = |px: f64| (px * res / cell_m.max(res)).ceil() as u64;
-    check_cells(path, cells_of(rw), cells_of(rh), cell_m.max(res))?;
+    pool::check_planning_cells(path, cells_of(rw), cells_of(rh), cell_m.max(res))?;
     let (free_t, occ_t, negate) = (y.free_thresh, y.occupied_thresh, y.negate == 1);
     let truth = |p: [u8; 4]| -> Truth {
         let [r, g, b, a] = p;
@@ -138,7 +140,10 @@ pub fn load(path: &Path, opts: &MapOptions) -> Result<World> {
     let raster = pool::rotate(Raster { spec, cells }, yaw);
     let grid = pool::pool(&raster, cell_m);
     if grid.free_count() == 0 {
-        return Err(err(path, MapFileError::NoStart("the map has no free cell".into())));
+        return Err(Error::map_file(
+            path,
+            MapFileError::NoStart("the map has no free cell".into()),
+        ));
     }
     let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("map").to_string();
     let requested = match (opts.start, start_key) {
@@ -146,7 +151,7 @@ pub fn load(path: &Path, opts: &MapOptions) -> Result<World> {
         (None, Some(p)) => Some((p, "start:")),
         (None, None) => None,
     };
-    finish(path, name, grid, requested, opts.robot_radius_m)
+    world_with_start(path, name, grid, requested, opts.robot_radius_m)
 }
 
 /// Writes `world` as `yaml_path` plus a PGM beside it with the same stem.
@@ -163,13 +168,13 @@ pub fn save(world: &World, yaml_path: &Path) -> Result<()> {
         }];
     }
     img.save_with_format(&pgm_path, image::ImageFormat::Pnm)
-        .map_err(|e| err(&pgm_path, MapFileError::Image(e.to_string())))?;
+        .map_err(|e| Error::map_file(&pgm_path, MapFileError::Image(e.to_string())))?;
     let image_name = pgm_path.file_name().and_then(|n| n.to_str()).unwrap_or("map.pgm");
     let yaml = format!(
         "image: {image_name}\nmode: trinary\nresolution: {}\norigin: [{}, {}, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nstart: [{}, {}]\n",
         spec.resolution_m, spec.origin.x, spec.origin.y, world.start.x, world.start.y
     );
-    std::fs::write(yaml_path, yaml).map_err(|e| err(yaml_path, e.into()))
+    std::fs::write(yaml_path, yaml).map_err(|e| Error::map_file(yaml_path, e.into()))
 }
 
 #[cfg(test)]
