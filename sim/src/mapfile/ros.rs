@@ -29,6 +29,73 @@ use std::path::Path;
 /// Coarsest map resolution accepted, metres per pixel.
 pub const MAX_RESOLUTION_M: f64 = 5.0;
 
+/// How map_server reads a pixel: the YAML's `mode`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Mode {
+    /// Occupied above `occupied_thresh`, free below `free_thresh`, unknown between (the
+    /// default when the key is absent).
+    Trinary,
+    /// As [`Mode::Trinary`], and a pixel that is not fully opaque is unknown.
+    Scale,
+    /// The pixel's value is the occupancy in percent (0–100, judged by the same thresholds,
+    /// `negate` does not apply); above 100 is unknown.
+    Raw,
+}
+
+impl Mode {
+    /// The mode a YAML `mode` value names (`trinary`, `scale` or `raw`, as map_server spells
+    /// them); `None` for any other value.
+    fn parse(name: &str) -> Option<Self> {
+        match name {
+            "trinary" => Some(Mode::Trinary),
+            "scale" => Some(Mode::Scale),
+            "raw" => Some(Mode::Raw),
+            _ => None,
+        }
+    }
+}
+
+/// How one pixel becomes ground truth: the YAML's mode, thresholds and `negate`, checked.
+#[derive(Debug, Clone, Copy)]
+struct PixelRule {
+    /// How the pixel's value is read.
+    mode: Mode,
+    /// Occupancy below this is free (0–1).
+    free_thresh: f64,
+    /// Occupancy above this is occupied (0–1, at least `free_thresh`).
+    occupied_thresh: f64,
+    /// Whether dark pixels are free (`negate: 1`).
+    negate: bool,
+}
+
+impl PixelRule {
+    /// The ground truth of an RGBA pixel; its shade is the mean of the colour channels.
+    fn truth(&self, [r, g, b, a]: [u8; 4]) -> Truth {
+        let v = (r as f64 + g as f64 + b as f64) / 3.0;
+        match self.mode {
+            Mode::Raw => {
+                let percent = v.round();
+                if percent <= 100.0 { self.judge(percent / 100.0) } else { Truth::Unknown }
+            }
+            Mode::Scale if a < 255 => Truth::Unknown,
+            Mode::Trinary | Mode::Scale => {
+                self.judge(if self.negate { v / 255.0 } else { (255.0 - v) / 255.0 })
+            }
+        }
+    }
+
+    /// Occupancy `occ` (0–1) against the thresholds.
+    fn judge(&self, occ: f64) -> Truth {
+        if occ > self.occupied_thresh {
+            Truth::Occupied
+        } else if occ < self.free_thresh {
+            Truth::Free
+        } else {
+            Truth::Unknown
+        }
+    }
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct MapYaml {
@@ -75,10 +142,17 @@ pub fn load(path: &Path, opts: &MapOptions) -> Result<World> {
     if !matches!(y.negate, 0 | 1) {
         return Err(bad(format!("negate must be 0 or 1, got {}", y.negate)));
     }
-    let mode = y.mode.as_deref().unwrap_or("trinary");
-    if !matches!(mode, "trinary" | "scale" | "raw") {
-        return Err(bad(format!("mode must be trinary, scale or raw, got {mode:?}")));
-    }
+    let mode = match y.mode.as_deref() {
+        None => Mode::Trinary,
+        Some(name) => Mode::parse(name)
+            .ok_or_else(|| bad(format!("mode must be trinary, scale or raw, got {name:?}")))?,
+    };
+    let rule = PixelRule {
+        mode,
+        free_thresh: y.free_thresh,
+        occupied_thresh: y.occupied_thresh,
+        negate: y.negate == 1,
+    };
     let start_key = match y.start {
         Some(s) if s.len() == 2 && s.iter().all(|v| v.is_finite()) => Some(Point2::new(s[0], s[1])),
         Some(s) => return Err(bad(format!("start must be [x, y] in metres, got {s:?}"))),
@@ -104,28 +178,6 @@ pub fn load(path: &Path, opts: &MapOptions) -> Result<World> {
     let cell_m = opts.cell_m;
     let cells_of = |px: f64| (px * res / cell_m.max(res)).ceil() as u64;
     pool::check_planning_cells(path, cells_of(rw), cells_of(rh), cell_m.max(res))?;
-    let (free_t, occ_t, negate) = (y.free_thresh, y.occupied_thresh, y.negate == 1);
-    let truth = |p: [u8; 4]| -> Truth {
-        let [r, g, b, a] = p;
-        let v = (r as f64 + g as f64 + b as f64) / 3.0;
-        let judge = |occ: f64| {
-            if occ > occ_t {
-                Truth::Occupied
-            } else if occ < free_t {
-                Truth::Free
-            } else {
-                Truth::Unknown
-            }
-        };
-        match mode {
-            "raw" => {
-                let percent = v.round();
-                if percent <= 100.0 { judge(percent / 100.0) } else { Truth::Unknown }
-            }
-            "scale" if a < 255 => Truth::Unknown,
-            _ => judge(if negate { v / 255.0 } else { (255.0 - v) / 255.0 }),
-        }
-    };
     let spec = GridSpec {
         width: w,
         height: h,
@@ -134,7 +186,7 @@ pub fn load(path: &Path, opts: &MapOptions) -> Result<World> {
     };
     let mut cells = vec![Truth::Unknown; spec.len()];
     for (px, py, p) in img.enumerate_pixels() {
-        cells[(h - 1 - py) as usize * w as usize + px as usize] = truth(p.0);
+        cells[(h - 1 - py) as usize * w as usize + px as usize] = rule.truth(p.0);
     }
     drop(img);
     let raster = pool::rotate(Raster { spec, cells }, yaw);
@@ -224,6 +276,22 @@ mod tests {
             assert!(e.contains(want), "expected {want:?} in {e:?}");
             assert!(e.contains("m.yaml") || e.contains("missing.pgm"), "{e}");
         }
+    }
+
+    #[test]
+    fn mode_names_are_map_servers_and_only_scale_reads_alpha() {
+        assert_eq!(Mode::parse("trinary"), Some(Mode::Trinary));
+        assert_eq!(Mode::parse("scale"), Some(Mode::Scale));
+        assert_eq!(Mode::parse("raw"), Some(Mode::Raw));
+        for bad in ["Raw", "TRINARY", " scale", "", "fancy"] {
+            assert_eq!(Mode::parse(bad), None, "{bad:?}");
+        }
+        let rule =
+            |mode| PixelRule { mode, free_thresh: 0.196, occupied_thresh: 0.65, negate: false };
+        let half_clear = [0, 0, 0, 128];
+        assert_eq!(rule(Mode::Trinary).truth(half_clear), Truth::Occupied);
+        assert_eq!(rule(Mode::Scale).truth(half_clear), Truth::Unknown);
+        assert_eq!(rule(Mode::Raw).truth(half_clear), Truth::Free);
     }
 
     #[test]
