@@ -10,10 +10,10 @@ use crate::geometry::pose_to_isometry;
 use crate::msg::OccupancyGrid;
 use nalgebra::Isometry3;
 
+pub use crate::msg::MAX_GRID_CELLS;
+
 /// Most cells along one side of an accepted grid.
 pub const MAX_GRID_SIDE: u32 = 32_768;
-/// Most cells in an accepted grid (64 Mi; one byte each on the wire).
-pub const MAX_GRID_CELLS: usize = 64 * 1024 * 1024;
 
 /// A grid's geometry once it passed [`validate_grid`].
 #[derive(Debug, Clone, PartialEq)]

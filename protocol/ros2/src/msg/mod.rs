@@ -39,7 +39,7 @@ pub use geometry_msgs::{
     Point, Pose, PoseStamped, PoseWithCovariance, PoseWithCovarianceStamped, Quaternion, Transform,
     TransformStamped, Twist, TwistWithCovariance, Vector3,
 };
-pub use nav_msgs::{MapMetaData, OccupancyGrid, Odometry, Path};
+pub use nav_msgs::{MAX_GRID_CELLS, MapMetaData, OccupancyGrid, Odometry, Path};
 pub use sensor_msgs::CompressedImage;
 pub use std_msgs::{ColorRGBA, Header, StringMsg};
 pub use tf2_msgs::TFMessage;

@@ -4,8 +4,11 @@ use super::{
     Header, LARGE_MAX_BYTES, Pose, PoseStamped, PoseWithCovariance, SMALL_MAX_BYTES, Time,
     TwistWithCovariance, int8_seq,
 };
-use crate::grid::MAX_GRID_CELLS;
 use serde::{Deserialize, Serialize};
+
+/// Most cells an [`OccupancyGrid`] may carry (64 Mi; one byte each on the wire): the bound of
+/// its payload limit, and of the grids [`crate::grid::validate_grid`] accepts.
+pub const MAX_GRID_CELLS: usize = 64 * 1024 * 1024;
 
 /// `nav_msgs/msg/MapMetaData`: size, resolution and placement of a grid.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
