@@ -15,8 +15,9 @@
 //! - [`node`]: a [`RosNode`] on a Zenoh session with [`RosPublisher`]s and
 //!   [`RosSubscription`]s (zenoh-ext advanced pub/sub for TRANSIENT_LOCAL, bad samples counted
 //!   and skipped).
-//! - [`geometry`], [`tf`]: poses and transforms as nalgebra isometries, and a [`TfBuffer`]
-//!   that composes map → odom → base_link.
+//! - [`geometry`], [`tf`]: poses and transforms as nalgebra isometries, a [`TfBuffer`]
+//!   that composes map → odom → base_link, and [`frame_name`], the one rule that `/map` and
+//!   `map` are the same frame.
 //! - [`grid`]: validation of incoming occupancy grids.
 //! - [`recording`]: the [`McapRecorder`].
 //! - [`error`]: the error types.
@@ -65,4 +66,4 @@ pub use node::{
 };
 pub use qos::Qos;
 pub use recording::McapRecorder;
-pub use tf::{TfBuffer, TfFrames};
+pub use tf::{TfBuffer, TfFrames, frame_name};

@@ -15,6 +15,16 @@ use std::collections::HashMap;
 /// Longest chain from a frame to its root that a lookup walks.
 pub const MAX_CHAIN: usize = 64;
 
+/// The frame a frame id names, the one form frames are stored and compared in.
+///
+/// ROS 2 frame ids carry no leading `/` (tf2 strips it): `/map` and `map` are the same frame.
+/// So every leading `/` is dropped; nothing else changes (`a/b` stays `a/b`). Use it on every
+/// frame id that comes from outside — a header's `frame_id`, a `child_frame_id`, a configured
+/// frame — before comparing or storing it.
+pub fn frame_name(frame_id: &str) -> &str {
+    frame_id.trim_start_matches('/')
+}
+
 /// The frames the agent's pose is resolved through.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct TfFrames {
@@ -96,8 +106,7 @@ impl TfBuffer {
     /// as it was: empty or equal frame ids, unusable numbers, or a parent that descends from
     /// the child (a loop).
     pub fn set_transform(&mut self, t: &TransformStamped, is_static: bool) -> Result<(), TfError> {
-        let parent = t.header.frame_id.trim_start_matches('/');
-        let child = t.child_frame_id.trim_start_matches('/');
+        let (parent, child) = (frame_name(&t.header.frame_id), frame_name(&t.child_frame_id));
         if parent.is_empty() || child.is_empty() || parent == child {
             return Err(TfError::BadFrameIds {
                 parent: t.header.frame_id.clone(),
@@ -173,7 +182,7 @@ impl TfBuffer {
 
     /// target ← source, composed through their common ancestor.
     pub fn lookup(&self, target: &str, source: &str) -> Result<Lookup, TfError> {
-        let (target, source) = (target.trim_start_matches('/'), source.trim_start_matches('/'));
+        let (target, source) = (frame_name(target), frame_name(source));
         for f in [target, source] {
             if !self.known(f) {
                 return Err(TfError::UnknownFrame { frame: f.into() });
@@ -287,6 +296,23 @@ mod tests {
         assert!(matches!(b.lookup("map", "camera"), Err(TfError::UnknownFrame { .. })));
         b.set_transform(&tf("world", "other", 0.0, 0.0, 0.0, 1), false).unwrap();
         assert!(matches!(b.lookup("map", "other"), Err(TfError::NotConnected { .. })));
+    }
+
+    #[test]
+    fn a_leading_slash_names_the_same_frame() {
+        for (id, name) in [("/map", "map"), ("map", "map"), ("//map", "map"), ("/a/b", "a/b")] {
+            assert_eq!(frame_name(id), name, "{id}");
+        }
+        assert_eq!(frame_name("/"), "");
+        let mut b = TfBuffer::new();
+        b.set_transform(&tf("/map", "odom", 1.0, 0.0, 0.0, 1), false).unwrap();
+        b.set_transform(&tf("odom", "/base_link", 2.0, 0.0, 0.0, 1), false).unwrap();
+        let l = b.lookup("map", "/base_link").unwrap();
+        assert!((l.iso.translation.vector.x - 3.0).abs() < 1e-9);
+        assert!(matches!(
+            b.set_transform(&tf("/odom", "odom", 0.0, 0.0, 0.0, 1), false),
+            Err(TfError::BadFrameIds { .. })
+        ));
     }
 
     #[test]
