@@ -82,7 +82,7 @@ fn check<M: Message>(m: &M) -> Result<(), ProtocolError> {
         });
     }
     check_robot_id(&h.robot_id)?;
-    m.validate().map_err(|source| ProtocolError::Invalid { kind: M::KIND, source })
+    m.validate().map_err(|rule| ProtocolError::Invalid { kind: M::KIND, rule })
 }
 
 /// Encodes `m` after checking it as [`decode`] would.

@@ -66,11 +66,28 @@ pub enum ProtocolError {
 
     /// The message is well formed but breaks a semantic rule of
     /// [`Message::validate`](crate::Message::validate).
-    #[error("invalid {kind} message: {source}")]
+    ///
+    /// The rule is part of this error's own text (a rejected sample is logged on one line),
+    /// so it is not also given as the error's [`source`](std::error::Error::source).
+    #[error("invalid {kind} message: {rule}")]
     Invalid {
         /// Message kind.
         kind: &'static str,
         /// The rule that was broken.
-        source: ValidationError,
+        rule: ValidationError,
     },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::error::Error as _;
+
+    #[test]
+    fn an_invalid_message_names_its_rule_once() {
+        let rule = ValidationError::EmptyPath;
+        let e = ProtocolError::Invalid { kind: "path", rule: rule.clone() };
+        assert_eq!(e.to_string(), format!("invalid path message: {rule}"));
+        assert!(e.source().is_none(), "the rule is in the text, not repeated as a cause");
+    }
 }

@@ -29,16 +29,21 @@ use thiserror::Error;
 pub const MIB: u64 = 1024 * 1024;
 
 /// Why an input file was not read.
+///
+/// Each message is whole on its own — the file, then what was wrong, with the operating
+/// system's reason where there is one — because callers show it inside their own messages
+/// (`config {0}`); so the I/O error is part of the text and not also a
+/// [`source`](std::error::Error::source).
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum InputError {
     /// The path does not exist, or its metadata cannot be read.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Missing {
         /// The file named.
         path: PathBuf,
         /// What the operating system said.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// The path names a directory, FIFO, socket or device, not a regular file.
     #[error("{path}: not a regular file (it is a {kind})")]
@@ -59,12 +64,12 @@ pub enum InputError {
         limit: u64,
     },
     /// Opening or reading failed midway.
-    #[error("{path}: reading failed: {source}")]
+    #[error("{path}: reading failed: {error}")]
     Read {
         /// The file named.
         path: PathBuf,
         /// What the operating system said.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// A text file is not UTF-8.
     #[error("{path}: not UTF-8 text (invalid byte at offset {offset})")]
@@ -112,7 +117,7 @@ pub fn read_bytes(path: &Path, limit: u64) -> Result<Vec<u8>, InputError> {
     let owned = || path.to_path_buf();
     // Look before opening: opening a FIFO blocks until a writer appears.
     let meta =
-        std::fs::metadata(path).map_err(|source| InputError::Missing { path: owned(), source })?;
+        std::fs::metadata(path).map_err(|error| InputError::Missing { path: owned(), error })?;
     if !meta.is_file() {
         return Err(InputError::NotAFile { path: owned(), kind: kind_of(meta.file_type()) });
     }
@@ -120,16 +125,16 @@ pub fn read_bytes(path: &Path, limit: u64) -> Result<Vec<u8>, InputError> {
         return Err(InputError::TooLarge { path: owned(), size: meta.len(), limit });
     }
     let file =
-        std::fs::File::open(path).map_err(|source| InputError::Read { path: owned(), source })?;
+        std::fs::File::open(path).map_err(|error| InputError::Read { path: owned(), error })?;
     // The path may have been swapped between the look and the open: check the handle too.
-    let meta = file.metadata().map_err(|source| InputError::Read { path: owned(), source })?;
+    let meta = file.metadata().map_err(|error| InputError::Read { path: owned(), error })?;
     if !meta.is_file() {
         return Err(InputError::NotAFile { path: owned(), kind: kind_of(meta.file_type()) });
     }
     let mut bytes = Vec::with_capacity(meta.len().min(limit) as usize);
     file.take(limit.saturating_add(1))
         .read_to_end(&mut bytes)
-        .map_err(|source| InputError::Read { path: owned(), source })?;
+        .map_err(|error| InputError::Read { path: owned(), error })?;
     if bytes.len() as u64 > limit {
         return Err(InputError::TooLarge { path: owned(), size: bytes.len() as u64, limit });
     }
@@ -172,6 +177,9 @@ mod tests {
         assert!(matches!(e, InputError::NotAFile { kind: "directory", .. }), "{e}");
         let e = read_bytes(&d.join("nope"), 10).unwrap_err();
         assert!(matches!(e, InputError::Missing { .. }) && e.to_string().contains("nope"), "{e}");
+        // The OS's reason is in the text, once: not repeated as a cause.
+        let os = std::fs::metadata(d.join("nope")).unwrap_err().to_string();
+        assert!(e.to_string().ends_with(&os) && std::error::Error::source(&e).is_none(), "{e}");
         #[cfg(unix)]
         {
             let e = read_bytes(Path::new("/dev/zero"), 1 << 40).unwrap_err();

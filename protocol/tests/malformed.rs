@@ -104,7 +104,7 @@ fn invalid<M: Message>(m: &M) -> ValidationError {
 fn rejected<M: Message + std::fmt::Debug>(m: &M) -> ValidationError {
     let err = invalid(m);
     // compared as Debug text: a NaN in the error is not equal to itself
-    let want = format!("{:?}", ProtocolError::Invalid { kind: M::KIND, source: err.clone() });
+    let want = format!("{:?}", ProtocolError::Invalid { kind: M::KIND, rule: err.clone() });
     assert_eq!(format!("{:?}", decode::<M>(&raw(m)).expect_err("decode accepts it")), want);
     assert_eq!(format!("{:?}", encode(m).expect_err("encode accepts it")), want);
     err
@@ -410,7 +410,7 @@ fn map_rejects_more_than_8_million_cells() {
     m.cells = vec![0; 4096 * 2048];
     assert!(matches!(
         encode(&m),
-        Err(ProtocolError::Invalid { source: ValidationError::TooMany { max: 8_000_000, .. }, .. })
+        Err(ProtocolError::Invalid { rule: ValidationError::TooMany { max: 8_000_000, .. }, .. })
     ));
     // on the wire it is refused by size before it is decoded
     assert!(matches!(decode::<MapUpdateMsg>(&raw(&m)), Err(ProtocolError::TooLarge { .. })));
@@ -455,7 +455,7 @@ fn decode_rejects_nan_coordinates() {
     match decode::<GlobalGraphMsg>(&raw(&g)) {
         Err(ProtocolError::Invalid {
             kind: "graph",
-            source: ValidationError::NonFinite { field, value },
+            rule: ValidationError::NonFinite { field, value },
         }) => {
             assert_eq!(field, "nodes[2].y");
             assert!(value.is_nan());

@@ -20,7 +20,7 @@ pub const MAX_SOURCE_PIXELS: u64 = 64 * 1024 * 1024;
 /// Why a capped read failed, without repeating the path (the caller's error names it).
 fn input_err(path: &Path, e: InputError) -> Error {
     let why = match e {
-        InputError::Missing { source, .. } | InputError::Read { source, .. } => source.to_string(),
+        InputError::Missing { error, .. } | InputError::Read { error, .. } => error.to_string(),
         InputError::NotAFile { kind, .. } => format!("not a regular file (it is a {kind})"),
         InputError::TooLarge { size, limit, .. } => {
             format!("{size} bytes is more than the {limit}-byte limit for map files")
