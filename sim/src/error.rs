@@ -9,8 +9,9 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// A map file could not be read or is malformed; `path` names the file.
-    #[error("map file {path}: {source}")]
+    /// A map file could not be read or is malformed; `path` names the file and `source`
+    /// says what was wrong (printed by the error chain, not by this message).
+    #[error("map file {path}")]
     MapFile {
         /// The file that was being read or written.
         path: PathBuf,
@@ -53,7 +54,7 @@ impl Error {
 #[non_exhaustive]
 pub enum MapFileError {
     /// The file could not be opened, read or written.
-    #[error("{0}")]
+    #[error(transparent)]
     Io(#[from] std::io::Error),
     /// The YAML is not valid or lacks a required key.
     #[error("bad YAML: {0}")]
@@ -77,4 +78,23 @@ pub enum MapFileError {
     /// The map has no usable start pose.
     #[error("no start pose: {0}")]
     NoStart(String),
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_map_error_names_the_file_and_leaves_the_problem_to_its_cause() {
+        let e = Error::map_file("m.yaml".as_ref(), MapFileError::Value("negate is 2".into()));
+        assert_eq!(e.to_string(), "map file m.yaml");
+        // Printed as a chain, each part once.
+        let chain = |e: Error| format!("{:#}", anyhow::Error::new(e));
+        assert_eq!(chain(e), "map file m.yaml: bad value: negate is 2");
+        let io = std::io::Error::other("disk on fire");
+        assert_eq!(
+            chain(Error::map_file("m.pgm".as_ref(), io.into())),
+            "map file m.pgm: disk on fire"
+        );
+    }
 }

@@ -1,6 +1,7 @@
 //! Map files as a user brings them: bad input is one clear error, random bytes never panic,
 //! and where the map's origin lies changes nothing (issues 12 and 19).
 
+use crate::util::load_error;
 use fare_sim::generate::{WorldKind, WorldSize, generate};
 use fare_sim::mapfile::ros;
 use fare_sim::{MapOptions, Point2, SimConfig, Simulator, World};
@@ -86,7 +87,7 @@ fn issue_19_bad_map_values_are_one_clear_error() {
             format!("image: m.pgm\n{line}\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"),
         )
         .unwrap();
-        let e = World::from_path(&p, &MapOptions::default()).unwrap_err().to_string();
+        let e = load_error(&p, &MapOptions::default());
         assert!(e.contains(want) && e.contains("map.yaml"), "{line}: {e}");
         assert_eq!(e.lines().count(), 1, "{e}");
     }
@@ -97,17 +98,17 @@ fn issue_19_bad_map_values_are_one_clear_error() {
     for (start, want) in [((-3.0, 1.0), "lies outside the map"), ((1.05, 1.05), "is in collision")]
     {
         let opts = MapOptions { start: Some(Point2::new(start.0, start.1)), ..Default::default() };
-        let e = World::from_path(&p, &opts).unwrap_err().to_string();
+        let e = load_error(&p, &opts);
         assert!(e.contains(want) && e.contains("--start") && e.contains("map.yaml"), "{e}");
     }
     let p = write_yaml(dir.path(), "m.pgm", 0.05, (0.0, 0.0), "start: [1.05, 1.05]\n");
-    let e = World::from_path(&p, &MapOptions::default()).unwrap_err().to_string();
+    let e = load_error(&p, &MapOptions::default());
     assert!(e.contains("start: (1.05, 1.05) is in collision") && e.contains("clearance"), "{e}");
     let mut black = b"P5\n40 40\n255\n".to_vec();
     black.extend([0u8; 1600]);
     std::fs::write(dir.path().join("black.pgm"), black).unwrap();
     let p = write_yaml(dir.path(), "black.pgm", 0.05, (0.0, 0.0), "");
-    let e = World::from_path(&p, &MapOptions::default()).unwrap_err().to_string();
+    let e = load_error(&p, &MapOptions::default());
     assert!(e.contains("no free cell"), "{e}");
 }
 
@@ -119,19 +120,19 @@ fn issue_19_images_over_the_pixel_limit_are_refused_before_decoding() {
     big.extend([254u8; 64]);
     std::fs::write(dir.path().join("big.pgm"), big).unwrap();
     let p = write_yaml(dir.path(), "big.pgm", 0.05, (0.0, 0.0), "");
-    let e = World::from_path(&p, &MapOptions::default()).unwrap_err().to_string();
+    let e = load_error(&p, &MapOptions::default());
     assert!(e.contains("10000 × 10000") && e.contains("limit") && e.contains("crop"), "{e}");
     // Within the pixel limit but over the planning-cell limit: 2100² cells of 0.4 m.
     let mut wide = b"P5\n2100 2100\n255\n".to_vec();
     wide.extend(vec![254u8; 2100 * 2100]);
     std::fs::write(dir.path().join("wide.pgm"), wide).unwrap();
     let p = write_yaml(dir.path(), "wide.pgm", 0.4, (0.0, 0.0), "");
-    let e = World::from_path(&p, &MapOptions::default()).unwrap_err().to_string();
+    let e = load_error(&p, &MapOptions::default());
     assert!(e.contains("planning cells") && e.contains("map_cell_m"), "{e}");
     #[cfg(unix)]
     {
         let p = write_yaml(dir.path(), "/dev/zero", 0.05, (0.0, 0.0), "");
-        let e = World::from_path(&p, &MapOptions::default()).unwrap_err().to_string();
+        let e = load_error(&p, &MapOptions::default());
         assert!(e.contains("not a regular file"), "{e}");
     }
 }

@@ -207,26 +207,24 @@ mod tests {
         assert_eq!(w.name, "img_1");
     }
 
+    /// Why loading `p` with `opts` fails, as the binaries print it: the error and its causes.
+    fn load_error(p: &Path, opts: &DungeonOptions) -> String {
+        format!("{:#}", anyhow::Error::new(load(p, opts, &MapOptions::default()).unwrap_err()))
+    }
+
     #[test]
     fn missing_marker_and_bad_scale_are_clear_errors() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("nomarker.png");
         write_map(&p, false);
-        let e =
-            load(&p, &DungeonOptions::default(), &MapOptions::default()).unwrap_err().to_string();
+        let e = load_error(&p, &DungeonOptions::default());
         assert!(e.contains("nomarker.png") && e.contains("start-marker"), "{e}");
         write_map(&p, true);
-        let e = load(&p, &DungeonOptions { pixel_m: 0.1, cell_m: 0.25 }, &MapOptions::default())
-            .unwrap_err()
-            .to_string();
+        let e = load_error(&p, &DungeonOptions { pixel_m: 0.1, cell_m: 0.25 });
         assert!(e.contains("whole multiple"), "{e}");
         std::fs::write(&p, b"\x89PNG\r\n\x1a\nnot really").unwrap();
-        assert!(
-            load(&p, &DungeonOptions::default(), &MapOptions::default())
-                .unwrap_err()
-                .to_string()
-                .contains("bad image")
-        );
+        let e = load_error(&p, &DungeonOptions::default());
+        assert!(e.contains("bad image"), "{e}");
     }
 
     #[test]
@@ -242,8 +240,7 @@ mod tests {
             }
         }
         img.save(&p).unwrap();
-        let e = load(&p, &DungeonOptions::default(), &MapOptions::default()).unwrap_err();
-        let e = e.to_string();
+        let e = load_error(&p, &DungeonOptions::default());
         assert!(e.contains("walled.png") && e.contains("can reach only"), "{e}");
         assert!(e.contains("minimum of 4"), "{e}");
     }

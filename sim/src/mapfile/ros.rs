@@ -246,6 +246,11 @@ mod tests {
         assert_eq!(back.name, "office");
     }
 
+    /// Why loading `p` fails, as the binaries print it: the error and its causes.
+    fn load_error(p: &Path) -> String {
+        format!("{:#}", anyhow::Error::new(load(p, &MapOptions::default()).unwrap_err()))
+    }
+
     #[test]
     fn malformed_yaml_names_the_problem() {
         let dir = tempfile::tempdir().unwrap();
@@ -272,7 +277,7 @@ mod tests {
         ];
         for (text, want) in cases {
             std::fs::write(&p, &text).unwrap();
-            let e = format!("{}", load(&p, &MapOptions::default()).unwrap_err());
+            let e = load_error(&p);
             assert!(e.contains(want), "expected {want:?} in {e:?}");
             assert!(e.contains("m.yaml") || e.contains("missing.pgm"), "{e}");
         }
@@ -303,7 +308,7 @@ mod tests {
         let pgm = dir.path().join("w.pgm");
         let bytes = std::fs::read(&pgm).unwrap();
         std::fs::write(&pgm, &bytes[..bytes.len() / 2]).unwrap();
-        let e = load(&p, &MapOptions::default()).unwrap_err().to_string();
+        let e = load_error(&p);
         assert!(e.contains("bad image") && e.contains("w.pgm"), "{e}");
         std::fs::write(&pgm, b"P5\n10 10\n255\n").unwrap();
         assert!(load(&p, &MapOptions::default()).is_err());
