@@ -152,15 +152,16 @@ pub enum TfError {
         /// Child frame.
         child: String,
     },
-    /// The transform's numbers cannot be used.
-    #[error("transform {parent:?} → {child:?}: {source}")]
+    /// The transform's numbers cannot be used. The problem is part of this error's own text
+    /// (a refused transform is logged on one line), not also its source.
+    #[error("transform {parent:?} → {child:?}: {problem}")]
     BadTransform {
         /// Parent frame.
         parent: String,
         /// Child frame.
         child: String,
         /// What was wrong.
-        source: GeometryError,
+        problem: GeometryError,
     },
     /// The chain is longer than [`crate::tf::MAX_CHAIN`] frames.
     #[error("transform chain from {frame:?} is longer than {max} frames")]
@@ -210,7 +211,8 @@ pub enum GridError {
     /// The resolution is NaN, infinite, zero or negative.
     #[error("grid resolution {0} m is not a positive finite number")]
     BadResolution(f32),
-    /// The origin pose cannot be used.
+    /// The origin pose cannot be used. The problem is part of this error's own text, not
+    /// also its source.
     #[error("grid origin: {0}")]
     BadOrigin(GeometryError),
     /// A cell holds neither −1 (unknown) nor a percentage 0–100.
@@ -254,8 +256,8 @@ pub enum Error {
     /// Writing the MCAP file.
     #[error("recording: {0}")]
     Mcap(String),
-    /// Opening or writing a file.
-    #[error("{path}: {source}")]
+    /// Opening or writing a file; the message names the file, its source says why.
+    #[error("{path}")]
     Io {
         /// The file.
         path: std::path::PathBuf,
@@ -266,3 +268,30 @@ pub enum Error {
 
 /// This crate's result type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::error::Error as _;
+
+    #[test]
+    fn a_file_error_names_the_file_and_leaves_the_reason_to_its_source() {
+        let e = Error::Io { path: "run.mcap".into(), source: std::io::Error::other("disk full") };
+        assert_eq!(e.to_string(), "run.mcap");
+        assert_eq!(e.source().map(ToString::to_string).as_deref(), Some("disk full"));
+    }
+
+    #[test]
+    fn a_bad_transform_says_why_in_its_own_text_once() {
+        let e = TfError::BadTransform {
+            parent: "odom".into(),
+            child: "base_link".into(),
+            problem: GeometryError::ZeroQuaternion { norm: 0.0 },
+        };
+        assert_eq!(
+            e.to_string(),
+            "transform \"odom\" → \"base_link\": quaternion has norm 0e0: no rotation"
+        );
+        assert!(e.source().is_none());
+    }
+}

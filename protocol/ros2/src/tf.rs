@@ -113,10 +113,10 @@ impl TfBuffer {
                 child: t.child_frame_id.clone(),
             });
         }
-        let iso = transform_to_isometry(&t.transform).map_err(|source| TfError::BadTransform {
+        let iso = transform_to_isometry(&t.transform).map_err(|problem| TfError::BadTransform {
             parent: parent.into(),
             child: child.into(),
-            source,
+            problem,
         })?;
         // Would `child` become its own ancestor? Walk up from the new parent.
         let mut chain = vec![parent.to_string()];
