@@ -96,7 +96,7 @@ impl GridSpec {
     ///
     /// Rounding removes the last bits that depend on where the origin lies: the same map at
     /// two origins a whole number of cells apart gives the same fractional part, so traces and
-    /// distances computed from these coordinates are identical (issue 19).
+    /// distances computed from these coordinates are identical.
     pub fn grid_coords(&self, p: Point2) -> (f64, f64) {
         const SNAP: f64 = (1u64 << 20) as f64;
         let g = |v: f64, o: f64| ((v - o) / self.resolution_m * SNAP).round() / SNAP;

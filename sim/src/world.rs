@@ -261,7 +261,7 @@ mod tests {
     }
 
     #[test]
-    fn issue_18_only_a_generated_world_has_a_description() {
+    fn only_a_generated_world_has_a_description() {
         let spec = GridSpec { width: 4, height: 4, resolution_m: 1.0, origin: Point2::default() };
         let g = OccupancyGrid::new_free(spec);
         // A map file named after a generated kind is still a map file.

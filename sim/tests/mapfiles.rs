@@ -1,5 +1,5 @@
 //! Map files as a user brings them: bad input is one clear error, random bytes never panic,
-//! and where the map's origin lies changes nothing (issues 12 and 19).
+//! unknown pixels stay unknown territory, and where the map's origin lies changes nothing.
 
 use crate::util::load_error;
 use fare_sim::generate::{WorldKind, WorldSize, generate};
@@ -47,7 +47,7 @@ fn two_rooms_pgm() -> Vec<u8> {
 }
 
 #[test]
-fn issue_19_random_bytes_as_a_pgm_never_panic() {
+fn random_bytes_as_a_pgm_never_panic() {
     let dir = tempfile::tempdir().unwrap();
     let yaml = write_yaml(dir.path(), "m.pgm", 0.05, (0.0, 0.0), "");
     let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig::with_cases(256));
@@ -68,7 +68,7 @@ fn issue_19_random_bytes_as_a_pgm_never_panic() {
 }
 
 #[test]
-fn issue_19_bad_map_values_are_one_clear_error() {
+fn bad_map_values_are_one_clear_error() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("m.pgm"), two_rooms_pgm()).unwrap();
     let cases = [
@@ -113,7 +113,7 @@ fn issue_19_bad_map_values_are_one_clear_error() {
 }
 
 #[test]
-fn issue_19_images_over_the_pixel_limit_are_refused_before_decoding() {
+fn images_over_the_pixel_limit_are_refused_before_decoding() {
     let dir = tempfile::tempdir().unwrap();
     // A PGM header claiming 10000 × 10000 pixels (only the header is read).
     let mut big = b"P5\n10000 10000\n255\n".to_vec();
@@ -138,7 +138,7 @@ fn issue_19_images_over_the_pixel_limit_are_refused_before_decoding() {
 }
 
 #[test]
-fn issue_12_unknown_is_unknown_territory_and_doors_stay_open() {
+fn unknown_pixels_are_unknown_territory_and_doors_stay_open() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("m.pgm"), two_rooms_pgm()).unwrap();
     let p = write_yaml(dir.path(), "m.pgm", 0.05, (0.0, 0.0), "");
@@ -174,7 +174,7 @@ fn scripted_walk(world: World) -> (Vec<u64>, f64, Vec<(i64, i64)>) {
 }
 
 #[test]
-fn issue_19_the_same_map_at_two_origins_gives_identical_scans_and_moves() {
+fn the_same_map_at_two_origins_gives_identical_scans_and_moves() {
     let world = generate(WorldKind::Indoor, WorldSize::Small, 3).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let mut runs = vec![];
@@ -231,7 +231,7 @@ fn read_probes(
 }
 
 #[test]
-fn issue_12_scale_and_raw_modes_read_the_pixels_as_map_server_does() {
+fn scale_and_raw_modes_read_the_pixels_as_map_server_does() {
     use fare_sim::Truth::{Free, Occupied, Unknown};
     let dir = tempfile::tempdir().unwrap();
     let grey = |v: u8, a: u8| [v, v, v, a];

@@ -69,9 +69,9 @@ fn nearly_all_free_space_is_reachable_from_the_start() {
 }
 
 /// A world knows what made it: a map file named after a generated kind is still a map file,
-/// with no description for the reasoner (it used to be described as the generated forest).
+/// with no description for the reasoner (not the generated forest's).
 #[test]
-fn issue_18_a_map_file_named_forest_yaml_has_no_description() {
+fn a_map_file_named_forest_yaml_has_no_description() {
     let forest = generate(WorldKind::Forest, WorldSize::Small, 1).unwrap();
     assert_eq!(forest.kind, Some(WorldKind::Forest));
     assert_eq!(forest.description(), Some(WorldKind::Forest.description()));

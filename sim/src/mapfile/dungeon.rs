@@ -228,7 +228,7 @@ mod tests {
     }
 
     #[test]
-    fn issue_19_a_start_marker_inside_a_wall_is_an_error_not_a_finished_map() {
+    fn a_start_marker_inside_a_wall_is_an_error_not_a_finished_map() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("walled.png");
         write_map(&p, false);
