@@ -5,10 +5,8 @@ use crate::error::{Error, Result};
 use crate::footprint::Footprint;
 use crate::generate::WorldKind;
 use crate::grid::{CellIndex, GridSpec};
-use crate::mapfile::MapOptions;
 use crate::math::Point2;
 use std::collections::VecDeque;
-use std::path::Path;
 
 /// What the ground truth says about one cell.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -212,12 +210,6 @@ impl World {
         Ok(Self { kind: Some(kind), ..Self::new(kind.name(), grid, start)? })
     }
 
-    /// Reads a map file: `.yaml`/`.yml` (ROS map_server) or `.png` (DungeonMaps), pooled and
-    /// checked as [`MapOptions`] says.
-    pub fn from_path(path: &Path, opts: &MapOptions) -> Result<Self> {
-        crate::mapfile::load(path, opts)
-    }
-
     /// Mask of cells the robot of `footprint` can reach from the start
     /// ([`OccupancyGrid::reachable_from`]).
     pub fn reachable(&self, footprint: &Footprint) -> Vec<bool> {
@@ -269,7 +261,7 @@ mod tests {
     }
 
     #[test]
-    fn issue_18_only_a_generated_world_has_a_description() {
+    fn only_a_generated_world_has_a_description() {
         let spec = GridSpec { width: 4, height: 4, resolution_m: 1.0, origin: Point2::default() };
         let g = OccupancyGrid::new_free(spec);
         // A map file named after a generated kind is still a map file.

@@ -15,9 +15,11 @@
 //! 0.65/0.196 — with 0.25, unknown 205 would read back as free — keys in its order), plus
 //! `start`.
 
+use super::MapOptions;
 use super::pool::{self, Raster};
-use super::{MapOptions, check_cells, err, finish, read_image, read_yaml};
-use crate::error::{MapFileError, Result};
+use super::read::{MAX_SOURCE_PIXELS, read_image, read_yaml};
+use super::start::world_with_start;
+use crate::error::{Error, MapFileError, Result};
 use crate::grid::{CellIndex, GridSpec};
 use crate::math::Point2;
 use crate::world::{Truth, World};
@@ -26,6 +28,73 @@ use std::path::Path;
 
 /// Coarsest map resolution accepted, metres per pixel.
 pub const MAX_RESOLUTION_M: f64 = 5.0;
+
+/// How map_server reads a pixel: the YAML's `mode`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Mode {
+    /// Occupied above `occupied_thresh`, free below `free_thresh`, unknown between (the
+    /// default when the key is absent).
+    Trinary,
+    /// As [`Mode::Trinary`], and a pixel that is not fully opaque is unknown.
+    Scale,
+    /// The pixel's value is the occupancy in percent (0–100, judged by the same thresholds,
+    /// `negate` does not apply); above 100 is unknown.
+    Raw,
+}
+
+impl Mode {
+    /// The mode a YAML `mode` value names (`trinary`, `scale` or `raw`, as map_server spells
+    /// them); `None` for any other value.
+    fn parse(name: &str) -> Option<Self> {
+        match name {
+            "trinary" => Some(Mode::Trinary),
+            "scale" => Some(Mode::Scale),
+            "raw" => Some(Mode::Raw),
+            _ => None,
+        }
+    }
+}
+
+/// How one pixel becomes ground truth: the YAML's mode, thresholds and `negate`, checked.
+#[derive(Debug, Clone, Copy)]
+struct PixelRule {
+    /// How the pixel's value is read.
+    mode: Mode,
+    /// Occupancy below this is free (0–1).
+    free_thresh: f64,
+    /// Occupancy above this is occupied (0–1, at least `free_thresh`).
+    occupied_thresh: f64,
+    /// Whether dark pixels are free (`negate: 1`).
+    negate: bool,
+}
+
+impl PixelRule {
+    /// The ground truth of an RGBA pixel; its shade is the mean of the colour channels.
+    fn truth(&self, [r, g, b, a]: [u8; 4]) -> Truth {
+        let v = (r as f64 + g as f64 + b as f64) / 3.0;
+        match self.mode {
+            Mode::Raw => {
+                let percent = v.round();
+                if percent <= 100.0 { self.judge(percent / 100.0) } else { Truth::Unknown }
+            }
+            Mode::Scale if a < 255 => Truth::Unknown,
+            Mode::Trinary | Mode::Scale => {
+                self.judge(if self.negate { v / 255.0 } else { (255.0 - v) / 255.0 })
+            }
+        }
+    }
+
+    /// Occupancy `occ` (0–1) against the thresholds.
+    fn judge(&self, occ: f64) -> Truth {
+        if occ > self.occupied_thresh {
+            Truth::Occupied
+        } else if occ < self.free_thresh {
+            Truth::Free
+        } else {
+            Truth::Unknown
+        }
+    }
+}
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -46,9 +115,9 @@ struct MapYaml {
 /// Reads a map_server YAML and its image, pooled to `opts.cell_m`.
 pub fn load(path: &Path, opts: &MapOptions) -> Result<World> {
     let text = read_yaml(path)?;
-    let y: MapYaml =
-        serde_yaml_ng::from_str(&text).map_err(|e| err(path, MapFileError::Yaml(e.to_string())))?;
-    let bad = |m: String| err(path, MapFileError::Value(m));
+    let y: MapYaml = serde_yaml_ng::from_str(&text)
+        .map_err(|e| Error::map_file(path, MapFileError::Yaml(e.to_string())))?;
+    let bad = |m: String| Error::map_file(path, MapFileError::Value(m));
     if !(y.resolution.is_finite() && y.resolution > 0.0 && y.resolution <= MAX_RESOLUTION_M) {
         return Err(bad(format!(
             "resolution must be a number of metres per pixel in (0, {MAX_RESOLUTION_M}], got {}",
@@ -73,10 +142,17 @@ pub fn load(path: &Path, opts: &MapOptions) -> Result<World> {
     if !matches!(y.negate, 0 | 1) {
         return Err(bad(format!("negate must be 0 or 1, got {}", y.negate)));
     }
-    let mode = y.mode.as_deref().unwrap_or("trinary");
-    if !matches!(mode, "trinary" | "scale" | "raw") {
-        return Err(bad(format!("mode must be trinary, scale or raw, got {mode:?}")));
-    }
+    let mode = match y.mode.as_deref() {
+        None => Mode::Trinary,
+        Some(name) => Mode::parse(name)
+            .ok_or_else(|| bad(format!("mode must be trinary, scale or raw, got {name:?}")))?,
+    };
+    let rule = PixelRule {
+        mode,
+        free_thresh: y.free_thresh,
+        occupied_thresh: y.occupied_thresh,
+        negate: y.negate == 1,
+    };
     let start_key = match y.start {
         Some(s) if s.len() == 2 && s.iter().all(|v| v.is_finite()) => Some(Point2::new(s[0], s[1])),
         Some(s) => return Err(bad(format!("start must be [x, y] in metres, got {s:?}"))),
@@ -90,40 +166,18 @@ pub fn load(path: &Path, opts: &MapOptions) -> Result<World> {
     let yaw = y.origin[2];
     let diag = (w as f64).hypot(h as f64);
     let (rw, rh) = if yaw.abs() < 1e-12 { (w as f64, h as f64) } else { (diag, diag) };
-    if rw * rh > super::MAX_SOURCE_PIXELS as f64 {
-        return Err(err(
+    if rw * rh > MAX_SOURCE_PIXELS as f64 {
+        return Err(Error::map_file(
             &image_path,
             MapFileError::TooLarge(format!(
                 "{w} × {h} pixels rotated by the yaw {yaw} is more than the limit of {} pixels; crop the image",
-                super::MAX_SOURCE_PIXELS
+                MAX_SOURCE_PIXELS
             )),
         ));
     }
     let cell_m = opts.cell_m;
     let cells_of = |px: f64| (px * res / cell_m.max(res)).ceil() as u64;
-    check_cells(path, cells_of(rw), cells_of(rh), cell_m.max(res))?;
-    let (free_t, occ_t, negate) = (y.free_thresh, y.occupied_thresh, y.negate == 1);
-    let truth = |p: [u8; 4]| -> Truth {
-        let [r, g, b, a] = p;
-        let v = (r as f64 + g as f64 + b as f64) / 3.0;
-        let judge = |occ: f64| {
-            if occ > occ_t {
-                Truth::Occupied
-            } else if occ < free_t {
-                Truth::Free
-            } else {
-                Truth::Unknown
-            }
-        };
-        match mode {
-            "raw" => {
-                let percent = v.round();
-                if percent <= 100.0 { judge(percent / 100.0) } else { Truth::Unknown }
-            }
-            "scale" if a < 255 => Truth::Unknown,
-            _ => judge(if negate { v / 255.0 } else { (255.0 - v) / 255.0 }),
-        }
-    };
+    pool::check_planning_cells(path, cells_of(rw), cells_of(rh), cell_m.max(res))?;
     let spec = GridSpec {
         width: w,
         height: h,
@@ -132,13 +186,16 @@ pub fn load(path: &Path, opts: &MapOptions) -> Result<World> {
     };
     let mut cells = vec![Truth::Unknown; spec.len()];
     for (px, py, p) in img.enumerate_pixels() {
-        cells[(h - 1 - py) as usize * w as usize + px as usize] = truth(p.0);
+        cells[(h - 1 - py) as usize * w as usize + px as usize] = rule.truth(p.0);
     }
     drop(img);
     let raster = pool::rotate(Raster { spec, cells }, yaw);
     let grid = pool::pool(&raster, cell_m);
     if grid.free_count() == 0 {
-        return Err(err(path, MapFileError::NoStart("the map has no free cell".into())));
+        return Err(Error::map_file(
+            path,
+            MapFileError::NoStart("the map has no free cell".into()),
+        ));
     }
     let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("map").to_string();
     let requested = match (opts.start, start_key) {
@@ -146,7 +203,7 @@ pub fn load(path: &Path, opts: &MapOptions) -> Result<World> {
         (None, Some(p)) => Some((p, "start:")),
         (None, None) => None,
     };
-    finish(path, name, grid, requested, opts.robot_radius_m)
+    world_with_start(path, name, grid, requested, opts.robot_radius_m)
 }
 
 /// Writes `world` as `yaml_path` plus a PGM beside it with the same stem.
@@ -163,13 +220,13 @@ pub fn save(world: &World, yaml_path: &Path) -> Result<()> {
         }];
     }
     img.save_with_format(&pgm_path, image::ImageFormat::Pnm)
-        .map_err(|e| err(&pgm_path, MapFileError::Image(e.to_string())))?;
+        .map_err(|e| Error::map_file(&pgm_path, MapFileError::Image(e.to_string())))?;
     let image_name = pgm_path.file_name().and_then(|n| n.to_str()).unwrap_or("map.pgm");
     let yaml = format!(
         "image: {image_name}\nmode: trinary\nresolution: {}\norigin: [{}, {}, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nstart: [{}, {}]\n",
         spec.resolution_m, spec.origin.x, spec.origin.y, world.start.x, world.start.y
     );
-    std::fs::write(yaml_path, yaml).map_err(|e| err(yaml_path, e.into()))
+    std::fs::write(yaml_path, yaml).map_err(|e| Error::map_file(yaml_path, e.into()))
 }
 
 #[cfg(test)]
@@ -187,6 +244,11 @@ mod tests {
         assert_eq!(back.grid, world.grid);
         assert_eq!(back.start, world.start);
         assert_eq!(back.name, "office");
+    }
+
+    /// Why loading `p` fails, as the binaries print it: the error and its causes.
+    fn load_error(p: &Path) -> String {
+        format!("{:#}", anyhow::Error::new(load(p, &MapOptions::default()).unwrap_err()))
     }
 
     #[test]
@@ -215,10 +277,26 @@ mod tests {
         ];
         for (text, want) in cases {
             std::fs::write(&p, &text).unwrap();
-            let e = format!("{}", load(&p, &MapOptions::default()).unwrap_err());
+            let e = load_error(&p);
             assert!(e.contains(want), "expected {want:?} in {e:?}");
             assert!(e.contains("m.yaml") || e.contains("missing.pgm"), "{e}");
         }
+    }
+
+    #[test]
+    fn mode_names_are_map_servers_and_only_scale_reads_alpha() {
+        assert_eq!(Mode::parse("trinary"), Some(Mode::Trinary));
+        assert_eq!(Mode::parse("scale"), Some(Mode::Scale));
+        assert_eq!(Mode::parse("raw"), Some(Mode::Raw));
+        for bad in ["Raw", "TRINARY", " scale", "", "fancy"] {
+            assert_eq!(Mode::parse(bad), None, "{bad:?}");
+        }
+        let rule =
+            |mode| PixelRule { mode, free_thresh: 0.196, occupied_thresh: 0.65, negate: false };
+        let half_clear = [0, 0, 0, 128];
+        assert_eq!(rule(Mode::Trinary).truth(half_clear), Truth::Occupied);
+        assert_eq!(rule(Mode::Scale).truth(half_clear), Truth::Unknown);
+        assert_eq!(rule(Mode::Raw).truth(half_clear), Truth::Free);
     }
 
     #[test]
@@ -230,7 +308,7 @@ mod tests {
         let pgm = dir.path().join("w.pgm");
         let bytes = std::fs::read(&pgm).unwrap();
         std::fs::write(&pgm, &bytes[..bytes.len() / 2]).unwrap();
-        let e = load(&p, &MapOptions::default()).unwrap_err().to_string();
+        let e = load_error(&p);
         assert!(e.contains("bad image") && e.contains("w.pgm"), "{e}");
         std::fs::write(&pgm, b"P5\n10 10\n255\n").unwrap();
         assert!(load(&p, &MapOptions::default()).is_err());
