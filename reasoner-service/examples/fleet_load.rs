@@ -6,10 +6,14 @@
 //! `/proc/<pid>/status`) at both points of every round. With `--reuse-ids` the same ids come
 //! back every round.
 //!
+//! The reasoner keeps a robot whose token went for its grace period (`robot_idle_s`) before
+//! it forgets it, so give it a short one for this:
+//!
 //! ```sh
-//! reasoner-service --zenoh-config client.json5 --config many.toml &   # max_robots >= --robots
+//! printf 'max_robots = 600\nrobot_idle_s = 1.0\n' > many.toml   # max_robots >= --robots
+//! reasoner-service --zenoh-config client.json5 --config many.toml &
 //! cargo run -p fare-reasoner-service --example fleet_load -- \
-//!     --connect tcp/127.0.0.1:7447 --pid $! --robots 500 --rounds 3
+//!     --connect tcp/127.0.0.1:7447 --pid $! --robots 500 --rounds 8
 //! ```
 //! `scripts/fleet-figures.sh` runs it after its fleet.
 

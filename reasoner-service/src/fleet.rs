@@ -1,11 +1,14 @@
 //! [`Fleet`]: the robots a reasoner serves, bounded, and forgotten when they go.
 //!
-//! A robot is tracked from its first graph. It is forgotten when its liveliness token
-//! (`fare/<robot>/alive/agent`) goes, or — for a robot that never declared one (an old agent,
-//! a script, an id spammer) — after `idle` without a message. At most `max` robots are tracked
-//! at once; a robot beyond that is refused, except that a robot with a live token takes the
-//! place of the longest-idle robot without one, so token-less traffic cannot lock real robots
-//! out. Tokens of robots not served yet are remembered too, at most `2 × max` of them.
+//! A robot is tracked from its first graph. A robot without a live liveliness token
+//! (`fare/<robot>/alive/agent`) is forgotten after `idle` without a message: one that never
+//! declared a token (an old agent, a script, an id spammer), and one whose token went — its
+//! `idle` starts again when the token goes, a grace period in which a robot hidden by a
+//! router restart comes back with its state. At most `max` robots are tracked at once; a robot
+//! beyond that is refused, except that a robot with a live token takes the place of the
+//! longest-idle robot without one, so token-less traffic (robots in their grace period
+//! included) cannot lock real robots out. Tokens of robots not served yet are remembered too,
+//! at most `2 × max` of them.
 //!
 //! Only bookkeeping lives here (no Zenoh, no clock of its own: `now` is passed in); the
 //! service owns the state `S` and releases what it holds when an entry is removed.
@@ -120,9 +123,11 @@ impl<S> Fleet<S> {
         true
     }
 
-    /// Records that `robot`'s liveliness token went.
-    pub fn token_undeclared(&mut self, robot: &str) {
+    /// Records that `robot`'s liveliness token went at `now`: a tracked robot's idle time
+    /// starts again (its grace period); whether it is tracked.
+    pub fn token_undeclared(&mut self, robot: &str, now: Instant) -> bool {
         self.alive.remove(robot);
+        self.robots.get_mut(robot).map(|t| t.last_seen = now).is_some()
     }
 
     /// Whether `robot`'s liveliness token is live.
@@ -173,8 +178,10 @@ mod tests {
         assert!(f.token_declared("b"));
         assert!(f.idle(t0 + Duration::from_secs(5)).is_empty(), "not idle for longer than 5 s");
         assert_eq!(f.idle(t0 + Duration::from_secs(6)), vec!["a".to_string()]);
-        f.token_undeclared("b");
-        assert_eq!(f.idle(t0 + Duration::from_secs(6)).len(), 2);
+        assert!(f.token_undeclared("b", t0 + Duration::from_secs(3)));
+        assert_eq!(f.idle(t0 + Duration::from_secs(6)), vec!["a".to_string()], "b's grace: 5 s");
+        assert_eq!(f.idle(t0 + Duration::from_secs(9)).len(), 2);
+        assert!(!f.token_undeclared("untracked", t0));
         for id in ["p", "q", "r", "s"] {
             assert!(f.token_declared(id));
         }

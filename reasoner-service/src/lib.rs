@@ -18,11 +18,15 @@
 //!
 //! - [`service`]: the Zenoh loop serving many robots (`fare/*/graph` in, `fare/<robot>/path`
 //!   out, liveliness `fare/<robot>/alive/reasoner`);
-//! - [`fleet`]: the robots served, bounded, forgotten when their liveliness token goes or
-//!   they go idle without one;
+//! - [`fleet`]: the robots served, bounded, kept for a grace period when their liveliness
+//!   token goes, forgotten when idle without one;
 //! - [`llm`]: the OpenAI-compatible LLM client, its server dialects, prompts, answer checks,
 //!   graph reasoning with retry, and strategy generation;
-//! - [`telemetry`]: LLM calls, refusals by reason, latencies, path sources;
+//! - [`telemetry`]: LLM calls, refusals by reason, latencies, path sources, per robot;
+//! - [`metrics`]: the service-wide counters and histograms of a Prometheus scrape;
+//! - [`health`]: whether the Zenoh session is open and the serve loop turns;
+//! - [`http`]: the operator's endpoint, `GET /healthz` and `GET /metrics`;
+//! - [`notify`]: systemd readiness, watchdog and status (`sd_notify`);
 //! - [`config`]: the service's configuration file and the Zenoh session it opens.
 //!
 //! ```
@@ -48,9 +52,17 @@ pub mod config;
 pub mod error;
 #[cfg(feature = "service")]
 pub mod fleet;
+#[cfg(feature = "service")]
+pub mod health;
 pub mod heuristic;
 #[cfg(feature = "service")]
+pub mod http;
+#[cfg(feature = "service")]
 pub mod llm;
+#[cfg(feature = "service")]
+pub mod metrics;
+#[cfg(feature = "service")]
+pub mod notify;
 pub mod reply;
 #[cfg(feature = "service")]
 pub mod service;

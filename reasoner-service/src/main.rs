@@ -1,13 +1,21 @@
 //! `reasoner-service`: serves global paths to every robot on the Zenoh network until SIGINT
-//! or SIGTERM; `reasoner-service characterize "<description>"` prints a characterisation and
-//! strategy as JSON.
+//! or SIGTERM (with `--metrics-listen`, `/healthz` and `/metrics` over HTTP; under systemd,
+//! readiness and watchdog notifications); `reasoner-service characterize "<description>"`
+//! prints a characterisation and strategy as JSON.
 
 use clap::{Parser, Subcommand};
 use fare_reasoner::config::{LlmOverrides, load_config_with_llm, zenoh_config};
 use fare_reasoner::llm::{Dialect, LlmClient, generate};
+use fare_reasoner::service::Monitor;
 use fare_reasoner::strategy::weights::weights_for;
+use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::process::ExitCode;
+
+// Heap profiling build (`--features dhat-heap`): every allocation goes through dhat.
+#[cfg(feature = "dhat-heap")]
+#[global_allocator]
+static ALLOC: dhat::Alloc = dhat::Alloc;
 
 /// FARE reasoner service: subscribes to `fare/*/graph` and `fare/*/env`, publishes
 /// `fare/<robot>/path` and `fare/<robot>/status/reasoner`.
@@ -54,6 +62,15 @@ struct Cli {
     /// LLM requests in flight at once, over all robots.
     #[arg(long, global = true)]
     llm_concurrency: Option<usize>,
+    /// Serve GET /healthz and GET /metrics (Prometheus text) over HTTP on this address, e.g.
+    /// 127.0.0.1:9464 (port 0: any free port, logged). Off by default; no authentication, so
+    /// keep it on loopback or a management network.
+    #[arg(long, value_name = "ADDR")]
+    metrics_listen: Option<SocketAddr>,
+    /// Fault injection for tests: every path published to this robot fails as a Zenoh error
+    /// would.
+    #[arg(long, value_name = "ROBOT", hide = true)]
+    inject_publish_fault: Option<String>,
     /// Log filter (tracing env-filter syntax).
     #[arg(long, default_value = "info", env = "FARE_LOG", global = true)]
     log: String,
@@ -107,7 +124,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         max_tokens: cli.max_tokens,
         max_concurrent: cli.llm_concurrency,
     };
-    let cfg = load_config_with_llm(cli.config.as_deref(), &over)?;
+    let mut cfg = load_config_with_llm(cli.config.as_deref(), &over)?;
     let rt = tokio::runtime::Runtime::new()?;
     if let Some(Cmd::Characterize { description }) = &cli.command {
         if description.len() > fare_protocol::validate::MAX_DESCRIPTION_BYTES {
@@ -131,7 +148,31 @@ fn run(cli: Cli) -> anyhow::Result<()> {
     let zcfg =
         zenoh_config(cli.zenoh_config.as_deref(), cli.mode.as_deref(), &cli.connect, &cli.listen)?;
     let connect = connect_endpoints(&zcfg);
+    if let Some(robot) = cli.inject_publish_fault {
+        tracing::warn!(%robot, "fault injection: every path published to this robot fails");
+        cfg.fault_robot = Some(robot);
+    }
+    #[cfg(feature = "dhat-heap")]
+    let profiler = dhat::Profiler::new_heap();
     rt.block_on(async move {
+        let monitor = Monitor::default();
+        // The endpoint is bound before anything else: a taken port fails at once.
+        if let Some(addr) = cli.metrics_listen {
+            let listener = tokio::net::TcpListener::bind(addr)
+                .await
+                .map_err(|e| anyhow::anyhow!("--metrics-listen {addr}: {e}"))?;
+            let local = listener.local_addr()?;
+            tracing::info!("metrics and health on http://{local} (/metrics, /healthz)");
+            let (metrics, health) = (monitor.metrics.clone(), monitor.health.clone());
+            // It answers until the process ends (503 while stopping), hence a stop never sent.
+            let (keep, never) = tokio::sync::watch::channel(false);
+            tokio::spawn(async move {
+                let _keep = keep;
+                if let Err(e) = fare_reasoner::http::serve_http(listener, metrics, health, never).await {
+                    tracing::error!("metrics listener on {local} failed: {e}");
+                }
+            });
+        }
         // Watch the signals before anything else, so an early SIGTERM is a clean shutdown too.
         let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())?;
         let (tx, rx) = tokio::sync::watch::channel(false);
@@ -147,10 +188,24 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         if !connect.is_empty() {
             tokio::spawn(report_connectivity(session.clone(), connect));
         }
-        let stats = fare_reasoner::service::serve(session.clone(), cfg, rx).await?;
+        let notifier = tokio::spawn(fare_reasoner::notify::notify_systemd(monitor.health.clone()));
+        #[cfg(feature = "dhat-heap")]
+        let heap_log = tokio::spawn(log_heap());
+        let served = fare_reasoner::service::serve_with(session.clone(), cfg, rx, monitor).await;
+        notifier.abort();
+        fare_reasoner::notify::stopping();
+        let stats = served?;
+        #[cfg(feature = "dhat-heap")]
+        {
+            // The profile is of what is live while the session is still open (closing it
+            // releases Zenoh's state): dhat writes dhat-heap.json here.
+            heap_log.abort();
+            let _ = heap_log.await;
+            drop(profiler);
+        }
         session.close().await.map_err(|e| anyhow::anyhow!("closing zenoh session: {e}"))?;
         println!(
-            "reasoner-service: {} graphs, {} paths, {} rejected, {} robots, {} dropped, {} refused, {} at most at once, {} answers dropped",
+            "reasoner-service: {} graphs, {} paths, {} rejected, {} robots, {} dropped, {} refused, {} at most at once, {} answers dropped, {} resumed, {} robot errors",
             stats.graphs,
             stats.paths,
             stats.rejected,
@@ -158,7 +213,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             stats.robots_dropped,
             stats.robots_refused,
             stats.robots_peak,
-            stats.answers_dropped
+            stats.answers_dropped,
+            stats.robots_resumed,
+            stats.robot_errors
         );
         let l = &stats.heuristic_latency;
         println!(
@@ -171,6 +228,22 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         println!("reasoner-service telemetry: {}", serde_json::to_string(&stats.llm)?);
         anyhow::Ok(())
     })
+}
+
+/// Logs the live heap every 5 s (the `dhat-heap` build), to set beside VmRSS.
+#[cfg(feature = "dhat-heap")]
+async fn log_heap() {
+    let mut tick = tokio::time::interval(std::time::Duration::from_secs(5));
+    loop {
+        tick.tick().await;
+        let h = dhat::HeapStats::get();
+        tracing::info!(
+            live_bytes = h.curr_bytes,
+            live_blocks = h.curr_blocks,
+            peak_bytes = h.max_bytes,
+            "heap (dhat)"
+        );
+    }
 }
 
 /// The endpoints `cfg` connects to (from the file or `--connect`), as written; empty when

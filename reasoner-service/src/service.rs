@@ -8,14 +8,28 @@
 //! or whose robot id disagrees with its key, is logged, counted and dropped.
 //!
 //! The robots served are a bounded [`Fleet`]: at most [`ServiceConfig::max_robots`] at once
-//! (one more is refused, logged and counted), each forgotten when its liveliness token
-//! `fare/<robot>/alive/agent` goes (watched with history, so robots alive before the service
-//! started are known) or, without a token, after [`ServiceConfig::robot_idle`] without a
-//! message. Forgetting a robot undeclares its reasoner token, cancels its LLM request (an
-//! answer that still arrives is dropped) and folds its telemetry into the service's; a robot
-//! that comes back starts afresh (its agent re-sends its description every 10 decisions).
-//! All robots share one [`LlmClient`], so `max_concurrent` bounds LLM requests over all of
-//! them.
+//! (one more is refused, logged and counted). A robot's liveliness token
+//! `fare/<robot>/alive/agent` is watched (with history, so robots alive before the service
+//! started are known). When it goes — the robot left, or a router restart hid every token for
+//! a few seconds — the robot's state is kept for a grace period of
+//! [`ServiceConfig::robot_idle`]: a robot heard from again within it (its token back, a graph,
+//! a description) keeps its episode memory, the visited nodes and last paths the LLM prompt
+//! carries. A robot without a token (gone past its grace, or one that never declared one) is
+//! forgotten after `robot_idle` without a message; a robot whose graph numbering starts again
+//! (a restarted agent) starts a new episode. Forgetting a robot undeclares its reasoner token,
+//! cancels its LLM request (an answer that still arrives is dropped) and folds its telemetry
+//! into the service's; a robot that comes back later starts afresh (its agent re-sends its
+//! description every 10 decisions). All robots share one [`LlmClient`], so `max_concurrent`
+//! bounds LLM requests over all of them.
+//!
+//! One robot cannot stop the service for the others: a Zenoh operation that fails for one
+//! robot (declaring its token, publishing its path) is logged, counted
+//! ([`ServiceStats::robot_errors`], `fare_reasoner_robot_errors_total`) and drops that
+//! robot's state; its next graph starts it afresh. Only what concerns every robot — declaring
+//! the subscribers at the start — ends [`serve`] with an error.
+//!
+//! While it runs, the loop reports to a [`Monitor`]: its [`Metrics`] (for `/metrics`) and its
+//! [`Health`] (for `/healthz` and systemd's watchdog), marked at every turn of the loop.
 //!
 //! Every graph is answered at once by the heuristic reasoner (weighted by the robot's
 //! strategy). With an LLM configured, a graph also starts an LLM request for that robot in a
@@ -32,9 +46,11 @@
 
 use crate::error::{Error, Result};
 use crate::fleet::{Fleet, Room};
+use crate::health::Health;
 use crate::heuristic::{DEFAULT_STRATEGY, HeuristicWeights, Memory, plan, shortest_paths};
 use crate::llm::answer::check_path;
 use crate::llm::{LlmClient, LlmConfig, PathAnswer, ask_path, generate};
+use crate::metrics::{DropReason, Metrics, Rejection};
 use crate::reply::{Signature, path_msg};
 use crate::strategy::weights::weights_for;
 use crate::strategy::{GeneratedStrategy, Origin, StrategyCache};
@@ -68,8 +84,12 @@ pub struct ServiceConfig {
     /// can make room.
     pub max_robots: usize,
     /// A robot without a liveliness token is forgotten after this long without a graph or
-    /// description.
+    /// description; a robot whose token went is kept this long (the grace period) in case it
+    /// comes back.
     pub robot_idle: Duration,
+    /// Fault injection, for tests only: publishing a path to this robot fails as a Zenoh error
+    /// would (`None` in any real deployment; the binary's hidden `--inject-publish-fault`).
+    pub fault_robot: Option<String>,
 }
 
 impl Default for ServiceConfig {
@@ -81,6 +101,7 @@ impl Default for ServiceConfig {
             status_period: Duration::from_secs(2),
             max_robots: 64,
             robot_idle: Duration::from_secs(30),
+            fault_robot: None,
         }
     }
 }
@@ -96,8 +117,14 @@ pub struct ServiceStats {
     pub rejected: u64,
     /// Robots served (a robot that left and came back counts again).
     pub robots: u64,
-    /// Robots forgotten: token gone, idle without a token, or evicted for a token holder.
+    /// Robots forgotten: gone past their grace period, idle without a token, evicted for a
+    /// token holder, or after an error serving them.
     pub robots_dropped: u64,
+    /// Robots heard from again within the grace period after their token went (their state
+    /// kept).
+    pub robots_resumed: u64,
+    /// Zenoh operations that failed for one robot (each dropped that robot's state).
+    pub robot_errors: u64,
     /// New robots refused because [`ServiceConfig::max_robots`] were served (one count per
     /// refused graph or description).
     pub robots_refused: u64,
@@ -168,6 +195,8 @@ struct RobotState {
     telemetry: Telemetry,
     status_seq: u64,
     status_dirty: bool,
+    /// When its liveliness token went, while it has not been heard from since.
+    away_since: Option<Instant>,
 }
 
 impl RobotState {
@@ -183,7 +212,7 @@ impl RobotState {
 
 /// What spawned LLM tasks send back to the loop.
 enum Event {
-    Path { robot: String, epoch: u64, graph: GlobalGraphMsg, answer: PathAnswer },
+    Path { robot: String, epoch: u64, graph: GlobalGraphMsg, answer: PathAnswer, took: Duration },
     Strategy { generated: GeneratedStrategy, calls: u64, errors: Vec<crate::error::LlmError> },
 }
 
@@ -200,17 +229,59 @@ struct Service {
     stats: ServiceStats,
     events: mpsc::UnboundedSender<Event>,
     next_epoch: u64,
+    metrics: Arc<Metrics>,
 }
 
-/// Serves until `shutdown` turns true (or its sender is dropped).
+/// Where a running service reports: its metrics and its health (shared with the HTTP
+/// listener and the systemd notifier).
+#[derive(Debug, Clone, Default)]
+pub struct Monitor {
+    /// Counters, gauges and histograms for `/metrics`.
+    pub metrics: Arc<Metrics>,
+    /// Whether the loop serves, for `/healthz` and the watchdog.
+    pub health: Arc<Health>,
+}
+
+/// Serves until `shutdown` turns true (or its sender is dropped), reporting to a monitor of
+/// its own; see [`serve_with`].
 ///
 /// # Errors
-/// [`Error::Zenoh`] declaring subscribers or tokens or publishing; an LLM configuration that
-/// does not make a client ([`LlmClient::new`]).
+/// As [`serve_with`].
 pub async fn serve(
     session: zenoh::Session,
     cfg: ServiceConfig,
+    shutdown: watch::Receiver<bool>,
+) -> Result<ServiceStats> {
+    serve_with(session, cfg, shutdown, Monitor::default()).await
+}
+
+/// Serves until `shutdown` turns true (or its sender is dropped) or the Zenoh session closes,
+/// updating `monitor` as it goes; its health is stopped when this returns.
+///
+/// # Errors
+/// [`Error::Zenoh`] declaring the subscribers; an LLM configuration that does not make a
+/// client ([`LlmClient::new`]). Failures serving one robot are not errors (see the module
+/// docs).
+pub async fn serve_with(
+    session: zenoh::Session,
+    cfg: ServiceConfig,
+    shutdown: watch::Receiver<bool>,
+    monitor: Monitor,
+) -> Result<ServiceStats> {
+    let health = monitor.health.clone();
+    let out = serve_loop(session, cfg, shutdown, monitor).await;
+    match &out {
+        Ok(_) => {}
+        Err(e) => health.stopped(format!("failed: {e}")),
+    }
+    out
+}
+
+async fn serve_loop(
+    session: zenoh::Session,
+    cfg: ServiceConfig,
     mut shutdown: watch::Receiver<bool>,
+    monitor: Monitor,
 ) -> Result<ServiceStats> {
     let client = cfg.llm.clone().map(LlmClient::new).transpose()?;
     let zenoh = |action| move |source| Error::Zenoh { action, source };
@@ -229,8 +300,10 @@ pub async fn serve(
         .await
         .map_err(zenoh("watching robots' liveliness"))?;
     if *shutdown.borrow() {
+        monitor.health.stopped("shut down");
         return Ok(ServiceStats::default());
     }
+    monitor.health.serving(session.clone());
     let (tx, mut rx) = mpsc::unbounded_channel();
     let mut svc = Service {
         session,
@@ -243,6 +316,7 @@ pub async fn serve(
         stats: ServiceStats::default(),
         events: tx,
         next_epoch: 0,
+        metrics: monitor.metrics.clone(),
     };
     let mut status_tick =
         tokio::time::interval(svc.cfg.status_period.max(Duration::from_millis(50)));
@@ -255,28 +329,37 @@ pub async fn serve(
         }
         None => tracing::info!(key = keys::ALL_GRAPHS, "reasoner serving"),
     }
-    loop {
+    // The loop turns at least this often with no robot, so a stalled one shows in its health.
+    let mut heartbeat = tokio::time::interval(Duration::from_secs(1));
+    let closed = "the Zenoh session closed";
+    let why = loop {
         tokio::select! {
             s = graphs.recv_async() => match s {
-                Ok(s) => svc.on_graph(&s).await?,
-                Err(_) => break,
+                Ok(s) => svc.on_graph(&s).await,
+                Err(_) => break closed,
             },
             s = envs.recv_async() => match s {
                 Ok(s) => svc.on_env(&s),
-                Err(_) => break,
+                Err(_) => break closed,
             },
             s = agents.recv_async() => match s {
                 Ok(s) => svc.on_agent_liveliness(&s).await,
-                Err(_) => break,
+                Err(_) => break closed,
             },
-            Some(e) = rx.recv() => svc.on_event(e).await?,
+            Some(e) = rx.recv() => svc.on_event(e).await,
             _ = status_tick.tick() => svc.publish_statuses().await,
             _ = sweep_tick.tick() => svc.sweep().await,
-            _ = shutdown.changed() => break,
+            _ = heartbeat.tick() => {}
+            _ = shutdown.changed() => break "shut down",
         }
         if *shutdown.borrow() {
-            break;
+            break "shut down";
         }
+        monitor.health.turned(svc.robots.len());
+    };
+    monitor.health.stopped(why);
+    if why == closed {
+        tracing::warn!("the Zenoh session closed: the reasoner stops serving");
     }
     svc.publish_statuses().await;
     for r in svc.robots.values() {
@@ -296,6 +379,7 @@ impl Service {
         let key = sample.key_expr().as_str();
         let Some(robot) = keys::robot_of(key).map(str::to_string) else {
             self.stats.rejected += 1;
+            self.metrics.payload_rejected(M::KIND, Rejection::NoRobotId);
             tracing::warn!(%key, "{} on a key without a robot id, dropped", M::KIND);
             return None;
         };
@@ -304,37 +388,50 @@ impl Service {
             Ok(m) => m,
             Err(e) => {
                 self.stats.rejected += 1;
+                self.metrics.payload_rejected(M::KIND, Rejection::Undecodable(&e));
                 tracing::warn!(%robot, bytes = bytes.len(), "rejected {}: {e}", M::KIND);
                 return None;
             }
         };
         if msg.header().robot_id != robot {
             self.stats.rejected += 1;
+            self.metrics.payload_rejected(M::KIND, Rejection::IdMismatch);
             tracing::warn!(%robot, claimed = %msg.header().robot_id, "{}'s robot id does not match its key, dropped", M::KIND);
             return None;
         }
         Some((robot, msg))
     }
 
-    async fn on_graph(&mut self, sample: &zenoh::sample::Sample) -> Result<()> {
+    async fn on_graph(&mut self, sample: &zenoh::sample::Sample) {
         let arrived = Instant::now();
-        let Some((robot, graph)) = self.decode_sample::<GlobalGraphMsg>(sample) else {
-            return Ok(());
-        };
+        let Some((robot, graph)) = self.decode_sample::<GlobalGraphMsg>(sample) else { return };
         self.stats.graphs += 1;
-        if !self.robots.contains(&robot) {
-            if !self.make_room(&robot).await {
+        self.metrics.graph_received();
+        if let Err(e) = self.answer_graph(&robot, graph, arrived).await {
+            self.robot_failed(&robot, e).await;
+        }
+    }
+
+    /// Serves `robot`'s new `graph` (a new robot first gets its state and reasoner token).
+    async fn answer_graph(
+        &mut self,
+        robot: &str,
+        graph: GlobalGraphMsg,
+        arrived: Instant,
+    ) -> Result<()> {
+        if !self.robots.contains(robot) {
+            if !self.make_room(robot).await {
                 return Ok(());
             }
             let token = self
                 .session
                 .liveliness()
-                .declare_token(keys::reasoner_alive(&robot))
+                .declare_token(keys::reasoner_alive(robot))
                 .await
                 .map_err(|source| Error::Zenoh { action: "declaring liveliness", source })?;
             self.next_epoch += 1;
             self.robots.insert(
-                robot.clone(),
+                robot.to_string(),
                 RobotState {
                     epoch: self.next_epoch,
                     memory: Memory::default(),
@@ -354,26 +451,69 @@ impl Service {
                     telemetry: Telemetry::default(),
                     status_seq: 0,
                     status_dirty: true,
+                    away_since: None,
                 },
                 arrived,
             );
             self.stats.robots += 1;
             self.stats.robots_peak = self.stats.robots_peak.max(self.robots.len() as u64);
-            tracing::info!(%robot, tracked = self.robots.len(), token = self.robots.has_token(&robot), "serving a new robot");
+            self.metrics.robot_served();
+            self.metrics.set_robots(self.robots.len());
+            tracing::info!(%robot, tracked = self.robots.len(), token = self.robots.has_token(robot), "serving a new robot");
         }
-        self.robots.touch(&robot, arrived);
-        let early = self.early.remove(&robot).and_then(|(d, _)| Some((self.cache.get(&d)?, d)));
-        let Some(state) = self.robots.get_mut(&robot) else { return Ok(()) };
-        state.latest = Some(graph.clone());
+        self.robots.touch(robot, arrived);
+        self.came_back(robot);
+        let early = self.early.remove(robot).and_then(|(d, _)| Some((self.cache.get(&d)?, d)));
+        let Some(state) = self.robots.get_mut(robot) else { return Ok(()) };
+        if let Some(last) = &state.latest
+            && graph.header.seq < last.header.seq
+        {
+            // Graphs are numbered from 1 by each agent process: this one was restarted.
+            tracing::info!(%robot, seq = graph.header.seq, last_seq = last.header.seq,
+                "graph numbering started again (a restarted agent): a new episode, memory reset");
+            state.memory = Memory::default();
+            state.asked_seq = None;
+        }
+        state.latest = Some(graph);
         if let Some((g, d)) = early {
             state.description = Some(d);
             state.apply(g);
         }
-        if self.publish_heuristic(&robot, PathSource::Heuristic).await? {
-            self.stats.heuristic_latency.record(arrived.elapsed());
+        if self.publish_heuristic(robot, PathSource::Heuristic).await? {
+            let took = arrived.elapsed();
+            self.stats.heuristic_latency.record(took);
+            self.metrics.heuristic_answered(took);
         }
-        self.maybe_ask(&robot);
+        self.maybe_ask(robot);
         Ok(())
+    }
+
+    /// Serving `robot` failed with `e`: logged (the first ten, then every hundredth),
+    /// counted, and its state dropped; the other robots are served on.
+    async fn robot_failed(&mut self, robot: &str, e: Error) {
+        let action = match &e {
+            Error::Zenoh { action, .. } => action,
+            _ => "serving",
+        };
+        self.stats.robot_errors += 1;
+        self.metrics.robot_error(action);
+        let n = self.stats.robot_errors;
+        if n <= 10 || n % 100 == 0 {
+            tracing::warn!(%robot, errors = n, "serving one robot failed, its state is dropped (the others are served on): {e}");
+        }
+        self.forget(robot, DropReason::Error, "serving it failed").await;
+    }
+
+    /// `robot` was heard from: if its token had gone, it is back within its grace period and
+    /// keeps its state (logged with its visited nodes, counted).
+    fn came_back(&mut self, robot: &str) {
+        let Some(state) = self.robots.get_mut(robot) else { return };
+        let Some(since) = state.away_since.take() else { return };
+        self.stats.robots_resumed += 1;
+        self.metrics.robot_resumed();
+        tracing::info!(%robot, away_s = format!("{:.1}", since.elapsed().as_secs_f64()),
+            visited = ?state.memory.visited, paths = state.memory.recent_paths.len(),
+            "robot back within its grace period: episode memory kept");
     }
 
     /// Whether a new `robot` may be served: room, or room made by forgetting a token-less
@@ -383,11 +523,17 @@ impl Service {
         match self.robots.room_for(robot) {
             Room::Free => true,
             Room::Evict(old) => {
-                self.forget(&old, "evicted for a robot with a liveliness token").await;
+                self.forget(
+                    &old,
+                    DropReason::Evicted,
+                    "evicted for a robot with a liveliness token",
+                )
+                .await;
                 true
             }
             Room::Full => {
                 self.stats.robots_refused += 1;
+                self.metrics.robot_refused();
                 if self.stats.robots_refused % 100 == 1 {
                     tracing::warn!(%robot, max_robots = self.cfg.max_robots, refused = self.stats.robots_refused,
                         "serving the most robots allowed (max_robots): a new robot's messages are dropped");
@@ -399,7 +545,7 @@ impl Service {
 
     /// Forgets `robot`: undeclares its reasoner token, cancels its LLM request, keeps its
     /// telemetry in the service's.
-    async fn forget(&mut self, robot: &str, why: &str) {
+    async fn forget(&mut self, robot: &str, reason: DropReason, why: &str) {
         self.early.remove(robot);
         let Some(state) = self.robots.remove(robot) else { return };
         if let Some(a) = &state.ask {
@@ -407,6 +553,8 @@ impl Service {
         }
         self.stats.llm.merge(&state.telemetry);
         self.stats.robots_dropped += 1;
+        self.metrics.robot_dropped(reason);
+        self.metrics.set_robots(self.robots.len());
         if let Err(e) = state.token.undeclare().await {
             tracing::warn!(%robot, "could not undeclare the reasoner's liveliness token: {e}");
         }
@@ -425,19 +573,39 @@ impl Service {
                 if !self.robots.token_declared(&robot) {
                     tracing::warn!(%robot, "too many liveliness tokens remembered: this one is ignored");
                 }
+                self.came_back(&robot);
             }
             SampleKind::Delete => {
-                self.robots.token_undeclared(&robot);
-                self.forget(&robot, "its liveliness token went").await;
+                let now = Instant::now();
+                if !self.robots.token_undeclared(&robot, now) {
+                    return;
+                }
+                let grace_s = self.cfg.robot_idle.as_secs_f64();
+                if let Some(state) = self.robots.get_mut(&robot) {
+                    state.away_since = Some(now);
+                    tracing::info!(%robot, grace_s, visited = ?state.memory.visited,
+                        "liveliness token went: state kept for the grace period in case it comes back");
+                }
             }
         }
     }
 
-    /// Forgets token-less robots and early descriptions idle longer than `robot_idle`.
+    /// Forgets robots without a token (gone past their grace period, or never declared one)
+    /// and early descriptions idle longer than `robot_idle`.
     async fn sweep(&mut self) {
         let now = Instant::now();
         for robot in self.robots.idle(now) {
-            self.forget(&robot, "idle without a liveliness token").await;
+            let away = self.robots.get_mut(&robot).is_some_and(|s| s.away_since.is_some());
+            if away {
+                self.forget(
+                    &robot,
+                    DropReason::TokenGone,
+                    "its liveliness token went and it did not come back within the grace period",
+                )
+                .await;
+            } else {
+                self.forget(&robot, DropReason::Idle, "idle without a liveliness token").await;
+            }
         }
         let idle = self.cfg.robot_idle;
         self.early.retain(|_, (_, t)| now.duration_since(*t) <= idle);
@@ -465,8 +633,10 @@ impl Service {
         let tx = self.events.clone();
         let (robot, epoch) = (robot.to_string(), state.epoch);
         let task = tokio::spawn(async move {
+            let t0 = Instant::now();
             let answer = ask_path(&client, &graph, &memory, strategy.as_ref()).await;
-            let _ = tx.send(Event::Path { robot, epoch, graph, answer });
+            let took = t0.elapsed();
+            let _ = tx.send(Event::Path { robot, epoch, graph, answer, took });
         });
         state.ask = Some(task.abort_handle());
     }
@@ -497,16 +667,21 @@ impl Service {
         let Some(state) = self.robots.get_mut(robot) else { return Ok(()) };
         match encode(&path) {
             Ok(payload) => {
+                let action = "publishing a path";
+                if self.cfg.fault_robot.as_deref() == Some(robot) {
+                    return Err(Error::Zenoh { action, source: "injected fault".into() });
+                }
                 self.session
                     .put(keys::path(robot), payload)
                     .await
-                    .map_err(|source| Error::Zenoh { action: "publishing a path", source })?;
+                    .map_err(|source| Error::Zenoh { action, source })?;
                 if let Some(g) = &state.latest {
                     state.memory.record(g.robot_node, &path.nodes);
                 }
                 state.telemetry.published(path.source);
                 state.status_dirty = true;
                 self.stats.paths += 1;
+                self.metrics.path_published(path.source);
                 tracing::debug!(%robot, graph_seq = path.graph_seq, nodes = ?path.nodes, source = ?path.source, "path published");
             }
             Err(e) => tracing::error!(%robot, "could not encode path: {e}"),
@@ -514,19 +689,22 @@ impl Service {
         Ok(())
     }
 
-    async fn on_event(&mut self, e: Event) -> Result<()> {
+    async fn on_event(&mut self, e: Event) {
         match e {
-            Event::Path { robot, epoch, graph, answer } => {
+            Event::Path { robot, epoch, graph, answer, took } => {
                 if self.robots.get_mut(&robot).is_none_or(|s| s.epoch != epoch) {
                     self.stats.answers_dropped += 1;
+                    self.metrics.llm_dropped();
                     tracing::info!(%robot, "LLM answer for a robot that left, dropped");
-                    return Ok(());
+                    return;
                 }
-                self.on_path_answer(&robot, &graph, answer).await
+                self.metrics.path_answer(&answer, took);
+                if let Err(e) = self.on_path_answer(&robot, &graph, answer).await {
+                    self.robot_failed(&robot, e).await;
+                }
             }
             Event::Strategy { generated, calls, errors } => {
                 self.on_strategy(generated, calls, errors);
-                Ok(())
             }
         }
     }
@@ -581,6 +759,7 @@ impl Service {
                 }
                 None => {
                     state.telemetry.llm_stale += 1;
+                    self.metrics.llm_stale();
                     tracing::info!(%robot, "LLM path's target no longer unexplored, dropped");
                     None
                 }
@@ -598,11 +777,13 @@ impl Service {
         let Some((robot, msg)) = self.decode_sample::<EnvironmentMsg>(sample) else { return };
         let now = Instant::now();
         self.robots.touch(&robot, now);
+        self.came_back(&robot);
         if !self.robots.contains(&robot)
             && !self.early.contains_key(&robot)
             && self.early.len() >= self.cfg.max_robots
         {
             self.stats.robots_refused += 1;
+            self.metrics.robot_refused();
             if self.stats.robots_refused % 100 == 1 {
                 tracing::warn!(%robot, "too many descriptions of robots not served yet: dropped");
             }
@@ -617,6 +798,7 @@ impl Service {
             // time cannot grow memory or queue LLM requests).
             None if self.cache.len() >= 4 * self.cfg.max_robots => {
                 self.stats.descriptions_uncached += 1;
+                self.metrics.description(false);
                 if self.stats.descriptions_uncached % 100 == 1 {
                     tracing::warn!(%robot, cached = self.cache.len(), "description cache full: rule table used, not cached");
                 }
@@ -624,6 +806,7 @@ impl Service {
             }
             None => {
                 self.stats.descriptions += 1;
+                self.metrics.description(true);
                 tracing::info!(%robot, description = %d, "characterising a new description");
                 let g = self.cache.put(GeneratedStrategy::from_rules(&d));
                 if let Some(client) = self.client.clone()
@@ -658,6 +841,7 @@ impl Service {
         errors: Vec<crate::error::LlmError>,
     ) {
         self.generating.remove(&g.description);
+        self.metrics.strategy_answer(calls, &errors);
         for e in &errors {
             tracing::warn!(description = %g.description, reason = e.reason(), "LLM strategy answer refused, rule table kept: {e}");
         }
@@ -705,6 +889,9 @@ impl Service {
             match encode(&msg) {
                 Ok(payload) => {
                     if let Err(e) = self.session.put(keys::reasoner_status(robot), payload).await {
+                        // Best effort: counted, not a reason to drop the robot.
+                        self.stats.robot_errors += 1;
+                        self.metrics.robot_error("publishing a status");
                         tracing::warn!(%robot, "could not publish reasoner status: {e}");
                     }
                 }

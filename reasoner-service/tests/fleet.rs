@@ -1,98 +1,16 @@
 //! Many robots, one service, over two in-process Zenoh peers on loopback (the service's and
-//! the robots'): robots are forgotten when their liveliness tokens go or, without a token,
-//! when idle; the number served is bounded; LLM requests stay within `max_concurrent` over
-//! all robots; a departed robot's LLM request never turns into a path.
+//! the robots'): robots are forgotten when idle without a liveliness token, their token gone
+//! past its grace period or never declared; one back within the grace period keeps its state;
+//! the number served is bounded; a failure serving one robot drops only that robot; LLM
+//! requests stay within `max_concurrent` over all robots; a departed robot's LLM request
+//! never turns into a path.
 
-use crate::util::{Reply, Server, graph};
+use crate::util::{Bench, Reply, Server};
 use fare_protocol::codec::encode;
-use fare_protocol::{EnvironmentMsg, GlobalGraphMsg, Header, keys};
+use fare_protocol::{EnvironmentMsg, Header, keys};
 use fare_reasoner::llm::LlmConfig;
-use fare_reasoner::service::{ServiceConfig, ServiceStats, serve};
-use std::collections::BTreeSet;
+use fare_reasoner::service::ServiceConfig;
 use std::time::Duration;
-use tokio::sync::watch;
-use tokio::task::JoinHandle;
-use zenoh::Wait;
-
-/// A peer session on loopback: listening on `port`, or connecting to it.
-fn peer(listen: Option<u16>, connect: Option<u16>) -> zenoh::Session {
-    let mut c = zenoh::Config::default();
-    let ep = |p: Option<u16>| p.map_or("[]".to_string(), |p| format!(r#"["tcp/127.0.0.1:{p}"]"#));
-    for (k, v) in [
-        ("mode", r#""peer""#.to_string()),
-        ("scouting/multicast/enabled", "false".into()),
-        ("listen/endpoints", ep(listen)),
-        ("connect/endpoints", ep(connect)),
-    ] {
-        c.insert_json5(k, &v).unwrap();
-    }
-    zenoh::open(c).wait().unwrap()
-}
-
-struct Bench {
-    robots: zenoh::Session,
-    stop: watch::Sender<bool>,
-    svc: JoinHandle<fare_reasoner::Result<ServiceStats>>,
-}
-
-impl Bench {
-    /// The service on one peer, the robots' peer connected to it, and `tokens` declared
-    /// before the service starts (its history must find them).
-    async fn start(
-        cfg: ServiceConfig,
-        tokens: &[&str],
-    ) -> (Bench, Vec<zenoh::liveliness::LivelinessToken>) {
-        let port = std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port();
-        let service = peer(Some(port), None);
-        let robots = peer(None, Some(port));
-        let mut held = Vec::new();
-        for id in tokens {
-            held.push(robots.liveliness().declare_token(keys::agent_alive(id)).await.unwrap());
-        }
-        tokio::time::sleep(Duration::from_millis(300)).await;
-        let (stop, rx) = watch::channel(false);
-        let svc = tokio::spawn(serve(service, cfg, rx));
-        tokio::time::sleep(Duration::from_millis(300)).await;
-        (Bench { robots, stop, svc }, held)
-    }
-
-    async fn send_graph(&self, id: &str, seq: u64) {
-        let mut g: GlobalGraphMsg = graph(seq);
-        g.header.robot_id = id.into();
-        self.robots.put(keys::graph(id), encode(&g).unwrap()).await.unwrap();
-    }
-
-    /// Robots whose reasoner token `fare/<robot>/alive/reasoner` is live now.
-    async fn served(&self) -> BTreeSet<String> {
-        let replies = self.robots.liveliness().get("fare/*/alive/reasoner").await.unwrap();
-        let mut out = BTreeSet::new();
-        while let Ok(r) = replies.recv_async().await {
-            if let Ok(s) = r.result() {
-                out.insert(keys::robot_of(s.key_expr().as_str()).unwrap().to_string());
-            }
-        }
-        out
-    }
-
-    /// Waits (at most 5 s) until exactly `want` are served.
-    async fn wait_served(&self, want: &[&str]) {
-        let want: BTreeSet<String> = want.iter().map(|s| s.to_string()).collect();
-        let t0 = std::time::Instant::now();
-        loop {
-            let now = self.served().await;
-            if now == want {
-                return;
-            }
-            assert!(t0.elapsed() < Duration::from_secs(5), "served {now:?}, want {want:?}");
-            tokio::time::sleep(Duration::from_millis(50)).await;
-        }
-    }
-
-    async fn stop(self) -> ServiceStats {
-        self.stop.send(true).unwrap();
-        tokio::time::timeout(Duration::from_secs(5), self.svc).await.unwrap().unwrap().unwrap()
-    }
-}
 
 const EIGHT: [&str; 8] = ["r1", "r2", "r3", "r4", "r5", "r6", "r7", "r8"];
 
@@ -121,6 +39,7 @@ async fn robots_are_forgotten_when_their_tokens_go_or_they_idle_without_one() {
     // The ghost never declared a token: it goes after 400 ms; the others stay, though silent.
     tokio::time::sleep(Duration::from_millis(900)).await;
     b.wait_served(&EIGHT).await;
+    // Their tokens go: each is kept for its 400 ms grace period, then forgotten.
     drop(tokens);
     b.wait_served(&[]).await;
     // A robot that comes back is served again, with a new reasoner token.
@@ -202,8 +121,12 @@ async fn llm_requests_stay_within_max_concurrent_over_all_robots() {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_departed_robots_llm_request_never_becomes_a_path() {
-    let server = Server::start(vec![Reply::Hang(Duration::from_millis(800))]).await;
-    let cfg = ServiceConfig { llm: Some(llm(&server.url, 1)), ..ServiceConfig::default() };
+    let server = Server::start(vec![Reply::Hang(Duration::from_millis(1500))]).await;
+    let cfg = ServiceConfig {
+        llm: Some(llm(&server.url, 1)),
+        robot_idle: Duration::from_millis(300),
+        ..ServiceConfig::default()
+    };
     let (b, tokens) = Bench::start(cfg, &["r1"]).await;
     let paths = b.robots.declare_subscriber(keys::path("r1")).await.unwrap();
     b.send_graph("r1", 1).await;
@@ -216,9 +139,94 @@ async fn a_departed_robots_llm_request_never_becomes_a_path() {
     drop(tokens);
     b.wait_served(&[]).await;
     // Had the request not been cancelled, its (refused) answer would have been replaced by a
-    // rule-fallback path within the next 800 ms.
-    tokio::time::sleep(Duration::from_millis(1500)).await;
+    // rule-fallback path within the next 1.5 s.
+    tokio::time::sleep(Duration::from_millis(2500)).await;
     assert!(paths.try_recv().unwrap().is_none(), "a path for a robot that left");
     let stats = b.stop().await;
     assert_eq!((stats.robots_dropped, server.requests()), (1, 1), "{stats:?}");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_robot_back_within_its_grace_period_keeps_its_state() {
+    let cfg = ServiceConfig { robot_idle: Duration::from_millis(1500), ..ServiceConfig::default() };
+    let (b, mut tokens) = Bench::start(cfg, &["r1", "r2"]).await;
+    b.send_graph("r1", 1).await;
+    b.send_graph("r2", 1).await;
+    b.wait_served(&["r1", "r2"]).await;
+    // Both tokens go (as at a router restart); r1's comes back 300 ms later, r2's never.
+    tokens.clear();
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    b.wait_served(&["r1", "r2"]).await;
+    let _back = b.robots.liveliness().declare_token(keys::agent_alive("r1")).await.unwrap();
+    b.send_graph("r1", 2).await;
+    tokio::time::sleep(Duration::from_millis(2000)).await;
+    b.wait_served(&["r1"]).await;
+    let stats = b.stop().await;
+    // r1 was served once, not again: its state (episode memory) was the same all along.
+    assert_eq!((stats.robots, stats.robots_resumed, stats.robots_dropped), (2, 1, 1), "{stats:?}");
+    assert_eq!(stats.paths, 3, "{stats:?}");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_failure_serving_one_robot_drops_only_that_robot() {
+    let cfg = ServiceConfig { fault_robot: Some("bad".into()), ..ServiceConfig::default() };
+    let (b, _tokens) = Bench::start(cfg, &["r1", "bad", "r2"]).await;
+    let paths = b.robots.declare_subscriber("fare/*/path").await.unwrap();
+    for seq in 1..=3 {
+        for id in ["r1", "bad", "r2"] {
+            b.send_graph(id, seq).await;
+        }
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    b.wait_served(&["r1", "r2"]).await;
+    let mut got = Vec::new();
+    while let Ok(Some(p)) = paths.try_recv() {
+        got.push(keys::robot_of(p.key_expr().as_str()).unwrap().to_string());
+    }
+    got.sort();
+    assert_eq!(got, ["r1", "r1", "r1", "r2", "r2", "r2"]);
+    let stats = b.stop().await;
+    // Every graph of "bad" failed to be answered, and started it afresh.
+    assert_eq!((stats.robot_errors, stats.robots_dropped, stats.robots), (3, 3, 5), "{stats:?}");
+    assert_eq!(stats.paths, 6, "{stats:?}");
+}
+
+/// The "Visited nodes: […]" list of every path prompt the LLM server received, in order.
+fn visited_in_prompts(server: &Server) -> Vec<String> {
+    let seen = server.seen.lock().unwrap();
+    let texts = seen.bodies.iter().map(|b| b.to_string());
+    texts
+        .filter_map(|t| {
+            let start = t.find("Visited nodes: [")? + "Visited nodes: ".len();
+            Some(t[start..start + t[start..].find(']')? + 1].to_string())
+        })
+        .collect()
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_restarted_agent_back_within_the_grace_period_starts_a_new_episode() {
+    let server = Server::start(vec![Reply::Content(crate::util::path(&[0, 1, 2]), "stop")]).await;
+    let cfg = ServiceConfig { llm: Some(llm(&server.url, 1)), ..ServiceConfig::default() };
+    let (b, mut tokens) = Bench::start(cfg, &["r1"]).await;
+    let put = |seq: u64, robot_node: u32| {
+        let mut g = crate::util::graph(seq);
+        g.robot_node = robot_node;
+        b.robots.put(keys::graph("r1"), encode(&g).unwrap())
+    };
+    put(1, 0).await.unwrap();
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    put(2, 1).await.unwrap();
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    // The agent restarts: its token goes and comes back, its graphs are numbered from 1 again.
+    tokens.clear();
+    tokio::time::sleep(Duration::from_millis(200)).await;
+    let _again = b.robots.liveliness().declare_token(keys::agent_alive("r1")).await.unwrap();
+    put(1, 0).await.unwrap();
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    let stats = b.stop().await;
+    let visited = visited_in_prompts(&server);
+    assert_eq!(visited.first().map(String::as_str), Some("[0]"), "{visited:?}");
+    assert!(visited.iter().any(|v| v == "[1, 0]"), "the second graph's prompt: {visited:?}");
+    assert_eq!(visited.last().map(String::as_str), Some("[0]"), "memory not reset: {visited:?}");
+    assert_eq!((stats.robots, stats.robots_resumed), (1, 1), "{stats:?}");
 }

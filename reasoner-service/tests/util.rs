@@ -1,16 +1,21 @@
-//! A scripted OpenAI-compatible server (axum, in-process on a free loopback port) and graph
-//! fixtures.
+//! A scripted OpenAI-compatible server (axum, in-process on a free loopback port), graph
+//! fixtures, and a [`Bench`]: the service on one Zenoh peer, robots on another.
 
 use axum::Router;
 use axum::extract::State;
 use axum::http::{HeaderMap, StatusCode};
 use axum::response::{IntoResponse, Response};
 use axum::routing::post;
-use fare_protocol::{GlobalGraphMsg, GraphEdge, GraphNode, Header};
+use fare_protocol::codec::encode;
+use fare_protocol::{GlobalGraphMsg, GraphEdge, GraphNode, Header, keys};
+use fare_reasoner::service::{Monitor, ServiceConfig, ServiceStats, serve_with};
 use serde_json::{Value, json};
-use std::collections::VecDeque;
+use std::collections::{BTreeSet, VecDeque};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
+use tokio::sync::watch;
+use tokio::task::JoinHandle;
+use zenoh::Wait;
 
 /// One scripted reply.
 #[derive(Debug, Clone)]
@@ -160,5 +165,101 @@ pub fn graph(seq: u64) -> GlobalGraphMsg {
             GraphEdge { a: 3, b: 4, cost_m: 5.0 },
             GraphEdge { a: 1, b: 5, cost_m: 5.0 },
         ],
+    }
+}
+
+/// A peer session on loopback: listening on `port`, or connecting to it.
+pub fn peer(listen: Option<u16>, connect: Option<u16>) -> zenoh::Session {
+    let mut c = zenoh::Config::default();
+    let ep = |p: Option<u16>| p.map_or("[]".to_string(), |p| format!(r#"["tcp/127.0.0.1:{p}"]"#));
+    for (k, v) in [
+        ("mode", r#""peer""#.to_string()),
+        ("scouting/multicast/enabled", "false".into()),
+        ("listen/endpoints", ep(listen)),
+        ("connect/endpoints", ep(connect)),
+    ] {
+        c.insert_json5(k, &v).unwrap();
+    }
+    zenoh::open(c).wait().unwrap()
+}
+
+/// The service on one peer, the robots on another connected to it.
+pub struct Bench {
+    /// The robots' session.
+    pub robots: zenoh::Session,
+    /// The service's session.
+    pub service: zenoh::Session,
+    stop: watch::Sender<bool>,
+    svc: JoinHandle<fare_reasoner::Result<ServiceStats>>,
+}
+
+impl Bench {
+    /// The service on one peer, the robots' peer connected to it, and `tokens` declared
+    /// before the service starts (its history must find them).
+    pub async fn start(
+        cfg: ServiceConfig,
+        tokens: &[&str],
+    ) -> (Bench, Vec<zenoh::liveliness::LivelinessToken>) {
+        Self::start_monitored(cfg, tokens, Monitor::default()).await
+    }
+
+    /// As [`start`](Self::start), the service reporting to `monitor`.
+    pub async fn start_monitored(
+        cfg: ServiceConfig,
+        tokens: &[&str],
+        monitor: Monitor,
+    ) -> (Bench, Vec<zenoh::liveliness::LivelinessToken>) {
+        let port = std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port();
+        let service = peer(Some(port), None);
+        let robots = peer(None, Some(port));
+        let mut held = Vec::new();
+        for id in tokens {
+            held.push(robots.liveliness().declare_token(keys::agent_alive(id)).await.unwrap());
+        }
+        tokio::time::sleep(Duration::from_millis(300)).await;
+        let (stop, rx) = watch::channel(false);
+        let svc = tokio::spawn(serve_with(service.clone(), cfg, rx, monitor));
+        tokio::time::sleep(Duration::from_millis(300)).await;
+        (Bench { robots, service, stop, svc }, held)
+    }
+
+    /// Publishes [`graph`]`(seq)` as robot `id`'s.
+    pub async fn send_graph(&self, id: &str, seq: u64) {
+        let mut g: GlobalGraphMsg = graph(seq);
+        g.header.robot_id = id.into();
+        self.robots.put(keys::graph(id), encode(&g).unwrap()).await.unwrap();
+    }
+
+    /// Robots whose reasoner token `fare/<robot>/alive/reasoner` is live now.
+    pub async fn served(&self) -> BTreeSet<String> {
+        let replies = self.robots.liveliness().get("fare/*/alive/reasoner").await.unwrap();
+        let mut out = BTreeSet::new();
+        while let Ok(r) = replies.recv_async().await {
+            if let Ok(s) = r.result() {
+                out.insert(keys::robot_of(s.key_expr().as_str()).unwrap().to_string());
+            }
+        }
+        out
+    }
+
+    /// Waits (at most 5 s) until exactly `want` are served.
+    pub async fn wait_served(&self, want: &[&str]) {
+        let want: BTreeSet<String> = want.iter().map(|s| s.to_string()).collect();
+        let t0 = std::time::Instant::now();
+        loop {
+            let now = self.served().await;
+            if now == want {
+                return;
+            }
+            assert!(t0.elapsed() < Duration::from_secs(5), "served {now:?}, want {want:?}");
+            tokio::time::sleep(Duration::from_millis(50)).await;
+        }
+    }
+
+    /// Stops the service; its stats.
+    pub async fn stop(self) -> ServiceStats {
+        // The service may have stopped already (its session closed).
+        let _ = self.stop.send(true);
+        tokio::time::timeout(Duration::from_secs(5), self.svc).await.unwrap().unwrap().unwrap()
     }
 }
