@@ -2,9 +2,9 @@
 //! Each round declares `--robots` new robot ids (liveliness token
 //! `fare/<id>/alive/agent`), publishes a graph of `--nodes` nodes for each, waits until the
 //! reasoner serves them all (its `fare/<id>/alive/reasoner` tokens), then drops the tokens and
-//! waits until it has forgotten them all; it prints the reasoner's VmRSS (read from
-//! `/proc/<pid>/status`) at both points of every round. With `--reuse-ids` the same ids come
-//! back every round.
+//! waits until it has forgotten them all (each wait at most `--wait-s`, default 60); it prints
+//! the reasoner's VmRSS (read from `/proc/<pid>/status`) at both points of every round. With
+//! `--reuse-ids` the same ids come back every round.
 //!
 //! The reasoner keeps a robot whose token went for its grace period (`robot_idle_s`) before
 //! it forgets it, so give it a short one for this:
@@ -29,6 +29,7 @@ struct Args {
     rounds: usize,
     nodes: u32,
     reuse_ids: bool,
+    wait: Duration,
 }
 
 fn args() -> Result<Args, String> {
@@ -39,6 +40,7 @@ fn args() -> Result<Args, String> {
         rounds: 3,
         nodes: 200,
         reuse_ids: false,
+        wait: Duration::from_secs(60),
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -54,12 +56,13 @@ fn args() -> Result<Args, String> {
             "--robots" => a.robots = num(&v)?,
             "--rounds" => a.rounds = num(&v)?,
             "--nodes" => a.nodes = num(&v)?.clamp(2, 1024) as u32,
+            "--wait-s" => a.wait = Duration::from_secs(num(&v)?.max(1) as u64),
             _ => return Err(format!("unknown flag {flag}")),
         }
     }
     if a.connect.is_empty() || a.pid == 0 {
         return Err(
-            "usage: fleet_load --connect ENDPOINT --pid PID [--robots N] [--rounds N] [--nodes N] [--reuse-ids]"
+            "usage: fleet_load --connect ENDPOINT --pid PID [--robots N] [--rounds N] [--nodes N] [--wait-s S] [--reuse-ids]"
                 .into(),
         );
     }
@@ -102,14 +105,19 @@ async fn served(s: &zenoh::Session, prefix: &str) -> usize {
     n
 }
 
-async fn wait_served(s: &zenoh::Session, prefix: &str, want: usize) -> Result<(), String> {
+async fn wait_served(
+    s: &zenoh::Session,
+    prefix: &str,
+    want: usize,
+    limit: Duration,
+) -> Result<(), String> {
     let t0 = Instant::now();
     loop {
         let n = served(s, prefix).await;
         if n == want {
             return Ok(());
         }
-        if t0.elapsed() > Duration::from_secs(60) {
+        if t0.elapsed() > limit {
             return Err(format!("the reasoner serves {n} robots of {prefix}*, not {want}"));
         }
         tokio::time::sleep(Duration::from_millis(200)).await;
@@ -145,10 +153,10 @@ async fn main() -> Result<(), String> {
                 .await
                 .map_err(|e| format!("publishing: {e}"))?;
         }
-        wait_served(&s, &prefix, a.robots).await?;
+        wait_served(&s, &prefix, a.robots, a.wait).await?;
         let served_rss = rss_mib(a.pid);
         drop(tokens);
-        wait_served(&s, &prefix, 0).await?;
+        wait_served(&s, &prefix, 0, a.wait).await?;
         tokio::time::sleep(Duration::from_millis(500)).await;
         println!(
             "round {round}: {} robots served, reasoner VmRSS {served_rss:.1} MiB; all left and forgotten, VmRSS {:.1} MiB",

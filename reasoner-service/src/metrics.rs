@@ -17,7 +17,7 @@
 //! | `fare_reasoner_robots_resumed_total` | counter | — robots back within the grace period, memory kept |
 //! | `fare_reasoner_robots_refused_total` | counter | — messages of new robots refused (`max_robots`) |
 //! | `fare_reasoner_robots_dropped_total` | counter | `reason`: `token_gone`, `idle`, `evicted`, `error` |
-//! | `fare_reasoner_robot_errors_total` | counter | `action`: the Zenoh operation that failed for one robot |
+//! | `fare_reasoner_robot_errors_total` | counter | `action`: `declare_token`, `publish_path`, `publish_status` |
 //! | `fare_reasoner_graphs_received_total` | counter | — graphs decoded |
 //! | `fare_reasoner_payloads_rejected_total` | counter | `topic`, `reason` |
 //! | `fare_reasoner_paths_published_total` | counter | `source`: `heuristic`, `llm`, `rule_fallback` |
@@ -314,6 +314,7 @@ impl Metrics {
         let drops =
             [DropReason::TokenGone, DropReason::Idle, DropReason::Evicted, DropReason::Error];
         zero(&m.robots_dropped, "reason", &drops.map(DropReason::label));
+        zero(&m.robot_errors, "action", &["declare_token", "publish_path", "publish_status"]);
         zero(&m.llm_requests, "kind", &["path", "strategy"]);
         zero(&m.llm_tokens, "kind", &["prompt", "completion"]);
         zero(&m.descriptions, "cached", &["true", "false"]);
@@ -361,7 +362,8 @@ impl Metrics {
         self.robots_dropped.get_or_create(&[("reason", why.label())]).inc();
     }
 
-    /// A Zenoh operation for one robot failed.
+    /// A Zenoh operation for one robot failed (`action`: `declare_token`, `publish_path`,
+    /// `publish_status`).
     pub(crate) fn robot_error(&self, action: &'static str) {
         self.robot_errors.get_or_create(&[("action", action)]).inc();
     }

@@ -492,8 +492,9 @@ impl Service {
     /// counted, and its state dropped; the other robots are served on.
     async fn robot_failed(&mut self, robot: &str, e: Error) {
         let action = match &e {
-            Error::Zenoh { action, .. } => action,
-            _ => "serving",
+            Error::Zenoh { action: "declaring liveliness", .. } => "declare_token",
+            Error::Zenoh { action: "publishing a path", .. } => "publish_path",
+            _ => "other",
         };
         self.stats.robot_errors += 1;
         self.metrics.robot_error(action);
@@ -891,7 +892,7 @@ impl Service {
                     if let Err(e) = self.session.put(keys::reasoner_status(robot), payload).await {
                         // Best effort: counted, not a reason to drop the robot.
                         self.stats.robot_errors += 1;
-                        self.metrics.robot_error("publishing a status");
+                        self.metrics.robot_error("publish_status");
                         tracing::warn!(%robot, "could not publish reasoner status: {e}");
                     }
                 }

@@ -7,5 +7,6 @@ mod explore;
 mod fleet;
 mod link;
 mod llm;
+mod operations;
 mod ros2;
 mod secure;

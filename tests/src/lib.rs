@@ -96,11 +96,23 @@ pub struct Proc {
 impl Proc {
     /// Starts `program` with `args`, stdout and stderr to files in `log_dir`.
     pub fn start(name: &str, program: &Path, args: &[&str], log_dir: &Path) -> Proc {
+        Self::start_with_env(name, program, args, &[], log_dir)
+    }
+
+    /// As [`start`](Self::start), with `env` added to the environment.
+    pub fn start_with_env(
+        name: &str,
+        program: &Path,
+        args: &[&str],
+        env: &[(&str, &str)],
+        log_dir: &Path,
+    ) -> Proc {
         let out = std::fs::File::create(log_dir.join(format!("{name}.out"))).expect("log file");
         let err = std::fs::File::create(log_dir.join(format!("{name}.err"))).expect("log file");
         let child = Command::new(program)
             .args(args)
             .env("FARE_LOG", "info")
+            .envs(env.iter().copied())
             .stdout(out)
             .stderr(err)
             .spawn()
@@ -244,14 +256,44 @@ pub fn remote_explorer(
 /// Starts `reasoner-service` through the zenoh config `cfg` (logs in `dir/<name>.*`) and waits
 /// until it serves.
 pub fn start_reasoner(dir: &Path, cfg: &Path, name: &str) -> Proc {
-    let p = Proc::start(
-        name,
-        &binary("reasoner-service"),
-        &["--zenoh-config", cfg.to_str().expect("a UTF-8 path")],
-        dir,
-    );
+    start_reasoner_with(dir, name, &["--zenoh-config", cfg.to_str().expect("a UTF-8 path")], &[])
+}
+
+/// Starts `reasoner-service` with `args` and `env` (logs in `dir/<name>.*`) and waits until it
+/// serves.
+pub fn start_reasoner_with(dir: &Path, name: &str, args: &[&str], env: &[(&str, &str)]) -> Proc {
+    let p = Proc::start_with_env(name, &binary("reasoner-service"), args, env, dir);
     p.wait_for_log(dir, "reasoner serving", std::time::Duration::from_secs(20));
     p
+}
+
+/// The base URL (`http://ADDR`) of the `/metrics` and `/healthz` endpoint `reasoner-service
+/// --metrics-listen` logged in `dir/<name>.err`.
+pub fn metrics_url(dir: &Path, name: &str) -> String {
+    let log = std::fs::read_to_string(dir.join(format!("{name}.err"))).unwrap_or_default();
+    log.split("metrics and health on ")
+        .nth(1)
+        .and_then(|rest| rest.split_whitespace().next())
+        .unwrap_or_else(|| panic!("no metrics address in {name}.err:\n{log}"))
+        .to_string()
+}
+
+/// `GET url` (plain `http://host:port/path`) over a fresh connection: the status code and
+/// the body.
+pub fn http_get(url: &str) -> (u16, String) {
+    use std::io::{Read, Write};
+    let rest = url.strip_prefix("http://").expect("an http:// URL");
+    let (host, path) =
+        rest.split_once('/').map_or((rest, "/".to_string()), |(h, p)| (h, format!("/{p}")));
+    let mut s =
+        std::net::TcpStream::connect(host).unwrap_or_else(|e| panic!("connect {host}: {e}"));
+    s.set_read_timeout(Some(std::time::Duration::from_secs(10))).expect("timeout");
+    write!(s, "GET {path} HTTP/1.1\r\nHost: {host}\r\nConnection: close\r\n\r\n").expect("send");
+    let mut raw = String::new();
+    s.read_to_string(&mut raw).expect("read the response");
+    let (head, body) = raw.split_once("\r\n\r\n").expect("an HTTP response");
+    let status = head.split(' ').nth(1).and_then(|c| c.parse().ok()).expect("a status code");
+    (status, body.to_string())
 }
 
 /// The decisions at which `metrics.json`'s `guidance_events` of kind `kind` happened
