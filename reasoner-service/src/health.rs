@@ -92,3 +92,35 @@ impl Health {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use zenoh::Wait;
+
+    #[test]
+    fn health_follows_the_phase_the_session_and_the_loops_turns() {
+        let h = Health::new();
+        assert_eq!(h.check(), Err("starting: not serving yet".into()));
+        let mut c = zenoh::Config::default();
+        c.insert_json5("scouting/multicast/enabled", "false").unwrap();
+        c.insert_json5("listen/endpoints", "[]").unwrap();
+        let session = zenoh::open(c).wait().unwrap();
+        h.serving(session.clone());
+        h.turned(3);
+        assert_eq!(h.check(), Ok("serving 3 robots".into()));
+        let long_ago = Instant::now().checked_sub(STALL_AFTER + Duration::from_secs(1)).unwrap();
+        if let Phase::Serving { last_turn, .. } = &mut *h.phase.lock().unwrap() {
+            *last_turn = long_ago;
+        }
+        let stalled = h.check().unwrap_err();
+        assert!(stalled.starts_with("the serve loop has not turned for 11."), "{stalled}");
+        h.turned(3);
+        assert!(h.check().is_ok());
+        session.close().wait().unwrap();
+        assert_eq!(h.check(), Err("the Zenoh session is closed".into()));
+        h.stopped("shut down");
+        assert_eq!(h.check(), Err("not serving: shut down".into()));
+        assert!(h.session().is_none());
+    }
+}

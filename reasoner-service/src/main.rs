@@ -156,7 +156,17 @@ fn run(cli: Cli) -> anyhow::Result<()> {
     let profiler = dhat::Profiler::new_heap();
     rt.block_on(async move {
         let monitor = Monitor::default();
-        // The endpoint is bound before anything else: a taken port fails at once.
+        // Watch the signals before anything else, so an early SIGTERM is a clean shutdown too.
+        let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())?;
+        let (tx, rx) = tokio::sync::watch::channel(false);
+        tokio::spawn(async move {
+            tokio::select! {
+                _ = tokio::signal::ctrl_c() => tracing::info!("SIGINT: shutting down"),
+                _ = term.recv() => tracing::info!("SIGTERM: shutting down"),
+            }
+            let _ = tx.send(true);
+        });
+        // The endpoint is bound before the session opens: a taken port fails at once.
         if let Some(addr) = cli.metrics_listen {
             let listener = tokio::net::TcpListener::bind(addr)
                 .await
@@ -173,16 +183,6 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 }
             });
         }
-        // Watch the signals before anything else, so an early SIGTERM is a clean shutdown too.
-        let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())?;
-        let (tx, rx) = tokio::sync::watch::channel(false);
-        tokio::spawn(async move {
-            tokio::select! {
-                _ = tokio::signal::ctrl_c() => tracing::info!("SIGINT: shutting down"),
-                _ = term.recv() => tracing::info!("SIGTERM: shutting down"),
-            }
-            let _ = tx.send(true);
-        });
         let session =
             zenoh::open(zcfg).await.map_err(|e| anyhow::anyhow!("opening zenoh session: {e}"))?;
         if !connect.is_empty() {

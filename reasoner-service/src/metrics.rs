@@ -33,15 +33,17 @@
 //! | `fare_reasoner_llm_answers_dropped_total` | counter | — answers for a robot that had left |
 //! | `fare_reasoner_llm_request_duration_seconds` | histogram | — one HTTP request, sending to the last byte |
 //! | `fare_reasoner_llm_answer_duration_seconds` | histogram | — one path exchange (queueing and retry included) |
+//! | `process_resident_memory_bytes` | gauge | — the process's VmRSS, read at each scrape (Linux) |
 
 use crate::error::LlmError;
 use crate::llm::PathAnswer;
 use fare_protocol::PathSource;
 use fare_protocol::error::ProtocolError;
-use prometheus_client::encoding::text;
+use prometheus_client::collector::Collector;
+use prometheus_client::encoding::{DescriptorEncoder, EncodeMetric, text};
 use prometheus_client::metrics::counter::Counter;
 use prometheus_client::metrics::family::Family;
-use prometheus_client::metrics::gauge::Gauge;
+use prometheus_client::metrics::gauge::{ConstGauge, Gauge};
 use prometheus_client::metrics::histogram::{Histogram, exponential_buckets};
 use prometheus_client::metrics::info::Info;
 use prometheus_client::registry::Registry;
@@ -158,6 +160,34 @@ fn protocol_reason(e: &ProtocolError) -> &'static str {
         ProtocolError::BadRobotId { .. } => "bad_robot_id",
         ProtocolError::Invalid { .. } => "invalid",
         _ => "other",
+    }
+}
+
+/// `process_resident_memory_bytes`, the conventional name (Prometheus client libraries'
+/// process collectors use it): VmRSS from `/proc/self/status` at each scrape; absent where
+/// that file is not.
+#[derive(Debug)]
+struct ResidentMemory;
+
+/// The VmRSS line of `/proc/self/status`, bytes.
+fn resident_bytes() -> Option<i64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let kib = status.lines().find_map(|l| l.strip_prefix("VmRSS:"))?;
+    kib.trim().trim_end_matches("kB").trim().parse::<i64>().ok().map(|k| k * 1024)
+}
+
+impl Collector for ResidentMemory {
+    fn encode(&self, mut encoder: DescriptorEncoder) -> Result<(), std::fmt::Error> {
+        let Some(bytes) = resident_bytes() else { return Ok(()) };
+        let gauge = ConstGauge::new(bytes);
+        let help = "Resident memory size of the process (VmRSS)";
+        let metric = encoder.encode_descriptor(
+            "process_resident_memory_bytes",
+            help,
+            None,
+            gauge.metric_type(),
+        )?;
+        gauge.encode(metric)
     }
 }
 
@@ -304,6 +334,7 @@ impl Metrics {
             "One LLM path exchange, from asking to the checked answer (queueing and retry included)",
             m.llm_answer_latency.clone(),
         );
+        r.register_collector(Box::new(ResidentMemory));
         // Known label values start at 0.
         let zero = |f: &ByLabel, key: &'static str, values: &[&'static str]| {
             for &v in values {
@@ -463,6 +494,9 @@ mod tests {
         for line in text.lines().filter(|l| l.starts_with("# TYPE ")) {
             let mut f = line.split(' ').skip(2);
             let (name, kind) = (f.next().unwrap(), f.next().unwrap());
+            if name == "process_resident_memory_bytes" {
+                continue;
+            }
             assert!(name.starts_with("fare_reasoner_"), "{line}");
             match kind {
                 "counter" => assert!(name.ends_with("_total"), "{line}"),
@@ -475,6 +509,8 @@ mod tests {
         assert!(text.contains("fare_reasoner_llm_answers_rejected_total{reason=\"too_long\"} 0\n"));
         assert!(text.contains("fare_reasoner_heuristic_answer_duration_seconds_count 1\n"));
         assert!(text.contains(&format!("version=\"{}\"", env!("CARGO_PKG_VERSION"))), "{text}");
+        let rss = text.lines().find_map(|l| l.strip_prefix("process_resident_memory_bytes "));
+        assert!(rss.unwrap().parse::<f64>().unwrap() > 1e6, "{text}");
         let om = m.encode_openmetrics();
         assert!(
             om.ends_with("# EOF\n") && om.contains("# TYPE fare_reasoner_paths_published counter")

@@ -270,9 +270,8 @@ pub async fn serve_with(
 ) -> Result<ServiceStats> {
     let health = monitor.health.clone();
     let out = serve_loop(session, cfg, shutdown, monitor).await;
-    match &out {
-        Ok(_) => {}
-        Err(e) => health.stopped(format!("failed: {e}")),
+    if let Err(e) = &out {
+        health.stopped(format!("failed: {e}"));
     }
     out
 }
@@ -499,7 +498,7 @@ impl Service {
         self.stats.robot_errors += 1;
         self.metrics.robot_error(action);
         let n = self.stats.robot_errors;
-        if n <= 10 || n % 100 == 0 {
+        if n <= 10 || n.is_multiple_of(100) {
             tracing::warn!(%robot, errors = n, "serving one robot failed, its state is dropped (the others are served on): {e}");
         }
         self.forget(robot, DropReason::Error, "serving it failed").await;

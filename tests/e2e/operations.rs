@@ -171,6 +171,7 @@ fn metrics_read_by_prometheus_parsers_count_what_the_robots_sent() {
     );
     assert_eq!(at(&m, &build), 1.0);
     assert_eq!(at(&m, "fare_reasoner_robots"), 2.0);
+    assert!(at(&m, "process_resident_memory_bytes") > 1e6);
     assert_eq!(at(&m, "fare_reasoner_robots_served_total"), 2.0);
     assert_eq!(at(&m, "fare_reasoner_robots_refused_total"), 3.0);
     assert_eq!(at(&m, "fare_reasoner_robots_dropped_total{reason=\"error\"}"), 0.0);
@@ -205,9 +206,11 @@ fn metrics_read_by_prometheus_parsers_count_what_the_robots_sent() {
     assert!(om_type.starts_with("application/openmetrics-text"), "{om_type}");
     assert_eq!(om_types["fare_reasoner_graphs_received"], "counter");
     assert_eq!(om_types["fare_reasoner_build"], "info");
-    for (key, v) in &m {
+    // (the process's resident memory moves between two scrapes; the service's counters do not)
+    for (key, v) in m.iter().filter(|(k, _)| !k.starts_with("process_")) {
         assert_eq!(om.get(key), Some(v), "{key} differs between the two formats");
     }
+    assert!(at(&om, "process_resident_memory_bytes") > 1e6);
     // The stop summary agrees.
     assert!(reasoner.terminate(), "reasoner did not stop cleanly");
     assert_eq!(summary(d, "reasoner", "graphs"), 9.0);
