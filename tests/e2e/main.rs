@@ -7,6 +7,7 @@ mod explore;
 mod fleet;
 mod link;
 mod llm;
+mod operations;
 mod robot_build;
 mod ros2;
 mod secure;
