@@ -1,9 +1,25 @@
 //! Errors of the codec ([`ProtocolError`]); the semantic rules have their own
-//! [`ValidationError`].
+//! [`ValidationError`]. [`one_line`] is how every binary of the workspace prints an error.
+//!
+//! The convention of every error type in the workspace: a variant's text is its own context
+//! only, and its cause is its [`source`](std::error::Error::source), never both, so the chain
+//! printed by [`one_line`] shows each cause once.
 
 use thiserror::Error;
 
 use crate::validate::ValidationError;
+
+/// An error and its causes on one line, `: `-separated.
+pub fn one_line<'a>(
+    chain: impl IntoIterator<Item = &'a (dyn std::error::Error + 'static)>,
+) -> String {
+    chain.into_iter().map(|e| e.to_string()).collect::<Vec<_>>().join(": ")
+}
+
+/// [`one_line`] of `e` and its sources.
+pub fn error_line(e: &(dyn std::error::Error + 'static)) -> String {
+    one_line(std::iter::successors(Some(e), |e| e.source()))
+}
 
 /// Why a message could not be encoded or decoded.
 ///

@@ -6,7 +6,9 @@ use crate::heuristic::HeuristicWeights;
 use crate::llm::{Dialect, LlmConfig};
 use crate::service::ServiceConfig;
 use fare_protocol::GuidepostWeights;
+use fare_protocol::config_file::TomlError;
 use fare_protocol::input::{MIB, read_text};
+use fare_protocol::session::SessionOverrides;
 use serde::Deserialize;
 use std::path::Path;
 use std::time::Duration;
@@ -171,20 +173,19 @@ fn read(path: Option<&Path>) -> Result<(ServiceConfig, File)> {
     let text = read_text(path, MAX_CONFIG_BYTES).map_err(Error::ConfigInput)?;
     let origin = format!("config {}", path.display());
     // The dotted key of a value of the wrong type (toml's own message has only the line).
-    let f: File =
-        serde_path_to_error::deserialize(toml::Deserializer::new(&text)).map_err(|e| {
-            let key = e.path().to_string();
-            let source = e.into_inner();
-            if key.is_empty() || key == "." {
-                Error::ConfigParse { path: path.into(), source }
-            } else {
-                Error::ConfigValue {
-                    origin: origin.clone(),
-                    key,
-                    problem: format!("is not valid: {}", source.message()),
-                }
-            }
-        })?;
+    let f: File = fare_protocol::config_file::from_toml(&text).map_err(|e| match e {
+        TomlError::Syntax(source) => Error::ConfigParse { path: path.into(), source },
+        TomlError::Value { key, message } => Error::ConfigValue {
+            origin: origin.clone(),
+            key,
+            problem: format!("is not valid: {message}"),
+        },
+        other => Error::ConfigValue {
+            origin: origin.clone(),
+            key: String::new(),
+            problem: other.to_string(),
+        },
+    })?;
     let bad = |key: &str, problem: String| Error::ConfigValue {
         origin: origin.clone(),
         key: key.to_string(),
@@ -254,78 +255,30 @@ fn read(path: Option<&Path>) -> Result<(ServiceConfig, File)> {
     Ok((cfg, f))
 }
 
-/// A Zenoh config: the JSON5 file if given (else zenoh's defaults with multicast scouting
-/// off), then `--mode`, `--connect` and `--listen` on top.
+/// A Zenoh config: the JSON5 file if given (else a peer that listens nowhere, multicast
+/// scouting off), then `--mode`, `--connect` and `--listen` on top — the one loader of every
+/// process ([`fare_protocol::session::zenoh_config`]).
 ///
 /// # Errors
-/// [`Error::ZenohConfig`] naming the file or the flag.
+/// [`Error::Session`] naming the file or the flag.
 pub fn zenoh_config(
     file: Option<&Path>,
     mode: Option<&str>,
     connect: &[String],
     listen: &[String],
 ) -> Result<zenoh::Config> {
-    let fail = |what: String| move |source| Error::ZenohConfig { what, source };
-    let mut c = match file {
-        Some(p) => {
-            let text = read_text(p, MAX_CONFIG_BYTES).map_err(Error::ZenohConfigInput)?;
-            let yaml = p.extension().is_some_and(|e| e == "yaml" || e == "yml");
-            // Zenoh reads YAML only from a path; the check above has vetted that path.
-            let parsed =
-                if yaml { zenoh::Config::from_file(p) } else { zenoh::Config::from_json5(&text) };
-            parsed.map_err(fail(p.display().to_string()))?
-        }
-        None => {
-            let mut c = zenoh::Config::default();
-            c.insert_json5("scouting/multicast/enabled", "false")
-                .map_err(fail("defaults".into()))?;
-            c
-        }
+    let over = SessionOverrides {
+        mode: mode.map(String::from),
+        connect: connect.to_vec(),
+        listen: listen.to_vec(),
     };
-    for (flag, list) in [("--connect", connect), ("--listen", listen)] {
-        for e in list {
-            check_endpoint(e).map_err(|problem| Error::ConfigValue {
-                origin: "command line".into(),
-                key: format!("{flag} {e:?}"),
-                problem,
-            })?;
-        }
-    }
-    let json_list = |v: &[String]| serde_json::to_string(v).unwrap_or_else(|_| "[]".into());
-    if let Some(m) = mode {
-        c.insert_json5("mode", &format!("{m:?}")).map_err(fail(format!("--mode {m}")))?;
-    }
-    if !connect.is_empty() {
-        c.insert_json5("connect/endpoints", &json_list(connect))
-            .map_err(fail("--connect".into()))?;
-    }
-    if !listen.is_empty() {
-        c.insert_json5("listen/endpoints", &json_list(listen)).map_err(fail("--listen".into()))?;
-    }
-    Ok(c)
-}
-
-/// An endpoint this build can use: `tcp/<host>:<port>` or `tls/<host>:<port>` (zenoh's
-/// syntax, with optional `#`/`?` parts), else why not.
-fn check_endpoint(e: &str) -> std::result::Result<(), String> {
-    let parsed: zenoh::config::EndPoint =
-        e.parse().map_err(|err| format!("is not a Zenoh endpoint: {err}"))?;
-    let proto = parsed.protocol();
-    let proto = proto.as_str();
-    if !matches!(proto, "tcp" | "tls") {
-        return Err(format!("uses {proto}/, this build speaks tcp/ and tls/ only"));
-    }
-    let address = parsed.address();
-    let port = address.as_str().rsplit_once(':').map(|(host, port)| (host, port.parse::<u16>()));
-    match port {
-        Some((host, Ok(_))) if !host.is_empty() => Ok(()),
-        _ => Err("must be <protocol>/<host>:<port>, e.g. tcp/127.0.0.1:7447".into()),
-    }
+    Ok(fare_protocol::session::zenoh_config(file, &over)?)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use fare_protocol::error::error_line;
 
     #[test]
     fn the_shipped_config_is_the_default_and_bad_values_are_named() {
@@ -341,7 +294,7 @@ mod tests {
             ("[weights]\ndistance = -1.0\n", "weights.distance must be"),
             ("[weights]\nspeed = 1.0\n", "unknown field `speed`"),
             ("strategy = 3\n", "strategy is not valid: invalid type"),
-            // issue 19: a name the path message cannot carry is refused at load
+            // a name the path message cannot carry is refused at load
             (&format!("strategy = \"{}\"\n", "s".repeat(9000)), "strategy must have 1 to 8186"),
             ("strategy = \"\"\n", "strategy must have 1 to"),
             ("max_robots = 1.5\n", "max_robots is not valid: invalid type"),
@@ -364,15 +317,16 @@ mod tests {
             ("[llm]\ntemprature = 1\n", "unknown field `temprature`"),
         ] {
             std::fs::write(&p, text).unwrap();
-            let e = load_service_config(Some(&p)).unwrap_err().to_string();
+            let e = error_line(&load_service_config(Some(&p)).unwrap_err());
             assert!(e.contains(want) && e.contains("r.toml"), "{e}");
         }
         let e = load_service_config(Some(&dir.join("missing.toml"))).unwrap_err();
         assert!(matches!(e, Error::ConfigInput(_)) && e.to_string().contains("missing.toml"));
         let e = load_service_config(Some(Path::new("/dev/zero"))).unwrap_err().to_string();
         assert!(e.contains("config /dev/zero: not a regular file"), "{e}");
-        let e = zenoh_config(Some(Path::new("/dev/zero")), None, &[], &[]).unwrap_err();
-        assert!(e.to_string().contains("zenoh config /dev/zero: not a regular file"), "{e}");
+        let e =
+            error_line(&zenoh_config(Some(Path::new("/dev/zero")), None, &[], &[]).unwrap_err());
+        assert!(e.contains("zenoh config: /dev/zero: not a regular file"), "{e}");
         std::fs::write(&p, "[llm]\ntimeout_s = 90\nmax_concurrent = 2\n").unwrap();
         assert_eq!(load_service_config(Some(&p)).unwrap().llm, None, "no url: no LLM");
         let over = LlmOverrides {
@@ -385,25 +339,5 @@ mod tests {
         assert_eq!((llm.timeout, llm.max_concurrent), (Duration::from_secs(90), 2));
         assert_eq!((llm.dialect, llm.model.as_str()), (Dialect::Ollama, "qwen3"));
         let _ = std::fs::remove_dir_all(&dir);
-    }
-
-    /// Issue 19: a `--connect` or `--listen` that cannot work is refused, naming it.
-    #[test]
-    fn issue_19_unusable_endpoints_are_refused() {
-        for (e, want) in [
-            ("127.0.0.1:7447", "is not a Zenoh endpoint"),
-            ("udp/127.0.0.1:7447", "uses udp/"),
-            ("tcp/127.0.0.1", "must be <protocol>/<host>:<port>"),
-            ("tcp/127.0.0.1:99999", "must be <protocol>/<host>:<port>"),
-            ("tcp/:7447", "must be <protocol>/<host>:<port>"),
-        ] {
-            let c = zenoh_config(None, None, &[e.to_string()], &[]).unwrap_err().to_string();
-            assert!(c.contains(want) && c.contains("--connect") && c.contains(e), "{e}: {c}");
-        }
-        let l = zenoh_config(None, None, &[], &["tls/x".into()]).unwrap_err().to_string();
-        assert!(l.contains("--listen"), "{l}");
-        for ok in ["tcp/127.0.0.1:7447", "tcp/[::1]:7447", "tls/router.local:7447"] {
-            zenoh_config(None, None, &[ok.to_string()], &[]).unwrap();
-        }
     }
 }

@@ -1,6 +1,6 @@
 //! Errors of the reasoner: [`Error`] for what stops the service from starting or serving
 //! (a bad config file or flag, a Zenoh failure), each naming the file, key or action and
-//! keeping its cause; [`LlmError`] for why one LLM answer was lost or refused — every variant
+//! keeping its cause as its source (not repeated in its text); [`LlmError`] for why one LLM answer was lost or refused — every variant
 //! has a short snake_case [`reason`](LlmError::reason) used in telemetry (`rejected` counts by
 //! reason), and none stops the service.
 
@@ -18,14 +18,10 @@ pub enum Error {
     /// The service config file is missing, not a regular file, too large or not UTF-8.
     #[error("config {0}")]
     ConfigInput(fare_protocol::input::InputError),
-    /// The Zenoh config file is missing, not a regular file, too large or not UTF-8.
-    #[cfg(feature = "service")]
-    #[error("zenoh config {0}")]
-    ZenohConfigInput(fare_protocol::input::InputError),
     /// The service config file is not TOML of the expected shape (a syntax error, an unknown
     /// key, a value of the wrong type).
     #[cfg(feature = "service")]
-    #[error("config {}: {}", path.display(), source.message())]
+    #[error("config {}", path.display())]
     ConfigParse {
         /// The file.
         path: PathBuf,
@@ -44,7 +40,7 @@ pub enum Error {
         problem: String,
     },
     /// The `[guideposts]` weights are out of range.
-    #[error("{origin}: {source}")]
+    #[error("{origin}")]
     Guideposts {
         /// Where the weights came from: `config <file>` or `command line`.
         origin: String,
@@ -54,17 +50,11 @@ pub enum Error {
     },
     /// A Zenoh config file could not be read, or a command-line override does not apply.
     #[cfg(feature = "service")]
-    #[error("zenoh config {what}: {source}")]
-    ZenohConfig {
-        /// The file, or the flag (`--mode`, `--connect`, `--listen`).
-        what: String,
-        /// Zenoh's reason.
-        #[source]
-        source: zenoh::Error,
-    },
+    #[error(transparent)]
+    Session(#[from] fare_protocol::session::SessionConfigError),
     /// A Zenoh operation of the service failed (declaring a subscriber or token, publishing).
     #[cfg(feature = "service")]
-    #[error("zenoh: {action}: {source}")]
+    #[error("zenoh: {action}")]
     Zenoh {
         /// What the service was doing.
         action: &'static str,
@@ -74,7 +64,7 @@ pub enum Error {
     },
     /// The HTTP client of the LLM endpoint could not be built.
     #[cfg(feature = "service")]
-    #[error("LLM client: {0}")]
+    #[error("LLM client")]
     HttpClient(#[source] reqwest::Error),
 }
 

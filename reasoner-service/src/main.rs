@@ -97,7 +97,7 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {}", one_line(&e));
+            eprintln!("error: {}", fare_protocol::error::one_line(e.chain()));
             ExitCode::FAILURE
         }
     }
@@ -105,16 +105,6 @@ fn main() -> ExitCode {
 
 /// `e` and its causes, `: `-separated, leaving out a cause whose text the line already holds
 /// (an error that prints its source as well as returning it).
-fn one_line(e: &anyhow::Error) -> String {
-    let mut line = String::new();
-    for text in e.chain().map(ToString::to_string) {
-        if !line.contains(&text) {
-            line += &if line.is_empty() { text } else { format!(": {text}") };
-        }
-    }
-    line
-}
-
 fn run(cli: Cli) -> anyhow::Result<()> {
     let over = LlmOverrides {
         url: cli.llm_url.clone(),

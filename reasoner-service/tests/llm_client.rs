@@ -243,10 +243,10 @@ async fn strategy_generation_uses_the_llm_and_falls_back_per_call() {
     );
 }
 
-/// Issue 19: a server that accepts and never answers costs one deadline for the whole
+/// a server that accepts and never answers costs one deadline for the whole
 /// characterisation + strategy exchange, not one timeout per call (it used to take two).
 #[tokio::test]
-async fn issue_19_characterize_is_bounded_by_one_deadline() {
+async fn characterize_is_bounded_by_one_deadline() {
     let server = Server::start(vec![Reply::Hang(Duration::from_secs(30))]).await;
     let cl = client(&server.url, |c| {
         c.timeout = Duration::from_millis(700);
@@ -263,7 +263,7 @@ async fn issue_19_characterize_is_bounded_by_one_deadline() {
 
 /// The retry of a path question shares the first call's deadline.
 #[tokio::test]
-async fn issue_19_a_retry_gets_only_what_is_left_of_the_deadline() {
+async fn a_retry_gets_only_what_is_left_of_the_deadline() {
     let slow_wrong = Reply::Hang(Duration::from_millis(500));
     let (a, server) = ask(vec![slow_wrong, Reply::Hang(Duration::from_secs(30))], |c| {
         c.timeout = Duration::from_secs(5);

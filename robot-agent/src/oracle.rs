@@ -233,7 +233,7 @@ impl Problem {
 
     /// The observable cells a scan from `at` reveals, sorted.
     fn sees(&self, at: Point2) -> Vec<u32> {
-        let scan = cast_scan(&self.sim.world().grid, at, &self.sim.config().lidar);
+        let scan = cast_scan(&self.sim.world().grid, at, &self.sim.config().body.lidar);
         self.revealed(&scan)
     }
 

@@ -203,7 +203,7 @@ impl SimBody for Ros2Body {
     fn goal(&mut self, _seq: u64, wait: Duration) -> Option<Point2> {
         let g = self.goals.recv_timeout(wait)?.message;
         if g.header.stamp != self.stamp
-            || g.header.frame_id.trim_start_matches('/') != self.cfg.frames.map
+            || fare_ros2::frame_name(&g.header.frame_id) != self.cfg.frames.map
         {
             tracing::debug!("dropped a goal for another pose or frame");
             return None;

@@ -24,6 +24,7 @@
 // No unwrap on wire, file or user input in library code; tests may.
 #![cfg_attr(not(test), warn(clippy::unwrap_used))]
 
+pub mod body;
 pub mod error;
 pub mod footprint;
 pub mod generate;
@@ -35,6 +36,7 @@ pub mod metrics;
 pub mod simulator;
 pub mod world;
 
+pub use body::RobotBody;
 pub use error::{Error, Result};
 pub use footprint::Footprint;
 pub use grid::{CellIndex, GridSpec};

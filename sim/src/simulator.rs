@@ -5,11 +5,12 @@
 //! the region the robot's footprint can reach from the start. Cells nobody could see from
 //! anywhere the robot can go are not the planner's failure.
 
+use crate::body::RobotBody;
 use crate::error::{Error, Result};
 use crate::footprint::Footprint;
 use crate::grid::{CellIndex, GridSpec};
 use crate::grid::{first_blocking, trace_segment};
-use crate::lidar::{LidarConfig, Scan, cast_scan};
+use crate::lidar::{Scan, cast_scan};
 use crate::math::Point2;
 use crate::metrics::{CoverageSample, EpisodeMetrics};
 use crate::world::OccupancyGrid;
@@ -19,30 +20,18 @@ use serde::{Deserialize, Serialize};
 /// Simulation parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SimConfig {
-    /// The range sensor.
-    pub lidar: LidarConfig,
+    /// The robot: its footprint (the region it can reach is computed with this
+    /// [`Footprint`]) and its sensor.
+    pub body: RobotBody,
     /// Maximum speed used to turn distance into time, m/s (2 m/s in the paper's simulation).
     pub speed_mps: f64,
     /// Distance between scans while moving, metres (one scan is always taken at the end).
     pub scan_spacing_m: f64,
-    /// Radius of the robot's body, metres: the region it can reach is computed with this
-    /// [`Footprint`] (0.3 m by default).
-    #[serde(default = "default_radius")]
-    pub robot_radius_m: f64,
-}
-
-fn default_radius() -> f64 {
-    0.3
 }
 
 impl Default for SimConfig {
     fn default() -> Self {
-        Self {
-            lidar: LidarConfig::default(),
-            speed_mps: 2.0,
-            scan_spacing_m: 1.0,
-            robot_radius_m: default_radius(),
-        }
+        Self { body: RobotBody::default(), speed_mps: 2.0, scan_spacing_m: 1.0 }
     }
 }
 
@@ -102,7 +91,7 @@ impl Simulator {
 
     /// Scans at the current position and records what it revealed.
     pub fn scan(&mut self) -> Scan {
-        let scan = cast_scan(&self.world.grid, self.pose, &self.cfg.lidar);
+        let scan = cast_scan(&self.world.grid, self.pose, &self.cfg.body.lidar);
         self.record(&scan);
         if self.metrics.curve.is_empty() {
             self.push_sample();
@@ -227,9 +216,9 @@ impl Simulator {
 /// from the start, and the free cells observable from them ([`observable_from`]), as
 /// row-major masks.
 pub fn target_area(world: &World, cfg: &SimConfig) -> (Vec<bool>, Vec<bool>) {
-    let footprint = Footprint::new(cfg.robot_radius_m, world.grid.spec.resolution_m);
+    let footprint = Footprint::new(cfg.body.radius_m, world.grid.spec.resolution_m);
     let reachable = world.reachable(&footprint);
-    let observable = observable_from(&world.grid, &reachable, cfg.lidar.range_m);
+    let observable = observable_from(&world.grid, &reachable, cfg.body.lidar.range_m);
     (reachable, observable)
 }
 

@@ -298,9 +298,9 @@ fn exec_flags(unit: &str) -> Vec<String> {
 fn the_unit_files_pass_systemd_analyze_verify_and_the_docs_show_them() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let docs = std::fs::read_to_string(root.join("docs/deployment.md")).unwrap();
-    let units = [
+    let units: [(&str, &str, &[&str]); 2] = [
         ("fare-reasoner.service", "reasoner-service", &[][..]),
-        ("fare-agent.service", "robot-agent", &["run"][..]),
+        ("fare-agent.service", "fare-agent", &[][..]),
     ];
     for (unit, bin, sub) in units {
         let text = std::fs::read_to_string(root.join("deploy/systemd").join(unit)).unwrap();

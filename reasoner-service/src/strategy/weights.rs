@@ -22,15 +22,14 @@
 //! each, `robot-agent bench`), never on the seeds 1–10 the benchmark reports: against the
 //! frontier rule (1, 0, 0), exponent 2 shortened forest runs by a third, a minimum of 5 indoor
 //! runs by a tenth (but lengthened warehouse runs, whose quality-first strategy keeps 0). The
-//! pull to the reasoner's target (issue 14), with the target the first stop of the heuristic's
-//! tour: `guided` against the same strategy without the path (`fare-nopath`, 538.2 / 908.6 /
+//! pull to the reasoner's target, with the target the first stop of the heuristic's tour: `guided` against the same strategy without the path (`fare-nopath`, 538.2 / 908.6 /
 //! 727.2 m in forest / indoor / warehouse) travelled 528.9 / 893.9 / 712.1 m at 0.25,
 //! 520.4 / 897.9 / 741.8 at 0.5, 545.9 / 963.1 / 723.4 at 1 and 610.0 / 978.8 / 802.4 at 2
 //! (a larger pull walks past rich frontier again), so every strategy sets 0.25 (measured
-//! before issue 12's narrow-passage rules). On the held-out seeds 1–10 that pull makes `fare`
-//! 3.2 / 0.3 / 2.2 % longer than `fare-nopath` (indoor / forest / warehouse), and re-measured
-//! on seeds 201–220 with today's code 4.5 / 0.8 / 2.1 % longer (README, *Ablation*): it does
-//! not pay; `[guideposts] target_bonus = 0` in the reasoner's configuration turns it off.
+//! without the narrow-passage rules of the viewpoint graph). On the held-out seeds 1–10 that
+//! pull makes `fare` 3.2 / 0.3 / 2.2 % longer than `fare-nopath` (indoor / forest /
+//! warehouse), and re-measured on seeds 201–220 with the narrow-passage rules 4.5 / 0.8 /
+//! 2.1 % longer (docs/benchmarks.md, *Ablation*): it does not pay.
 
 use super::types::*;
 use crate::heuristic::HeuristicWeights;

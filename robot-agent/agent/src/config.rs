@@ -10,7 +10,7 @@ use crate::guidance::GuidanceConfig;
 use crate::planner::PlannerParams;
 use fare_protocol::config_file;
 use fare_sim::generate::WorldKind;
-use fare_sim::{LidarConfig, SimConfig};
+use fare_sim::{LidarConfig, RobotBody, SimConfig};
 use serde::Deserialize;
 use std::path::Path;
 
@@ -141,13 +141,14 @@ pub struct AgentConfig {
     /// Frontier down-sampling block, cells.
     pub frontier_block_cells: u32,
     /// Planning cell that map files and `run`'s incoming grids are pooled to, metres (the
-    /// robot's radius is `sim.robot_radius_m`).
+    /// robot's body is `sim.body`).
     pub map_cell_m: f64,
     /// Global belief graph construction and refresh.
     pub communities: GlobalGraphConfig,
     /// When a reasoner path may be followed.
     pub guidance: GuidanceConfig,
-    /// Simulator parameters (sensor, speed, scan spacing).
+    /// The robot's body (footprint, sensor) and the simulator's motion (speed, scan
+    /// spacing).
     pub sim: SimConfig,
     /// Decision cap.
     pub max_steps: u32,
@@ -324,10 +325,12 @@ impl ConfigFile {
             communities: self.communities,
             guidance: self.guidance,
             sim: SimConfig {
-                lidar: LidarConfig { range_m: s.range_m, angle_step_deg: s.angle_step_deg },
+                body: RobotBody {
+                    radius_m: g.robot_radius_m,
+                    lidar: LidarConfig { range_m: s.range_m, angle_step_deg: s.angle_step_deg },
+                },
                 speed_mps: e.speed_mps,
                 scan_spacing_m: e.scan_spacing_m,
-                robot_radius_m: g.robot_radius_m,
             },
             max_steps: e.max_steps,
             complete_coverage: e.complete_coverage,

@@ -90,7 +90,7 @@ impl Agent {
         planner: Box<dyn Planner>,
     ) -> Self {
         let model = WorldModel::new(
-            BeliefGrid::new(spec).with_robot(cfg.sim.robot_radius_m, cfg.sim.lidar.range_m),
+            BeliefGrid::new(spec).with_body(&cfg.sim.body),
             FrontierMap::new(spec, cfg.frontier_block_cells),
             ViewpointGraph::new(spec, cfg.stride_cells(spec.resolution_m)),
             Utility::new(cfg.utility_range_m, cfg.min_utility),

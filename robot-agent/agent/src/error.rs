@@ -150,18 +150,7 @@ pub enum Error {
     EmbeddedReasoner(#[source] std::io::Error),
 }
 
-/// An error and its causes on one line, `: `-separated. Every error of the workspace says only
-/// its own context and leaves its cause to the chain, so each cause appears once.
-pub fn one_line<'a>(
-    chain: impl IntoIterator<Item = &'a (dyn std::error::Error + 'static)>,
-) -> String {
-    chain.into_iter().map(|e| e.to_string()).collect::<Vec<_>>().join(": ")
-}
-
-/// [`one_line`] of `e` and its sources.
-pub fn error_line(e: &(dyn std::error::Error + 'static)) -> String {
-    one_line(std::iter::successors(Some(e), |e| e.source()))
-}
+pub use fare_protocol::error::{error_line, one_line};
 
 impl Error {
     /// A config error of `source_name` (a file, or an embedded default) from the TOML reader.

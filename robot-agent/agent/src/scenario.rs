@@ -144,7 +144,7 @@ impl ScenarioSpec {
         }
         let opts = MapOptions {
             cell_m: config.map_cell_m,
-            robot_radius_m: config.sim.robot_radius_m,
+            robot_radius_m: config.sim.body.radius_m,
             start: self.start,
         };
         let world = self.world.build_with(&opts)?;

@@ -87,9 +87,9 @@ impl Protocol {
             return;
         }
         let px = DungeonOptions::default().pixel_m;
-        cfg.sim.lidar.range_m = ARIADNE_SENSOR_PX * px;
-        cfg.sim.lidar.angle_step_deg = 360.0 / ARIADNE_BEAMS as f64;
-        cfg.utility_range_m = cfg.utility_range_m.min(cfg.sim.lidar.range_m);
+        cfg.sim.body.lidar.range_m = ARIADNE_SENSOR_PX * px;
+        cfg.sim.body.lidar.angle_step_deg = 360.0 / ARIADNE_BEAMS as f64;
+        cfg.utility_range_m = cfg.utility_range_m.min(cfg.sim.body.lidar.range_m);
         cfg.max_steps = ARIADNE_MAX_DECISIONS;
         cfg.node_resolution_m = ARIADNE_NODE_SPACING_PX * px;
         // Coverage is of the observable area (what the simulator measures against).

@@ -45,7 +45,7 @@ pub struct MapOptions {
 
 impl Default for MapOptions {
     fn default() -> Self {
-        Self { cell_m: 0.4, robot_radius_m: 0.3, start: None }
+        Self { cell_m: 0.4, robot_radius_m: crate::body::DEFAULT_RADIUS_M, start: None }
     }
 }
 

@@ -79,7 +79,7 @@ pub struct BeliefGrid {
 
 impl BeliefGrid {
     /// An all-unknown belief for a point robot whose sensor's range is not known (so no beam
-    /// counts as stopped short, see [`BeliefGrid::with_robot`]).
+    /// counts as stopped short, see [`BeliefGrid::with_body`]).
     pub fn new(spec: GridSpec) -> Self {
         Self {
             cells: vec![CellState::Unknown; spec.len()],
@@ -90,12 +90,12 @@ impl BeliefGrid {
         }
     }
 
-    /// The same belief for a robot of `radius_m` whose sensor reaches `max_range_m`: a beam
-    /// that ends short of that range without a return stopped at territory it cannot see
-    /// into (see [`fare_sim::Beam::opaque_cell`]).
-    pub fn with_robot(mut self, radius_m: f64, max_range_m: f64) -> Self {
-        self.footprint = Footprint::new(radius_m, self.spec.resolution_m);
-        self.max_range_m = max_range_m;
+    /// The same belief for `body`: where it may stand is the belief eroded by its footprint,
+    /// and a beam that ends short of its sensor's range without a return stopped at territory
+    /// it cannot see into (see [`fare_sim::Beam::opaque_cell`]).
+    pub fn with_body(mut self, body: &fare_sim::RobotBody) -> Self {
+        self.footprint = Footprint::new(body.radius_m, self.spec.resolution_m);
+        self.max_range_m = body.lidar.range_m;
         self
     }
 

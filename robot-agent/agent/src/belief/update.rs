@@ -143,7 +143,7 @@ mod tests {
         }
         let o = Point2::new(6.2, 6.2);
         let scan = cast_scan(&g, o, &LidarConfig::default());
-        let mut b = BeliefGrid::new(spec).with_robot(0.3, 8.0);
+        let mut b = BeliefGrid::new(spec).with_body(&fare_sim::RobotBody::default());
         let mut ch = ChangeSet::default();
         b.update_from_scan(&scan, &mut ch);
         assert_eq!(b.state(CellIndex::new(19, 15)), CellState::Free);
@@ -171,7 +171,7 @@ mod tests {
             let o = Point2::new(4.2, 4.0);
             assert_eq!(spec.cell_at(o), CellIndex::new(10, 10));
             let scan = cast_scan(&g, o, &LidarConfig::default());
-            let mut b = BeliefGrid::new(spec).with_robot(0.3, 8.0);
+            let mut b = BeliefGrid::new(spec).with_body(&fare_sim::RobotBody::default());
             b.update_from_scan(&scan, &mut ChangeSet::default());
             assert_eq!(b.state(CellIndex::new(10, 10)), CellState::Free, "{below:?}");
             assert!(b.is_passable(CellIndex::new(10, 10)));

@@ -34,7 +34,7 @@ mod tests {
     /// A known-free 20 × 10 belief with a wall along row 5, cells of `res`.
     fn belief(res: f64) -> BeliefGrid {
         let spec = GridSpec { width: 20, height: 10, resolution_m: res, origin: Point2::default() };
-        let mut b = BeliefGrid::new(spec).with_robot(0.3, 8.0);
+        let mut b = BeliefGrid::new(spec).with_body(&fare_sim::RobotBody::default());
         for i in 0..spec.len() {
             let c = spec.cell_of_index(i);
             b.set(c, if c.y == 5 { CellState::Occupied } else { CellState::Free });

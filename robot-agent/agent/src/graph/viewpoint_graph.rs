@@ -422,7 +422,7 @@ mod tests {
     /// rows (anchors sit on even rows at stride 2).
     fn two_rooms(corridor_row: i64) -> BeliefGrid {
         let spec = GridSpec { width: 20, height: 11, resolution_m: 0.4, origin: Point2::default() };
-        let mut b = BeliefGrid::new(spec).with_robot(0.3, 8.0);
+        let mut b = BeliefGrid::new(spec).with_body(&fare_sim::RobotBody::default());
         for y in 0..11 {
             for x in 0..20 {
                 let room = x <= 6 || x >= 13;

@@ -261,8 +261,8 @@ impl Ros2Inputs {
         grid: &OccupancyGrid,
     ) -> std::result::Result<MapUpdateMsg, (Refusal, String)> {
         let geo = validate_grid(grid).map_err(|e| (Refusal::of_grid(&e), e.to_string()))?;
-        let frame = grid.header.frame_id.trim_start_matches('/');
-        if frame != self.frames.map.trim_start_matches('/') {
+        let frame = fare_ros2::frame_name(&grid.header.frame_id);
+        if frame != fare_ros2::frame_name(&self.frames.map) {
             return Err((
                 Refusal::WrongFrame,
                 format!(
@@ -317,7 +317,7 @@ impl Ros2Inputs {
     /// Takes a pose message (odometry or AMCL-style) in frame `frame`.
     pub fn on_pose(&mut self, frame: &str, pose: &fare_ros2::msg::Pose, stamp: Time) {
         match pose_to_isometry(pose) {
-            Ok(iso) => self.topic_pose = Some((frame.trim_start_matches('/').into(), iso, stamp)),
+            Ok(iso) => self.topic_pose = Some((fare_ros2::frame_name(frame).into(), iso, stamp)),
             Err(e) => {
                 self.topic_pose = None;
                 self.unresolved(Refusal::BadPose, &e.to_string());
@@ -353,7 +353,7 @@ impl Ros2Inputs {
             return;
         }
         self.pose_dirty = false;
-        let map = self.frames.map.trim_start_matches('/').to_string();
+        let map = fare_ros2::frame_name(&self.frames.map).to_string();
         let found = match source {
             PoseSource::Tf => self
                 .tf

@@ -168,7 +168,7 @@ impl Ros2Config {
         }
         let f = &self.frames;
         for (key, frame) in [("map", &f.map), ("odom", &f.odom), ("base", &f.base)] {
-            let name = frame.trim_start_matches('/');
+            let name = fare_ros2::frame_name(frame);
             if name.is_empty() || name.contains(char::is_whitespace) {
                 return Err(bad(
                     &format!("frames.{key}"),
