@@ -7,6 +7,7 @@
 //! decision loop. The stamp is passed in, so an inline reply is the same every run.
 
 use crate::heuristic::{HeuristicWeights, Memory, plan};
+use fare_protocol::error::error_line;
 use fare_protocol::validate::check_path_against_graph;
 use fare_protocol::{GlobalGraphMsg, GlobalPathMsg, GuidepostWeights, Header, PathSource, Point};
 use std::collections::HashMap;
@@ -45,7 +46,7 @@ pub fn path_msg(
     match check_path_against_graph(&path, graph) {
         Ok(()) => Some(path),
         Err(e) => {
-            tracing::error!(robot = %graph.header.robot_id, source = ?sig.source, "invalid path, not published: {e}");
+            tracing::error!(robot = %graph.header.robot_id, source = ?sig.source, "invalid path, not published: {}", error_line(&e));
             None
         }
     }

@@ -56,6 +56,7 @@ use crate::strategy::weights::weights_for;
 use crate::strategy::{GeneratedStrategy, Origin, StrategyCache};
 use crate::telemetry::{AnswerLatency, Telemetry};
 use fare_protocol::codec::{Message, decode, encode};
+use fare_protocol::error::error_line;
 use fare_protocol::{
     EnvironmentMsg, GlobalGraphMsg, GlobalPathMsg, Header, PathSource, keys, now_ms,
 };
@@ -388,7 +389,7 @@ impl Service {
             Err(e) => {
                 self.stats.rejected += 1;
                 self.metrics.payload_rejected(M::KIND, Rejection::Undecodable(&e));
-                tracing::warn!(%robot, bytes = bytes.len(), "rejected {}: {e}", M::KIND);
+                tracing::warn!(%robot, bytes = bytes.len(), "rejected {}: {}", M::KIND, error_line(&e));
                 return None;
             }
         };
@@ -499,7 +500,7 @@ impl Service {
         self.metrics.robot_error(action);
         let n = self.stats.robot_errors;
         if n <= 10 || n.is_multiple_of(100) {
-            tracing::warn!(%robot, errors = n, "serving one robot failed, its state is dropped (the others are served on): {e}");
+            tracing::warn!(%robot, errors = n, "serving one robot failed, its state is dropped (the others are served on): {}", error_line(&e));
         }
         self.forget(robot, DropReason::Error, "serving it failed").await;
     }
@@ -684,7 +685,7 @@ impl Service {
                 self.metrics.path_published(path.source);
                 tracing::debug!(%robot, graph_seq = path.graph_seq, nodes = ?path.nodes, source = ?path.source, "path published");
             }
-            Err(e) => tracing::error!(%robot, "could not encode path: {e}"),
+            Err(e) => tracing::error!(%robot, "could not encode path: {}", error_line(&e)),
         }
         Ok(())
     }
@@ -895,7 +896,9 @@ impl Service {
                         tracing::warn!(%robot, "could not publish reasoner status: {e}");
                     }
                 }
-                Err(e) => tracing::warn!(%robot, "could not encode reasoner status: {e}"),
+                Err(e) => {
+                    tracing::warn!(%robot, "could not encode reasoner status: {}", error_line(&e))
+                }
             }
         }
     }

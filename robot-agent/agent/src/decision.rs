@@ -12,6 +12,7 @@ use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph};
 use crate::guidance::Guidance;
 use crate::planner::{Choice, Planner};
 use crate::world_model::WorldModel;
+use fare_protocol::error::error_line;
 use fare_sim::{GridSpec, Point2, Scan};
 use serde::Serialize;
 use std::time::{Duration, Instant};
@@ -138,7 +139,7 @@ impl Agent {
             }
             Sensing::Map(map) => {
                 if let Err(e) = m.belief.update_from_map(map, &mut changes) {
-                    tracing::warn!("ignored map update: {e}");
+                    tracing::warn!("ignored map update: {}", error_line(&e));
                 }
             }
         }

@@ -4,6 +4,7 @@
 
 use super::{IoReport, RobotIo, RobotReading};
 use crate::error::{Error, Result};
+use fare_protocol::error::error_line;
 use fare_protocol::{Header, MapUpdateMsg, PoseMsg, WaypointMsg, decode, encode, keys};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
 use std::time::{Duration, Instant};
@@ -76,7 +77,7 @@ impl FareRobot {
                 Ok(_) => self.bad_messages += 1,
                 Err(e) => {
                     self.bad_messages += 1;
-                    tracing::warn!("rejected map update: {e}");
+                    tracing::warn!("rejected map update: {}", error_line(&e));
                 }
             },
             Incoming::Pose(bytes) => match decode::<PoseMsg>(&bytes) {
@@ -84,7 +85,7 @@ impl FareRobot {
                 Ok(_) => self.bad_messages += 1,
                 Err(e) => {
                     self.bad_messages += 1;
-                    tracing::warn!("rejected pose: {e}");
+                    tracing::warn!("rejected pose: {}", error_line(&e));
                 }
             },
         }

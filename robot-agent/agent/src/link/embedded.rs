@@ -2,6 +2,7 @@
 //! graphs and paths still go through Zenoh publications, subscriptions and liveliness.
 
 use crate::error::{Error, Result};
+use fare_protocol::error::error_line;
 use fare_reasoner::service::{ServiceConfig, serve};
 use std::thread::JoinHandle;
 use tokio::sync::watch;
@@ -32,7 +33,7 @@ impl EmbeddedReasoner {
             .name("embedded-reasoner".into())
             .spawn(move || {
                 if let Err(e) = rt.block_on(serve(session, cfg, rx)) {
-                    tracing::error!("embedded reasoner stopped: {e}");
+                    tracing::error!("embedded reasoner stopped: {}", error_line(&e));
                 }
             })
             .map_err(Error::EmbeddedReasoner)?;

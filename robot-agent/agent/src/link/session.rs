@@ -7,6 +7,7 @@ use crate::decision::Agent;
 use crate::error::{Error, Result};
 use crate::guidance::{Guidance, Mode};
 use fare_protocol::codec::{decode, encode};
+use fare_protocol::error::error_line;
 use fare_protocol::{
     EnvironmentMsg, GlobalPathMsg, GuidanceMode, Header, Point, StatusMsg, keys, now_ms,
 };
@@ -128,7 +129,7 @@ impl Link {
                 }
                 Err(e) => {
                     self.stats.bad_messages += 1;
-                    tracing::warn!(bytes = bytes.len(), "rejected path: {e}");
+                    tracing::warn!(bytes = bytes.len(), "rejected path: {}", error_line(&e));
                 }
             }
         }
@@ -178,17 +179,17 @@ impl GuidanceSource for Link {
         if let Some(g) = global.current()
             && let Err(e) = self.publish_graph(g, global.refreshes(), decision, &mut agent.guidance)
         {
-            tracing::warn!(decision, "{e}");
+            tracing::warn!(decision, "{}", error_line(&e));
         }
         if decision.is_multiple_of(10)
             && let Err(e) = self.publish_status(&agent.guidance, coverage, pose)
         {
-            tracing::warn!(decision, "{e}");
+            tracing::warn!(decision, "{}", error_line(&e));
         }
         if decision.is_multiple_of(10)
             && let Err(e) = self.publish_description()
         {
-            tracing::warn!(decision, "{e}");
+            tracing::warn!(decision, "{}", error_line(&e));
         }
     }
 }
