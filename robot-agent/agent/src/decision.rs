@@ -5,7 +5,7 @@
 //! The time passed in (`now`, see [`crate::clock`]) is the only clock a decision reads; the
 //! stage timings are measured on the wall clock for reports and decide nothing.
 
-use crate::belief::{BeliefGrid, ChangeSet, FrontierMap};
+use crate::belief::{BeliefGrid, CellBox, ChangeSet, FrontierMap, MapFollower};
 use crate::communities::GlobalGraphState;
 use crate::config::AgentConfig;
 use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph};
@@ -101,6 +101,26 @@ impl Agent {
         Self { model, guidance: Guidance::new(cfg.guidance), planner }
     }
 
+    /// An agent for a robot whose SLAM grid `first` is its first map: the belief is anchored
+    /// at the grid's origin, pooled to `cfg.map_cell_m` (the grid's own resolution when
+    /// coarser) and follows the grids that come after ([`MapFollower`]).
+    pub fn for_map(
+        first: &fare_protocol::MapUpdateMsg,
+        start: Point2,
+        cfg: &AgentConfig,
+        planner: Box<dyn Planner>,
+    ) -> Self {
+        let cell_m = cfg.map_cell_m.max(first.resolution_m);
+        let stride = i64::from(cfg.stride_cells(cell_m));
+        let align = MapFollower::align_for(stride, i64::from(cfg.frontier_block_cells));
+        let margin = (crate::belief::slam::MARGIN_M / cell_m).ceil() as i64;
+        let follower = MapFollower::new(first.resolution_m, align, margin);
+        let spec = follower.initial_spec(first, cell_m);
+        let mut agent = Self::new(spec, start, cfg, planner);
+        agent.model.follower = Some(follower);
+        agent
+    }
+
     /// The node the robot stands on.
     pub fn robot(&self) -> NodeId {
         self.model.robot()
@@ -131,17 +151,17 @@ impl Agent {
 
         let t0 = Instant::now();
         let mut changes = ChangeSet::default();
+        let mut recount_all = false;
         match sensing {
             Sensing::Scans(scans) => {
                 for scan in scans {
                     m.belief.update_from_scan(scan, &mut changes);
                 }
             }
-            Sensing::Map(map) => {
-                if let Err(e) = m.belief.update_from_map(map, &mut changes) {
-                    tracing::warn!("ignored map update: {}", error_line(&e));
-                }
-            }
+            Sensing::Map(map) => match m.follow_map(map, &mut changes) {
+                Ok(grew) => recount_all = grew,
+                Err(e) => tracing::warn!("ignored map update: {}", error_line(&e)),
+            },
         }
         m.frontiers.update(&m.belief, &changes);
         t.mapping_ms = ms_since(t0);
@@ -153,7 +173,14 @@ impl Agent {
         let t0 = Instant::now();
         let robot = m.robot();
         m.utility.mark_visited(robot);
-        m.utility.update(&m.graph, &m.belief, &m.frontiers, &changes.bbox, &created);
+        let whole = CellBox {
+            x0: 0,
+            y0: 0,
+            x1: m.belief.spec().width as i64 - 1,
+            y1: m.belief.spec().height as i64 - 1,
+        };
+        let recount = if recount_all { &whole } else { &changes.bbox };
+        m.utility.update(&m.graph, &m.belief, &m.frontiers, recount, &created);
         t.utility_ms = ms_since(t0);
 
         let t0 = Instant::now();
@@ -192,5 +219,78 @@ impl Agent {
     /// Records that the robot has reached `node`.
     pub fn arrive(&mut self, node: NodeId) {
         self.model.arrive(node);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::ConfigBase;
+    use crate::planner::PlannerKind;
+    use fare_protocol::{Header, MapUpdateMsg, Point};
+
+    /// A 0.05 m SLAM grid of a room with a wall at x = 3 m (a door at 1–2 m in y), showing
+    /// only the pixels within `[x0, x1) × [y0, y1)` (metres) of the world.
+    fn slam(x0: f64, y0: f64, x1: f64, y1: f64) -> MapUpdateMsg {
+        let px = |m: f64| (m / 0.05).round() as i64;
+        let (w, h) = (px(x1 - x0), px(y1 - y0));
+        let cells = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x + px(x0), y + px(y0))))
+            .map(|(x, y)| {
+                let wall = x == px(3.0) && !(px(1.0)..px(2.0)).contains(&y);
+                let rim = x == px(-20.0) || y == px(-20.0) || x == px(24.95) || y == px(5.95);
+                if wall || rim { 100 } else { 0 }
+            })
+            .collect();
+        MapUpdateMsg {
+            header: Header::new("r", 1, 0),
+            resolution_m: 0.05,
+            origin: Point::new(x0, y0),
+            width: w as u32,
+            height: h as u32,
+            cells,
+        }
+    }
+
+    fn edges_by_position(a: &Agent) -> Vec<(i64, i64, i64, i64)> {
+        let g = &a.model.graph;
+        let key = |p: Point2| ((p.x * 1e6).round() as i64, (p.y * 1e6).round() as i64);
+        let mut out: Vec<_> = g
+            .edges()
+            .map(|(x, y, _)| {
+                let (p, q) = (key(g.node(x).pos), key(g.node(y).pos));
+                let (p, q) = if p <= q { (p, q) } else { (q, p) };
+                (p.0, p.1, q.0, q.1)
+            })
+            .collect();
+        out.sort_unstable();
+        out
+    }
+
+    #[test]
+    fn a_grown_belief_has_the_graph_a_fresh_one_would_build() {
+        let cfg = AgentConfig::load(ConfigBase::Map, None).unwrap();
+        let planner = || PlannerKind::Greedy.build().unwrap();
+        let start = Point2::new(0.5, 0.5);
+        // The grid grows towards −x and −y past the belief's margin, then towards +x (the belief
+        // keeps 16 m of margin).
+        let grids =
+            [slam(0.0, 0.0, 2.5, 2.0), slam(-20.0, -20.0, 2.5, 2.0), slam(-20.0, -20.0, 25.0, 6.0)];
+        let mut grown = Agent::for_map(&grids[0], start, &cfg, planner());
+        for g in &grids {
+            grown.decide_on(Sensing::Map(g), Duration::ZERO);
+        }
+        let c = grown.model.follower.as_ref().unwrap().counters();
+        assert_eq!((c.updates, c.growths), (3, 2), "{c:?}");
+        // A fresh agent on the grown geometry, anchored the same way, sent the last grid only.
+        let mut fresh = Agent::new(*grown.model.belief.spec(), start, &cfg, planner());
+        let mut f = grown.model.follower.clone().unwrap();
+        f.forget_last();
+        fresh.model.follower = Some(f);
+        fresh.decide_on(Sensing::Map(&grids[2]), Duration::ZERO);
+        assert_eq!(grown.model.belief.cells(), fresh.model.belief.cells());
+        assert_eq!(grown.model.frontiers.cell_count(), fresh.model.frontiers.cell_count());
+        assert_eq!(edges_by_position(&grown), edges_by_position(&fresh));
+        assert!(grown.model.graph.edge_count() > 100);
     }
 }

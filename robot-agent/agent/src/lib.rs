@@ -18,7 +18,8 @@
 //! 7. [`planner`] — the next waypoint (`nearest`, `greedy`, `guided`, `tare`, `dsvp`, and the
 //!    attention [`policy`] as `rl` and `fare`);
 //! 8. motion — the simulator moves along the chosen edge, sensing on the way; a robot gets
-//!    the waypoint as a goal for its own navigation stack ([`io`]).
+//!    the waypoint as a goal for its own navigation stack ([`io`]), and a goal it makes no
+//!    progress towards is given up ([`goal_watch`]).
 //!
 //! [`scenario`] turns a world spec (a generated kind, size and seed, or a map file) into a
 //! world and its [`config`]; [`episode`] runs one in the simulator, [`run`] on a robot
@@ -50,6 +51,7 @@ pub mod config;
 pub mod decision;
 pub mod episode;
 pub mod error;
+pub mod goal_watch;
 pub mod graph;
 pub mod guidance;
 pub mod io;

@@ -1,6 +1,8 @@
 //! The agent on a robot: map and pose come in over Zenoh (from SLAM, or from the lab's `sim`
 //! binary) through one of the two faces of [`RobotIo`] (`fare` or `ros2`), goals go out, and
-//! the reasoner link works as in the simulator. When no utility is left the robot is sent to
+//! the reasoner link works as in the simulator. The belief follows the SLAM grid as it grows
+//! and changes ([`crate::belief::slam`]), and goals that make no progress are given up
+//! ([`crate::goal_watch`]). When no utility is left the robot is sent to
 //! where it stands, and the run ends; a [`StopFlag`] set from outside (the binary's SIGINT or
 //! SIGTERM handler) ends it too, with the recording written. Decisions get the real time
 //! since the start ([`WallClock`]).
@@ -8,15 +10,17 @@
 //! [`run`] is a library function of a plain [`RunSpec`]: it installs no signal handler and
 //! writes no report file; the command line (`fare-agent-cli`) does both around it.
 
+use crate::belief::FollowCounters;
 use crate::clock::WallClock;
 use crate::config::{AgentConfig, ConfigBase};
 use crate::decision::{Agent, Sensing};
 use crate::error::{Error, Result};
+use crate::goal_watch::{GoalCounters, GoalRules, GoalWatch};
 use crate::io::record::RunRecorder;
 use crate::io::{FareRobot, IoKind, IoReport, RobotIo, RobotReading, Ros2Config, Ros2Robot};
 use crate::link::{GuidanceSource, Link, open_session, zenoh_config};
 use crate::planner::PlannerKind;
-use fare_sim::{GridSpec, Point2};
+use fare_sim::Point2;
 use serde::Serialize;
 use std::fmt;
 use std::path::PathBuf;
@@ -92,6 +96,8 @@ pub struct RunSpec {
     pub config: Option<PathBuf>,
     /// Give up when the robot sends nothing for this long (at least 0.1 s is waited).
     pub timeout: Duration,
+    /// When a goal counts as failed, and for how long its viewpoint is given up.
+    pub goals: GoalRules,
 }
 
 /// Asks a running [`run`] to end (cheap to clone; every clone sets the same flag).
@@ -171,20 +177,22 @@ pub struct RunReport {
     /// Planning cell the maps were pooled to (`graph.map_cell_m`, or the map's own when
     /// coarser), metres.
     pub planning_cell_m: f64,
+    /// How the SLAM grids were followed (integrated, growths of the belief, refused).
+    pub map: FollowCounters,
+    /// Goals given up without progress, waypoints refused as not clear, viewpoints reopened.
+    pub goals: GoalCounters,
 }
 
 /// How long one receive from the robot may block before the stop flag is looked at again.
 const STOP_CHECK: Duration = Duration::from_millis(100);
 
-/// The next reading within `timeout`, its map pooled to `cell_m` ([`crate::io::pooled`]),
-/// and the map's resolution as it arrived. The face's own receive does the waiting, in slices
-/// of [`STOP_CHECK`] so that a stop is seen; `Err(RunEnd::Interrupted)` when stopped.
+/// The next reading within `timeout`. The face's own receive does the waiting, in slices of
+/// [`STOP_CHECK`] so that a stop is seen; `Err(RunEnd::Interrupted)` when stopped.
 fn wait_next(
     robot: &mut dyn RobotIo,
     timeout: Duration,
-    cell_m: f64,
     stop: &StopFlag,
-) -> std::result::Result<Option<(RobotReading, f64)>, RunEnd> {
+) -> std::result::Result<Option<RobotReading>, RunEnd> {
     let t0 = Instant::now();
     loop {
         if stop.is_stopped() {
@@ -195,8 +203,7 @@ fn wait_next(
             return Ok(None);
         }
         if let Some(o) = robot.next(left.min(STOP_CHECK)) {
-            let (map, res) = (crate::io::pooled(&o.map, cell_m), o.map.resolution_m);
-            return Ok(Some((RobotReading { map, ..o }, res)));
+            return Ok(Some(o));
         }
     }
 }
@@ -236,8 +243,7 @@ pub fn run(spec: &RunSpec, stop: &StopFlag) -> Result<RunReport> {
     };
     let timeout = spec.timeout.max(Duration::from_millis(100));
 
-    let cell_m = cfg.map_cell_m;
-    let (first, map_resolution_m) = match wait_next(robot.as_mut(), timeout, cell_m, stop) {
+    let first = match wait_next(robot.as_mut(), timeout, stop) {
         Ok(Some(first)) => first,
         Ok(None) => {
             return Err(Error::RobotSilent {
@@ -248,21 +254,20 @@ pub fn run(spec: &RunSpec, stop: &StopFlag) -> Result<RunReport> {
         Err(_) => return Err(Error::Interrupted),
     };
     let (map, pose) = (&first.map, &first.pose);
-    let grid = GridSpec {
-        width: map.width,
-        height: map.height,
-        resolution_m: map.resolution_m,
-        origin: Point2::new(map.origin.x, map.origin.y),
-    };
-    let mut agent = Agent::new(grid, Point2::new(pose.x, pose.y), &cfg, planner_box);
+    let map_resolution_m = map.resolution_m;
+    let mut agent = Agent::for_map(map, Point2::new(pose.x, pose.y), &cfg, planner_box);
     tracing::info!(robot = %spec.robot_id, width = map.width, height = map.height, "robot connected");
+    let clearance_m = cfg.sim.body.radius_m;
+    let search_m = cfg.node_resolution_m / 2.0;
     let guidance = link.as_mut().map(|l| l as &mut dyn GuidanceSource);
+    let mut watch = GoalWatch::new(spec.goals);
     let done_reason = drive(
         &mut agent,
         robot.as_mut(),
         guidance,
         first,
-        Waits { timeout, cell_m, stop },
+        Waits { timeout, stop, clearance_m, search_m },
+        &mut watch,
         recorder.as_mut(),
     )?;
     if let Some(r) = recorder {
@@ -282,59 +287,115 @@ pub fn run(spec: &RunSpec, stop: &StopFlag) -> Result<RunReport> {
         io: robot.report(),
         done_reason,
         map_resolution_m,
-        planning_cell_m: grid.resolution_m,
+        planning_cell_m: agent.model.belief.spec().resolution_m,
+        map: agent.model.follower.as_ref().map(|f| f.counters()).unwrap_or_default(),
+        goals: watch.counters,
     })
 }
 
-/// How a run waits for the robot.
+/// How a run waits for the robot, and how far goals must stay from what is not free.
 #[derive(Clone, Copy)]
 struct Waits<'a> {
     timeout: Duration,
-    cell_m: f64,
     stop: &'a StopFlag,
+    /// The body's radius: every pixel of the latest grid this close to a goal is free.
+    clearance_m: f64,
+    /// How far from its viewpoint a goal may be moved to find that clearance.
+    search_m: f64,
 }
 
+/// Most waypoints refused as not clear in one decision before the robot is left with its
+/// last goal.
+const MAX_UNCLEAR: usize = 8;
+
 /// Decides on each map update and pose the robot sends, on the wall clock, until no utility
-/// is left, the robot goes silent or a stop is asked for.
+/// is left, the robot goes silent or a stop is asked for. Each goal is a free pixel of the
+/// latest grid with the body's clearance; a goal without progress is given up ([`GoalWatch`]).
 fn drive(
     agent: &mut Agent,
     robot: &mut dyn RobotIo,
     mut guidance: Option<&mut dyn GuidanceSource>,
     mut obs: RobotReading,
     waits: Waits<'_>,
+    watch: &mut GoalWatch,
     mut recorder: Option<&mut RunRecorder>,
 ) -> Result<RunEnd> {
     let clock = WallClock::start();
+    let mut first = true;
     loop {
         if let Some(g) = guidance.as_deref_mut() {
             g.before_decision(agent, clock.now());
         }
         let here = Point2::new(obs.pose.x, obs.pose.y);
-        let d = agent.decide_on(Sensing::Map(&obs.map), clock.now());
-        agent.relocate(here);
+        let now = obs.stamp;
+        for n in watch.expired(now) {
+            agent.model.graph.reopen(n, &agent.model.belief);
+        }
+        if !first {
+            // Decide from where the robot stands, not from where it was sent.
+            agent.relocate(here);
+        }
+        if let Some(n) = watch.stalled(here, now)
+            && n != agent.robot()
+        {
+            tracing::warn!(node = n.0, "no progress towards the goal: given up for a while");
+            agent.model.graph.close(n);
+        }
+        let mut d = agent.decide_on(Sensing::Map(&obs.map), clock.now());
+        if first {
+            agent.relocate(here);
+            first = false;
+        }
+        // The goal: the waypoint, moved to the nearest pixel with the body's clearance; a
+        // waypoint without one is closed and the decision taken again.
+        let mut goal = None;
+        for _ in 0..=MAX_UNCLEAR {
+            let Some(c) = d.choice else { break };
+            let pos = agent.model.graph.node(c.waypoint).pos;
+            let follower = agent.model.follower.as_ref();
+            match follower.and_then(|f| f.clear_goal(pos, waits.clearance_m, waits.search_m)) {
+                Some(at) => {
+                    goal = Some((c.waypoint, at));
+                    break;
+                }
+                None => {
+                    tracing::debug!(node = c.waypoint.0, "waypoint not clear in the latest grid");
+                    watch.not_clear(c.waypoint, now);
+                    agent.model.graph.close(c.waypoint);
+                    d = agent.decide_on(Sensing::Map(&obs.map), clock.now());
+                }
+            }
+        }
         if let Some(g) = guidance.as_deref_mut() {
             g.after_decision(agent, None, here, clock.now());
         }
-        let (node, at) = match d.choice {
-            Some(c) => (c.waypoint, agent.model.graph.node(c.waypoint).pos),
-            None => (agent.robot(), here),
-        };
-        robot.send_goal(obs.map.header.seq, node.0, at.x, at.y)?;
-        robot.show(agent)?;
-        if let Some(r) = recorder.as_deref_mut() {
-            let t_ns = fare_protocol::now_ms().saturating_mul(1_000_000);
-            r.decision(agent, t_ns, here, obs.pose.yaw, Some(at))?;
-        }
         if d.choice.is_none() {
+            robot.send_goal(obs.map.header.seq, agent.robot().0, here.x, here.y)?;
+            robot.show(agent)?;
+            if let Some(r) = recorder.as_deref_mut() {
+                let t_ns = fare_protocol::now_ms().saturating_mul(1_000_000);
+                r.decision(agent, t_ns, here, obs.pose.yaw, Some(here))?;
+            }
             tracing::info!(
                 decision = agent.guidance.decision(),
                 "no utility left: exploration done"
             );
             return Ok(RunEnd::NoUtility);
         }
-        agent.arrive(node);
-        match wait_next(robot, waits.timeout, waits.cell_m, waits.stop) {
-            Ok(Some((o, _))) => obs = o,
+        match goal {
+            Some((node, at)) => {
+                robot.send_goal(obs.map.header.seq, node.0, at.x, at.y)?;
+                watch.sent(node, at, here, now);
+            }
+            None => tracing::warn!("no waypoint is clear in the latest grid: no goal sent"),
+        }
+        robot.show(agent)?;
+        if let Some(r) = recorder.as_deref_mut() {
+            let t_ns = fare_protocol::now_ms().saturating_mul(1_000_000);
+            r.decision(agent, t_ns, here, obs.pose.yaw, goal.map(|g| g.1))?;
+        }
+        match wait_next(robot, waits.timeout, waits.stop) {
+            Ok(Some(o)) => obs = o,
             Ok(None) => return Ok(RunEnd::RobotSilent),
             Err(end) => {
                 tracing::info!("stop requested: ending the run");

@@ -6,7 +6,7 @@
 //! gets both as one [`PlanView`] (step 7). Nothing here knows about planners, the policy or
 //! guidance; they all know this module.
 
-use crate::belief::{BeliefGrid, FrontierMap};
+use crate::belief::{BeliefGrid, ChangeSet, FrontierMap, MapFollower, MapRefusal};
 use crate::communities::{GlobalGraph, GlobalGraphState, GlobalId};
 use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph};
 use fare_protocol::GuidepostWeights;
@@ -27,6 +27,8 @@ pub struct WorldModel {
     pub paths: ShortestPaths,
     /// The global belief graph (communities), refreshed when G_t changed enough.
     pub global: GlobalGraphState,
+    /// How SLAM grids are followed, once the robot sends them (`None` in the simulator).
+    pub follower: Option<MapFollower>,
     robot: NodeId,
 }
 
@@ -80,7 +82,16 @@ impl WorldModel {
         start: Point2,
     ) -> Self {
         let robot = graph.add_extra_node(start);
-        Self { belief, frontiers, graph, utility, paths: ShortestPaths::default(), global, robot }
+        Self {
+            belief,
+            frontiers,
+            graph,
+            utility,
+            paths: ShortestPaths::default(),
+            global,
+            follower: None,
+            robot,
+        }
     }
 
     /// The node the robot stands on.
@@ -126,6 +137,54 @@ impl WorldModel {
         {
             self.arrive(id);
         }
+    }
+
+    /// Integrates a SLAM grid ([`MapFollower`]; one anchored at this belief's origin is made
+    /// for the first grid if none was given): when the grid reaches past the belief, the model
+    /// first moves onto a larger geometry ([`WorldModel::regrid`]). Returns whether it did, so
+    /// every node's utility is recounted.
+    ///
+    /// # Errors
+    /// A grid the follower refuses; nothing changes.
+    pub fn follow_map(
+        &mut self,
+        map: &fare_protocol::MapUpdateMsg,
+        changes: &mut ChangeSet,
+    ) -> Result<bool, MapRefusal> {
+        let align = MapFollower::align_for(self.graph.stride(), self.frontiers.block());
+        let f = self.follower.get_or_insert_with(|| {
+            MapFollower::new(map.resolution_m, align, MapFollower::margin_cells(self.belief.spec()))
+        });
+        let grown = f.grown_spec(map, self.belief.spec()).and_then(|g| {
+            f.check(map)?;
+            Ok(g)
+        });
+        let grown = match grown {
+            Ok(g) => g,
+            Err(e) => {
+                f.refused(&e);
+                return Err(e);
+            }
+        };
+        if let Some((spec, shift)) = grown {
+            self.regrid(spec, shift);
+        }
+        let f = self.follower.as_mut().expect("made above");
+        f.integrate(map, &mut self.belief, changes)?;
+        Ok(grown.is_some())
+    }
+
+    /// Moves the belief, frontiers and graph onto the larger geometry `spec` whose cell
+    /// (x + shift.0, y + shift.1) is the old cell (x, y); node ids, positions, utilities and
+    /// the robot's node stay.
+    pub fn regrid(&mut self, spec: fare_sim::GridSpec, shift: (i64, i64)) {
+        self.belief = self.belief.regridded(spec, shift);
+        self.frontiers = self.frontiers.rebuilt(&self.belief);
+        self.graph.regrid(spec, shift);
+        if let Some(f) = &mut self.follower {
+            f.grew();
+        }
+        tracing::debug!(width = spec.width, height = spec.height, "belief grew");
     }
 
     /// Rebuilds the global belief graph now, on the graph and paths of the last decision.

@@ -9,6 +9,7 @@
 use anyhow::Context as _;
 use clap::Args;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
+use fare_agent::goal_watch::GoalRules;
 use fare_agent::io::IoKind;
 use fare_agent::planner::PlannerKind;
 use fare_agent::run::{RunReasoner, RunReport, RunSpec, StopFlag};
@@ -133,6 +134,13 @@ pub struct RunArgs {
     /// Give up when the robot sends nothing for this long, seconds (0.1 to 86400).
     #[arg(long, default_value_t = 30.0, value_parser = timeout_s, allow_negative_numbers = true)]
     pub timeout_s: f64,
+    /// Give a goal up after this long without getting closer to it, seconds of the robot's
+    /// clock (explore_lite's `progress_timeout`; 0.1 to 86400).
+    #[arg(long, default_value_t = 30.0, value_parser = timeout_s, allow_negative_numbers = true)]
+    pub progress_timeout_s: f64,
+    /// How long a given-up goal's viewpoint stays closed, seconds (0.1 to 86400).
+    #[arg(long, default_value_t = 120.0, value_parser = timeout_s, allow_negative_numbers = true)]
+    pub give_up_s: f64,
     /// Folder for metrics.json (none written when absent).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -152,6 +160,10 @@ impl RunArgs {
             config: self.config.clone(),
             // `--timeout-s` is within 0.1..=86400 (clap), so it fits a Duration.
             timeout: Duration::from_secs_f64(self.timeout_s),
+            goals: GoalRules {
+                progress_timeout: Duration::from_secs_f64(self.progress_timeout_s),
+                give_up_for: Duration::from_secs_f64(self.give_up_s),
+            },
         }
     }
 }

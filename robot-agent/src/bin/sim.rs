@@ -11,8 +11,8 @@ use fare_agent::link::{open_session, zenoh_config};
 use fare_agent::scenario::Scenario;
 use fare_agent_cli::{LogArgs, choice, init_logging, one_line, timeout_s};
 use fare_lab::cli::WorldArgs;
-use fare_lab::sim_body::{FareBody, Ros2Body, SimBody};
-use fare_sim::Simulator;
+use fare_lab::sim_body::{FareBody, MapView, Ros2Body, Shown, SimBody};
+use fare_sim::{Point2, Simulator};
 use serde::Serialize;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -44,6 +44,24 @@ struct Cli {
     /// Give up when no waypoint arrives for this long, seconds (0.1 to 86400).
     #[arg(long, default_value_t = 30.0, value_parser = timeout_s, allow_negative_numbers = true)]
     timeout_s: f64,
+    /// The grid published: `slam` (the box of what was seen plus a margin, growing and moving
+    /// its origin as slam_toolbox's does) or `whole` (the world's whole geometry from the start).
+    #[arg(long, value_parser = choice(&MapView::ALL, MapView::name), default_value = "slam")]
+    map_view: MapView,
+    /// Every this many observations, publish one grid re-rendered as a loop closure would
+    /// (its content moved by a pixel or two); 0 for never.
+    #[arg(long, default_value_t = 0)]
+    loop_closure_every: u64,
+    /// A blocked goal: goals within R metres of (X, Y), as `X,Y,R`, are refused (the robot
+    /// stays put, as behind a closed door) until --blocked-for-s of the robot's clock passed.
+    #[arg(long, value_parser = parse_blocked, allow_hyphen_values = true)]
+    blocked_goal: Option<(Point2, f64)>,
+    /// How long the blocked goal stays blocked, seconds of the robot's clock (0.1 to 86400).
+    #[arg(long, default_value_t = 120.0, value_parser = timeout_s)]
+    blocked_for_s: f64,
+    /// Robot's clock spent on a refused goal (trying, then giving up), seconds (0.1 to 86400).
+    #[arg(long, default_value_t = 5.0, value_parser = timeout_s)]
+    refused_goal_s: f64,
     /// Folder for metrics.json.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -69,6 +87,18 @@ impl SimEnd {
             SimEnd::Episode(d) => d.name(),
             SimEnd::AgentSilent => "agent_silent",
         }
+    }
+}
+
+/// `X,Y,R` with R > 0, all finite.
+fn parse_blocked(s: &str) -> Result<(Point2, f64), String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|p| p.trim().parse::<f64>().map_err(|e| format!("{p:?}: {e}")))
+        .collect::<Result<_, _>>()?;
+    match v[..] {
+        [x, y, r] if v.iter().all(|n| n.is_finite()) && r > 0.0 => Ok((Point2::new(x, y), r)),
+        _ => Err(format!("want X,Y,R with finite numbers and R > 0, got {s:?}")),
     }
 }
 
@@ -99,9 +129,22 @@ fn run(cli: &Cli) -> anyhow::Result<SimEnd> {
     let mut sim = Simulator::new(world, cfg.sim);
     sim.scan();
     let (mut seq, mut blocked, mut done, mut yaw) = (0u64, 0u64, SimEnd::AgentSilent, 0.0f64);
+    // The robot's clock: 0.1 s per observation, the time driven, and the time refused goals
+    // cost.
+    let mut refused_s = 0.0;
+    let (mut refused, mut not_free, mut closures) = (0u64, 0u64, 0u64);
     'episode: loop {
         seq += 1;
-        body.publish(&sim, seq, yaw)?;
+        let closure = cli.loop_closure_every > 0 && seq.is_multiple_of(cli.loop_closure_every);
+        let shift = if closure {
+            closures += 1;
+            [(1, 0), (0, -1), (-2, 1), (1, 2)][(closures % 4) as usize]
+        } else {
+            (0, 0)
+        };
+        let shown = Shown::of(&sim, cli.map_view, shift);
+        let clock_s = seq as f64 * 0.1 + sim.metrics().time_s + refused_s;
+        body.publish(&shown, sim.pose(), yaw, seq, Duration::from_secs_f64(clock_s))?;
         if sim.coverage() >= cfg.complete_coverage {
             done = SimEnd::Episode(DoneReason::Complete);
             break;
@@ -134,6 +177,23 @@ fn run(cli: &Cli) -> anyhow::Result<SimEnd> {
             done = SimEnd::Episode(DoneReason::NoUtility);
             break;
         }
+        if !shown.is_free_at(to) {
+            not_free += 1;
+            tracing::warn!(
+                x = to.x,
+                y = to.y,
+                "goal on a cell the published grid does not show free"
+            );
+        }
+        if let Some((c, r)) = cli.blocked_goal
+            && to.distance(c) <= r
+            && clock_s < cli.blocked_for_s
+        {
+            refused += 1;
+            refused_s += cli.refused_goal_s;
+            tracing::info!(x = to.x, y = to.y, "goal refused: blocked");
+            continue;
+        }
         match sim.move_along(&[to]) {
             Ok(_) => yaw = (to.y - from.y).atan2(to.x - from.x),
             Err(e) => {
@@ -146,7 +206,8 @@ fn run(cli: &Cli) -> anyhow::Result<SimEnd> {
     let report = serde_json::json!({
         "world": name, "seed": cli.world.seed, "robot_id": cli.robot_id, "done_reason": done.name(),
         "coverage": sim.coverage(), "distance_m": m.distance_m, "time_s": m.time_s, "steps": m.steps,
-        "blocked_moves": blocked,
+        "blocked_moves": blocked, "goals_refused": refused, "goals_not_free": not_free,
+        "loop_closures": closures, "map_view": cli.map_view.name(),
     });
     if let Some(out) = &cli.out {
         std::fs::create_dir_all(out)?;

@@ -66,6 +66,40 @@ pub(crate) fn check_planning_cells(
     Ok(())
 }
 
+/// The pixels of one planning cell so far, and the cell's state by the rule above
+/// ([`PoolCount::state`]): the one home of the rule, for whole maps ([`pool`]) and for the
+/// cells of a live grid that changed.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PoolCount {
+    occupied: bool,
+    unknown: u32,
+    total: u32,
+}
+
+impl PoolCount {
+    /// Counts one pixel.
+    pub fn add(&mut self, t: Truth) {
+        self.total += 1;
+        match t {
+            Truth::Occupied => self.occupied = true,
+            Truth::Unknown => self.unknown += 1,
+            Truth::Free => {}
+        }
+    }
+
+    /// The cell's state: occupied if any pixel is, else unknown if more than half are, else
+    /// free.
+    pub fn state(&self) -> Truth {
+        if self.occupied {
+            Truth::Occupied
+        } else if 2 * self.unknown > self.total {
+            Truth::Unknown
+        } else {
+            Truth::Free
+        }
+    }
+}
+
 /// Pools `src` to cells of `cell_m` metres by the rule above. A source as coarse as `cell_m`
 /// or coarser is returned unchanged. The caller checks [`pooled_size`] against its limit.
 pub fn pool(src: &Raster, cell_m: f64) -> OccupancyGrid {
@@ -81,33 +115,15 @@ pub fn pool(src: &Raster, cell_m: f64) -> OccupancyGrid {
         ((((p as f64 + 0.5) * s.resolution_m) / cell_m).floor() as u64).min(n - 1) as usize
     };
     let col: Vec<usize> = (0..s.width).map(|x| to_cell(x, cw)).collect();
-    let mut occupied = vec![false; spec.len()];
-    let mut unknown = vec![0u32; spec.len()];
-    let mut total = vec![0u32; spec.len()];
+    let mut counts = vec![PoolCount::default(); spec.len()];
     for y in 0..s.height {
         let row = to_cell(y, ch) * cw as usize;
         let line = &src.cells[y as usize * s.width as usize..][..s.width as usize];
-        for (x, t) in line.iter().enumerate() {
-            let i = row + col[x];
-            total[i] += 1;
-            match t {
-                Truth::Occupied => occupied[i] = true,
-                Truth::Unknown => unknown[i] += 1,
-                Truth::Free => {}
-            }
+        for (x, &t) in line.iter().enumerate() {
+            counts[row + col[x]].add(t);
         }
     }
-    let cells = (0..spec.len())
-        .map(|i| {
-            if occupied[i] {
-                Truth::Occupied
-            } else if 2 * unknown[i] > total[i] {
-                Truth::Unknown
-            } else {
-                Truth::Free
-            }
-        })
-        .collect();
+    let cells = counts.iter().map(PoolCount::state).collect();
     OccupancyGrid { spec, cells }
 }
 

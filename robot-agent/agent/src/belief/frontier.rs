@@ -53,6 +53,27 @@ impl FrontierMap {
         }
     }
 
+    /// The frontier map of `belief` built from scratch (after the belief moved onto a new
+    /// geometry), with this map's block size.
+    pub fn rebuilt(&self, belief: &BeliefGrid) -> Self {
+        let mut out = Self::new(*belief.spec(), self.block as u32);
+        let spec = out.spec;
+        for i in 0..spec.len() {
+            let c = spec.cell_of_index(i);
+            if is_frontier(belief, c) {
+                out.frontier[i] = true;
+                out.count += 1;
+            }
+        }
+        let blocks_h = out.points.len() as i64 / out.blocks_w.max(1);
+        for by in 0..blocks_h {
+            for bx in 0..out.blocks_w {
+                out.refresh_block(bx, by);
+            }
+        }
+        out
+    }
+
     /// Down-sampling block size, cells.
     pub fn block(&self) -> i64 {
         self.block

@@ -156,6 +156,26 @@ impl BeliefGrid {
         self.known
     }
 
+    /// The same belief on the larger geometry `spec`, cell (x, y) moved to
+    /// (x + shift.0, y + shift.1); cells `spec` adds are unknown, cells that fall off it are
+    /// dropped.
+    pub fn regridded(&self, spec: GridSpec, shift: (i64, i64)) -> Self {
+        let mut out = Self {
+            spec,
+            cells: vec![CellState::Unknown; spec.len()],
+            known: 0,
+            footprint: self.footprint.clone(),
+            max_range_m: self.max_range_m,
+        };
+        for (i, &s) in self.cells.iter().enumerate() {
+            if s != CellState::Unknown {
+                let c = self.spec.cell_of_index(i);
+                out.set(CellIndex::new(c.x + shift.0, c.y + shift.1), s);
+            }
+        }
+        out
+    }
+
     /// Row-major cell states.
     pub fn cells(&self) -> &[CellState] {
         &self.cells

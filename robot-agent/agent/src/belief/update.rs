@@ -1,4 +1,5 @@
-//! Scan integration: LiDAR beams → cell states, with a record of what changed.
+//! Scan integration: LiDAR beams → cell states, with a record of what changed (SLAM grids:
+//! [`super::slam`]).
 //!
 //! The cells a beam reveals are defined once, by [`fare_sim::Beam::revealed_cells`], so the
 //! belief and the simulator's ground-truth bookkeeping agree exactly.
@@ -30,73 +31,13 @@ impl ChangeSet {
         self.cells.is_empty()
     }
 
-    fn push(&mut self, c: CellIndex) {
+    pub(crate) fn push(&mut self, c: CellIndex) {
         self.cells.push(c);
         self.bbox.include(c);
     }
 }
 
-/// A map update that does not fit this belief.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("map update {got} does not match the belief grid {want}")]
-pub struct MapMismatch {
-    /// The update's geometry.
-    pub got: String,
-    /// The belief's geometry.
-    pub want: String,
-}
-
-/// ROS OccupancyGrid value → belief state, by map_server's thresholds
-/// ([`fare_sim::Truth::from_occupancy`]).
-fn occupancy_state(v: i8) -> CellState {
-    match fare_sim::Truth::from_occupancy(v) {
-        fare_sim::Truth::Free => CellState::Free,
-        fare_sim::Truth::Occupied => CellState::Occupied,
-        fare_sim::Truth::Unknown => CellState::Unknown,
-    }
-}
-
 impl BeliefGrid {
-    /// Geometry of a map update, in the same words as [`GridSpec`]'s fields.
-    fn describe(width: u32, height: u32, res: f64, x: f64, y: f64) -> String {
-        format!("{width} x {height} cells of {res} m at ({x}, {y})")
-    }
-
-    /// Integrates a whole-map update from SLAM (the hardware adapter's input). The update
-    /// must have this belief's geometry; otherwise nothing changes.
-    pub fn update_from_map(
-        &mut self,
-        msg: &fare_protocol::MapUpdateMsg,
-        changes: &mut ChangeSet,
-    ) -> Result<(), MapMismatch> {
-        let s = *self.spec();
-        let same = msg.width == s.width
-            && msg.height == s.height
-            && (msg.resolution_m - s.resolution_m).abs() < 1e-9
-            && (msg.origin.x - s.origin.x).abs() < 1e-9
-            && (msg.origin.y - s.origin.y).abs() < 1e-9
-            && msg.cells.len() == s.len();
-        if !same {
-            return Err(MapMismatch {
-                got: Self::describe(
-                    msg.width,
-                    msg.height,
-                    msg.resolution_m,
-                    msg.origin.x,
-                    msg.origin.y,
-                ),
-                want: Self::describe(s.width, s.height, s.resolution_m, s.origin.x, s.origin.y),
-            });
-        }
-        for (i, &v) in msg.cells.iter().enumerate() {
-            let c = s.cell_of_index(i);
-            if self.set(c, occupancy_state(v)) {
-                changes.push(c);
-            }
-        }
-        Ok(())
-    }
-
     /// Integrates one scan: free along each beam, occupied where it hit, and occupied where a
     /// beam stopped short of the sensor's range without a return (territory that can be
     /// neither seen into nor entered: its frontier is dead, not worth visiting). Returns what

@@ -71,6 +71,8 @@ pub struct ViewpointGraph {
     pinned: Option<NodeId>,
     /// Lattice points to place again at the next update (a node that was pinned).
     resnap: Vec<(i64, i64)>,
+    /// Nodes given up for now ([`ViewpointGraph::close`]): they keep no edges.
+    closed: Vec<NodeId>,
 }
 
 /// Lattice offsets of the 5 × 5 neighbourhood, without the centre (K = 25 with the node itself).
@@ -99,7 +101,68 @@ impl ViewpointGraph {
             edge_count: 0,
             pinned: None,
             resnap: Vec::new(),
+            closed: Vec::new(),
         }
+    }
+
+    /// Moves the graph onto the larger geometry `spec` whose cell (x + shift.0, y + shift.1)
+    /// is this graph's cell (x, y); `shift` is a multiple of the stride on both axes, so every
+    /// lattice point, node position and [`NodeId`] stays as it was.
+    ///
+    /// # Panics
+    /// If `shift` is not a multiple of the stride or `spec` has another resolution (a bug in
+    /// the caller, [`crate::belief::MapFollower`] aligns it).
+    pub fn regrid(&mut self, spec: GridSpec, shift: (i64, i64)) {
+        let s = self.stride;
+        assert!(shift.0 % s == 0 && shift.1 % s == 0, "shift {shift:?} off the stride {s}");
+        assert!((spec.resolution_m - self.spec.resolution_m).abs() < 1e-12);
+        let (di, dj) = (shift.0 / s, shift.1 / s);
+        let mut grown = ViewpointGraph::new(spec, s as u32);
+        for n in &mut self.nodes {
+            n.cell = CellIndex::new(n.cell.x + shift.0, n.cell.y + shift.1);
+            if let Some((i, j)) = &mut n.lattice {
+                (*i, *j) = (*i + di, *j + dj);
+            }
+        }
+        for (id, n) in self.nodes.iter().enumerate() {
+            if let Some((i, j)) = n.lattice
+                && (0..grown.lat_w).contains(&i)
+                && (0..grown.lat_h).contains(&j)
+            {
+                grown.lattice[(j * grown.lat_w + i) as usize] = Some(NodeId(id as u32));
+            }
+        }
+        for l in &mut self.resnap {
+            *l = (l.0 + di, l.1 + dj);
+        }
+        self.spec = spec;
+        (self.lat_w, self.lat_h, self.lattice) = (grown.lat_w, grown.lat_h, grown.lattice);
+    }
+
+    /// Gives node `a` up until [`ViewpointGraph::reopen`]: its edges go, and no update gives
+    /// it new ones (a goal the robot could not reach). The node the robot stands on is not
+    /// closed by the callers.
+    pub fn close(&mut self, a: NodeId) {
+        if !self.closed.contains(&a) {
+            self.closed.push(a);
+            let nbrs: Vec<NodeId> = self.nodes[a.index()].neighbors.iter().map(|e| e.0).collect();
+            for b in nbrs {
+                self.set_edge(a, b, None);
+            }
+        }
+    }
+
+    /// Takes a closed node back: its edges are checked against `belief` again.
+    pub fn reopen(&mut self, a: NodeId, belief: &BeliefGrid) {
+        if let Some(k) = self.closed.iter().position(|&c| c == a) {
+            self.closed.swap_remove(k);
+            self.refresh_edges(belief, a);
+        }
+    }
+
+    /// Whether node `a` is closed.
+    pub fn is_closed(&self, a: NodeId) -> bool {
+        self.closed.contains(&a)
     }
 
     /// Geometry of the map the graph lives on.
@@ -343,6 +406,8 @@ impl ViewpointGraph {
         for b in self.candidate_neighbours(a) {
             let (pa, pb) = (self.nodes[a.index()].pos, self.nodes[b.index()].pos);
             let ok = self.nodes[a.index()].cell != self.nodes[b.index()].cell
+                && !self.closed.contains(&a)
+                && !self.closed.contains(&b)
                 && self.nodes[a.index()].active
                 && self.nodes[b.index()].active
                 && segment_is_passable(belief, pa, pb);

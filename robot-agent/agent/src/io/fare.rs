@@ -116,7 +116,10 @@ impl FareRobot {
 
 impl RobotIo for FareRobot {
     fn next(&mut self, timeout: Duration) -> Option<RobotReading> {
-        self.next_pair(timeout).map(|(map, pose)| RobotReading { map, pose })
+        self.next_pair(timeout).map(|(map, pose)| {
+            let stamp = Duration::from_millis(pose.header.stamp_ms);
+            RobotReading { map, pose, stamp }
+        })
     }
 
     fn send_goal(&mut self, seq: u64, node: u32, x: f64, y: f64) -> Result<()> {

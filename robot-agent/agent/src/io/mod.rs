@@ -76,36 +76,9 @@ pub struct RobotReading {
     pub map: MapUpdateMsg,
     /// The robot's pose in the map frame.
     pub pose: PoseMsg,
-}
-
-/// `map` pooled to planning cells of `cell_m` metres by the map files' rule
-/// ([`fare_sim::mapfile::pool`]: occupied if any cell is, unknown if most are, free
-/// otherwise), so a 0.05 m SLAM grid is planned on as the same map file would be. Values are
-/// read with map_server's thresholds ([`fare_sim::Truth::from_occupancy`]) and written back as 0, 100
-/// and −1. A map as coarse as `cell_m` or coarser comes back unchanged.
-/// The geometry was checked where the map came in (the protocol's and the ROS 2 face's limits).
-pub fn pooled(map: &MapUpdateMsg, cell_m: f64) -> MapUpdateMsg {
-    use fare_sim::mapfile::pool::{Raster, pool};
-    use fare_sim::{GridSpec, Point2, Truth};
-    let spec = GridSpec {
-        width: map.width,
-        height: map.height,
-        resolution_m: map.resolution_m,
-        origin: Point2::new(map.origin.x, map.origin.y),
-    };
-    if spec.resolution_m >= cell_m - 1e-9 || map.cells.len() != spec.len() {
-        return map.clone();
-    }
-    let cells = map.cells.iter().map(|&v| Truth::from_occupancy(v)).collect();
-    let g = pool(&Raster { spec, cells }, cell_m);
-    MapUpdateMsg {
-        header: map.header.clone(),
-        resolution_m: g.spec.resolution_m,
-        origin: map.origin,
-        width: g.spec.width,
-        height: g.spec.height,
-        cells: g.cells.iter().map(|t| t.occupancy()).collect(),
-    }
+    /// The robot's clock at the pose (the TF or pose stamp on ROS 2, the pose header's
+    /// `stamp_ms` on FARE's face): what goal progress is timed by.
+    pub stamp: Duration,
 }
 
 /// What a face counted while it ran, for `metrics.json`.
@@ -138,41 +111,4 @@ pub trait RobotIo {
 
     /// What the face counted.
     fn report(&self) -> IoReport;
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_fine_slam_grid_is_pooled_like_a_map_file() {
-        // 16 × 8 cells of 0.05 m: the left 0.4 m block free but for one occupied cell, the
-        // right one mostly unknown → one occupied and one unknown cell of 0.4 m.
-        let mut cells = vec![0i8; 128];
-        cells[3 * 16 + 2] = 100;
-        for y in 0..6 {
-            for x in 8..16 {
-                cells[y * 16 + x] = -1;
-            }
-        }
-        let map = MapUpdateMsg {
-            header: fare_protocol::Header {
-                version: fare_protocol::PROTOCOL_VERSION,
-                robot_id: "r".into(),
-                seq: 1,
-                stamp_ms: 0,
-            },
-            resolution_m: 0.05,
-            origin: fare_protocol::Point { x: -2.0, y: 1.0 },
-            width: 16,
-            height: 8,
-            cells,
-        };
-        let p = pooled(&map, 0.4);
-        assert_eq!((p.width, p.height, p.resolution_m), (2, 1, 0.4));
-        assert_eq!((p.origin.x, p.origin.y), (-2.0, 1.0));
-        assert_eq!(p.cells, vec![100, -1]);
-        let coarse = MapUpdateMsg { resolution_m: 0.4, ..map.clone() };
-        assert_eq!(pooled(&coarse, 0.4), coarse);
-    }
 }

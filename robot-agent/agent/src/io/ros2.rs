@@ -392,7 +392,8 @@ impl Ros2Inputs {
             y: p.y,
             yaw: p.yaw,
         };
-        Some((RobotReading { map: map.clone(), pose }, p))
+        let stamp = Duration::from_nanos(p.stamp.as_nanos().max(0) as u64);
+        Some((RobotReading { map: map.clone(), pose, stamp }, p))
     }
 
     /// Sequence number of the current map (0 before the first).
