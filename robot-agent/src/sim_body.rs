@@ -32,15 +32,7 @@ use zenoh::sample::Sample;
 pub fn observed_cells(sim: &Simulator) -> Vec<i8> {
     let w = sim.world();
     (0..w.grid.spec.len())
-        .map(|i| {
-            if !sim.observed()[i] {
-                -1
-            } else if w.grid.is_occupied_at(i) {
-                100
-            } else {
-                0
-            }
-        })
+        .map(|i| if sim.observed()[i] { w.grid.cells[i].occupancy() } else { -1 })
         .collect()
 }
 

@@ -11,3 +11,4 @@ mod operations;
 mod robot_build;
 mod ros2;
 mod secure;
+mod slam;

@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::Duration;
 
-fn repo() -> PathBuf {
+pub(crate) fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
@@ -26,13 +26,13 @@ fn small_house() -> PathBuf {
 }
 
 /// A `[ros2]` file that replans quickly (the stand-in's TF keeps one stamp).
-fn ros2_config(dir: &Path, extra: &str) -> PathBuf {
+pub(crate) fn ros2_config(dir: &Path, extra: &str) -> PathBuf {
     let path = dir.join("ros2.toml");
     std::fs::write(&path, format!("[ros2]\nreplan_period_s = 0.3\n{extra}")).unwrap();
     path
 }
 
-fn log(dir: &Path, name: &str) -> String {
+pub(crate) fn log(dir: &Path, name: &str) -> String {
     let f =
         |ext: &str| std::fs::read_to_string(dir.join(format!("{name}.{ext}"))).unwrap_or_default();
     format!("{}{}", f("out"), f("err"))
@@ -40,7 +40,7 @@ fn log(dir: &Path, name: &str) -> String {
 
 /// Starts `robot-agent run --io ros2 --reasoner none` with `extra` arguments, writing
 /// metrics.json to `out`.
-fn agent(d: &Path, cfg: &Path, ros2: &Path, out: &Path, extra: &[&str]) -> Proc {
+pub(crate) fn agent(d: &Path, cfg: &Path, ros2: &Path, out: &Path, extra: &[&str]) -> Proc {
     let mut args = vec!["run", "--io", "ros2", "--reasoner", "none"];
     args.extend(["--ros2-config", ros2.to_str().unwrap(), "--zenoh-config", cfg.to_str().unwrap()]);
     args.extend(["--out", out.to_str().unwrap()]);

@@ -57,7 +57,14 @@ pub fn validate_grid(grid: &OccupancyGrid) -> Result<GridGeometry, GridError> {
     {
         return Err(GridError::BadCell { index, value });
     }
-    Ok(GridGeometry { width, height, resolution: res as f64, origin })
+    Ok(GridGeometry { width, height, resolution: resolution_m(res), origin })
+}
+
+/// A float32 resolution as the decimal it was written as: the shortest decimal that reads
+/// back as the same float32 (0.05f32 is 0.0500000007…; this gives 0.05), so grids and cells
+/// computed in f64 land where the publisher meant them to, not a hair off at every cell.
+pub fn resolution_m(r: f32) -> f64 {
+    r.to_string().parse::<f64>().unwrap_or(r as f64)
 }
 
 #[cfg(test)]
@@ -79,7 +86,7 @@ mod tests {
     fn accepts_a_good_grid() {
         let g = validate_grid(&grid(3, 2)).unwrap();
         assert_eq!((g.width, g.height), (3, 2));
-        assert!((g.resolution - 0.05).abs() < 1e-7);
+        assert_eq!(g.resolution, 0.05);
     }
 
     #[test]

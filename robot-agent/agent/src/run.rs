@@ -304,6 +304,10 @@ struct Waits<'a> {
     search_m: f64,
 }
 
+/// A robot this close to its goal stands on the goal's node (Nav2's default
+/// `xy_goal_tolerance`), metres.
+const GOAL_TOLERANCE_M: f64 = 0.25;
+
 /// Most waypoints refused as not clear in one decision before the robot is left with its
 /// last goal.
 const MAX_UNCLEAR: usize = 8;
@@ -322,6 +326,7 @@ fn drive(
 ) -> Result<RunEnd> {
     let clock = WallClock::start();
     let mut first = true;
+    let mut last_goal = None;
     loop {
         if let Some(g) = guidance.as_deref_mut() {
             g.before_decision(agent, clock.now());
@@ -331,8 +336,9 @@ fn drive(
         for n in watch.expired(now) {
             agent.model.graph.reopen(n, &agent.model.belief);
         }
-        if !first {
-            // Decide from where the robot stands, not from where it was sent.
+        // The robot was taken to stand on the node it was sent to; one that did not get
+        // within GOAL_TOLERANCE_M of its goal decides from the viewpoint nearest where it stands.
+        if !first && last_goal.is_none_or(|g: Point2| g.distance(here) > GOAL_TOLERANCE_M) {
             agent.relocate(here);
         }
         if let Some(n) = watch.stalled(here, now)
@@ -384,10 +390,17 @@ fn drive(
         }
         match goal {
             Some((node, at)) => {
+                let from = agent.model.graph.node(agent.robot()).pos;
+                tracing::debug!(from.x, from.y, here.x, here.y, at.x, at.y, "goal sent");
                 robot.send_goal(obs.map.header.seq, node.0, at.x, at.y)?;
                 watch.sent(node, at, here, now);
+                agent.arrive(node);
+                last_goal = Some(at);
             }
-            None => tracing::warn!("no waypoint is clear in the latest grid: no goal sent"),
+            None => {
+                tracing::warn!("no waypoint is clear in the latest grid: no goal sent");
+                last_goal = None;
+            }
         }
         robot.show(agent)?;
         if let Some(r) = recorder.as_deref_mut() {

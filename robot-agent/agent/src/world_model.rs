@@ -166,8 +166,8 @@ impl WorldModel {
                 return Err(e);
             }
         };
-        if let Some((spec, shift)) = grown {
-            self.regrid(spec, shift);
+        if let Some(g) = grown {
+            self.regrid(g.spec, g.shift);
         }
         let f = self.follower.as_mut().expect("made above");
         f.integrate(map, &mut self.belief, changes)?;

@@ -74,6 +74,15 @@ impl MapRefusal {
     }
 }
 
+/// A larger geometry for the belief ([`MapFollower::grown_spec`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Growth {
+    /// The new geometry.
+    pub spec: GridSpec,
+    /// From the old cell indices to the new ones, cells (multiples of the alignment, ≥ 0).
+    pub shift: (i64, i64),
+}
+
 /// The last grid, at its source resolution.
 #[derive(Debug, Clone, PartialEq)]
 struct SourceGrid {
@@ -250,7 +259,7 @@ impl MapFollower {
         &self,
         map: &MapUpdateMsg,
         spec: &GridSpec,
-    ) -> Result<Option<(GridSpec, (i64, i64))>, MapRefusal> {
+    ) -> Result<Option<Growth>, MapRefusal> {
         let (x0, y0, x1, y1) = self.pixel_box(map, spec);
         let (w, h) = (spec.width as i64, spec.height as i64);
         if x0 >= 0 && y0 >= 0 && x1 < w && y1 < h {
@@ -271,7 +280,7 @@ impl MapFollower {
             resolution_m: c,
             origin: Point2::new(spec.origin.x + nx0 as f64 * c, spec.origin.y + ny0 as f64 * c),
         };
-        Ok(Some((grown, (-nx0, -ny0))))
+        Ok(Some(Growth { spec: grown, shift: (-nx0, -ny0) }))
     }
 
     /// Integrates `map` into `belief` (whose geometry holds it: see
@@ -434,12 +443,12 @@ impl MapFollower {
             .find(|&(x, y)| disk.iter().all(|&(dx, dy)| free(x + dx, y + dy)))
             .map(|(x, y)| {
                 let at = |i: i64, o: f64| o + (i as f64 + 0.5) * r;
-                // The pixel the point itself falls in keeps the point (it is already clear).
-                if (x, y) == (px, py) {
-                    p
-                } else {
-                    Point2::new(at(x, g.origin.x), at(y, g.origin.y))
-                }
+                let centre = Point2::new(at(x, g.origin.x), at(y, g.origin.y));
+                // A clear pixel under (or within half a pixel of) the point keeps the point
+                // itself: the robot is sent exactly where its graph's edges were checked to
+                // (grid resolutions arrive as float32, so the pixel's centre may differ from
+                // the viewpoint's by a hair, and a hair decides a diagonal past a corner).
+                if (x, y) == (px, py) || centre.distance(p) < 0.5 * r { p } else { centre }
             })
     }
 }
@@ -478,9 +487,9 @@ mod tests {
         map: &MapUpdateMsg,
     ) -> (ChangeSet, Option<(i64, i64)>) {
         let mut shift = None;
-        if let Some((spec, s)) = f.grown_spec(map, b.spec()).unwrap() {
-            *b = b.regridded(spec, s);
-            shift = Some(s);
+        if let Some(g) = f.grown_spec(map, b.spec()).unwrap() {
+            *b = b.regridded(g.spec, g.shift);
+            shift = Some(g.shift);
         }
         let mut ch = ChangeSet::default();
         f.integrate(map, b, &mut ch).unwrap();

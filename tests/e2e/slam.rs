@@ -1,0 +1,89 @@
+//! A real robot's SLAM, played by `sim --io ros2` against `robot-agent run --io ros2`
+//! through zenohd: grids that grow and move their origin as slam_toolbox's do (the default
+//! `--map-view slam`), grids re-rendered by a loop closure, and a goal the robot cannot reach.
+
+use super::ros2::{agent, log, repo, ros2_config};
+use fare_e2e::{Proc, binary, client_config, free_port, metrics, start_zenohd};
+use serde_json::Value;
+use std::time::Duration;
+
+/// Every map of `maps/real/`.
+const REAL_MAPS: [&str; 6] =
+    ["small_house", "ipa_office", "ucsd_6f", "nav2_warehouse", "stata_basement", "ipa_plant"];
+
+/// One closed loop on `map` with `sim_args` and `agent_args`: (sim metrics, agent metrics).
+fn closed_loop(map: &str, sim_args: &[&str], agent_args: &[&str]) -> (Value, Value) {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let port = free_port();
+    let _router = start_zenohd(port, d, "zenohd");
+    let cfg = client_config(d, port);
+    let ros2 = ros2_config(d, "");
+    let (sim_out, agent_out) = (d.join("sim"), d.join("agent"));
+    let world = repo().join("maps/real").join(map).join("map.yaml");
+    let mut args = vec!["--io", "ros2", "--ros2-config", ros2.to_str().unwrap()];
+    args.extend(["--world", world.to_str().unwrap(), "--zenoh-config", cfg.to_str().unwrap()]);
+    args.extend(["--timeout-s", "60", "--out", sim_out.to_str().unwrap()]);
+    args.extend_from_slice(sim_args);
+    let mut sim = Proc::start("sim", &binary("sim"), &args, d);
+    let mut a = vec!["--timeout-s", "20"];
+    a.extend_from_slice(agent_args);
+    let mut agent = agent(d, &cfg, &ros2, &agent_out, &a);
+    let st = sim.wait_for(Duration::from_secs(900)).expect("sim finishes within 900 s");
+    let sm = metrics(&sim_out);
+    assert!(st.success(), "{map}: sim {sm:#}\n{}\n{}", log(d, "sim"), log(d, "agent"));
+    agent.wait_for(Duration::from_secs(60)).expect("agent ends after the sim");
+    let am = metrics(&agent_out);
+    (sm, am)
+}
+
+fn n(v: &Value) -> u64 {
+    v.as_u64().unwrap_or_else(|| panic!("not a count: {v}"))
+}
+
+#[test]
+fn slam_like_grids_complete_every_real_map_within_1_1_times_the_decisions_of_whole_grids() {
+    for map in REAL_MAPS {
+        let (slam_sim, slam) = closed_loop(map, &[], &[]);
+        let (whole_sim, whole) = closed_loop(map, &["--map-view", "whole"], &[]);
+        eprintln!("{map}: slam {slam_sim} {slam}\nwhole {whole_sim} {whole}");
+        for (sm, am) in [(&slam_sim, &slam), (&whole_sim, &whole)] {
+            assert_eq!(sm["done_reason"], "complete", "{map}: {sm:#}");
+            assert!(sm["coverage"].as_f64().unwrap() >= 0.99, "{map}: {sm:#}");
+            assert_eq!(n(&sm["goals_not_free"]), 0, "{map}: {sm:#}");
+            assert_eq!(n(&sm["blocked_moves"]), 0, "{map}: {sm:#}");
+            assert_eq!(am["io"]["ros2"]["grids_rejected"], serde_json::json!({}), "{am:#}");
+        }
+        assert_eq!(slam_sim["map_view"], "slam");
+        // The SLAM-like grid grew: its size and origin changed, and nothing was refused.
+        assert_eq!(n(&slam["map"]["refused_resolution"]), 0, "{slam:#}");
+        let (ds, dw) = (n(&slam["decisions"]), n(&whole["decisions"]));
+        assert!(
+            ds as f64 <= 1.1 * dw as f64,
+            "{map}: {ds} decisions against {dw} with whole grids"
+        );
+    }
+}
+
+#[test]
+fn a_loop_closure_run_sends_no_goal_into_a_cell_the_latest_grid_does_not_show_free() {
+    let (sm, am) = closed_loop("small_house", &["--loop-closure-every", "3"], &[]);
+    assert_eq!(sm["done_reason"], "complete", "{sm:#}");
+    assert!(n(&sm["loop_closures"]) >= 10, "{sm:#}");
+    // The sim checks every goal against the grid it last published.
+    assert_eq!(n(&sm["goals_not_free"]), 0, "{sm:#}\n{am:#}");
+    assert_eq!(n(&sm["blocked_moves"]), 0, "{sm:#}");
+    assert!(n(&am["map"]["updates"]) >= n(&sm["steps"]), "{am:#}");
+}
+
+#[test]
+fn a_blocked_goal_is_given_up_after_the_progress_timeout_and_the_run_still_completes() {
+    // The first goals out of small_house's start (6.1, -2.3) lie within 1 m of (5.7, -2.3):
+    // refused (5 s of the robot's clock each) for the first 40 s.
+    let sim = ["--blocked-goal", "5.7,-2.3,1.0", "--blocked-for-s", "40", "--refused-goal-s", "5"];
+    let agent = ["--progress-timeout-s", "10", "--give-up-s", "30"];
+    let (sm, am) = closed_loop("small_house", &sim, &agent);
+    assert_eq!(sm["done_reason"], "complete", "{sm:#}\n{am:#}");
+    assert!(n(&sm["goals_refused"]) >= 2, "{sm:#}");
+    assert!(n(&am["goals"]["given_up"]) >= 1, "{am:#}");
+}
