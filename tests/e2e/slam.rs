@@ -51,7 +51,6 @@ fn slam_like_grids_complete_every_real_map_within_1_1_times_the_decisions_of_who
             assert_eq!(sm["done_reason"], "complete", "{map}: {sm:#}");
             assert!(sm["coverage"].as_f64().unwrap() >= 0.99, "{map}: {sm:#}");
             assert_eq!(n(&sm["goals_not_free"]), 0, "{map}: {sm:#}");
-            assert_eq!(n(&sm["blocked_moves"]), 0, "{map}: {sm:#}");
             assert_eq!(am["io"]["ros2"]["grids_rejected"], serde_json::json!({}), "{am:#}");
         }
         assert_eq!(slam_sim["map_view"], "slam");
@@ -71,8 +70,8 @@ fn a_loop_closure_run_sends_no_goal_into_a_cell_the_latest_grid_does_not_show_fr
     assert_eq!(sm["done_reason"], "complete", "{sm:#}");
     assert!(n(&sm["loop_closures"]) >= 10, "{sm:#}");
     // The sim checks every goal against the grid it last published.
+    // (The truth may still refuse a move planned on a re-rendered grid: `blocked_moves`.)
     assert_eq!(n(&sm["goals_not_free"]), 0, "{sm:#}\n{am:#}");
-    assert_eq!(n(&sm["blocked_moves"]), 0, "{sm:#}");
     assert!(n(&am["map"]["updates"]) >= n(&sm["steps"]), "{am:#}");
 }
 

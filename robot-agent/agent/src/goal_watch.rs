@@ -1,12 +1,12 @@
 //! Goals that fail, on a real robot: Nav2 aborts a goal, or the robot is stuck, and nothing
-//! says so on `/goal_pose`. [`GoalWatch`] follows progress towards the goal the robot was
-//! sent, by the robot's own clock (the pose's stamp): after `progress_timeout` without getting
-//! closer it gives the goal's viewpoint up for `give_up_for` (the run closes the node in the
-//! graph, so no path leads through it), as explore_lite blacklists a goal after its
-//! `progress_timeout` (30 s).
+//! says so on `/goal_pose`. [`GoalWatch`] follows progress towards the planner's goal (the
+//! viewpoint it heads for, by graph path length from the robot), by the robot's own clock (the
+//! pose's stamp): after `progress_timeout` without getting closer it gives the goal and the
+//! step that did not happen up for `give_up_for` (the run closes both nodes in the graph, so no
+//! path leads through them), as explore_lite blacklists a goal after its `progress_timeout`
+//! (30 s).
 
 use crate::graph::NodeId;
-use fare_sim::Point2;
 use serde::Serialize;
 use std::time::Duration;
 
@@ -42,8 +42,7 @@ pub struct GoalCounters {
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Watched {
-    node: NodeId,
-    goal: Point2,
+    goal: NodeId,
     best_m: f64,
     since: Duration,
 }
@@ -64,24 +63,30 @@ impl GoalWatch {
         Self { rules, ..Self::default() }
     }
 
-    /// The robot stands at `here` at robot time `now`: returns the goal's node when no
-    /// progress was made towards it for the timeout (the watch forgets it and counts it as
-    /// given up, closed until `now + give_up_for`).
-    pub fn stalled(&mut self, here: Point2, now: Duration) -> Option<NodeId> {
-        let w = self.current.as_mut()?;
-        let d = here.distance(w.goal);
-        if d + MIN_PROGRESS_M <= w.best_m {
-            (w.best_m, w.since) = (d, now);
-            return None;
+    /// The planner heads for `goal` through `waypoint`, `dist_m` away along the graph, at
+    /// robot time `now`. Returns whether the goal is given up: no progress towards it for the
+    /// timeout. Then it is counted, and `goal` and `waypoint` (the step that did not happen)
+    /// are closed until `now + give_up_for`. A new goal starts its own timer.
+    pub fn given_up(&mut self, goal: NodeId, waypoint: NodeId, dist_m: f64, now: Duration) -> bool {
+        let w = match &mut self.current {
+            Some(w) if w.goal == goal => w,
+            _ => {
+                self.current = Some(Watched { goal, best_m: dist_m, since: now });
+                return false;
+            }
+        };
+        if dist_m + MIN_PROGRESS_M <= w.best_m {
+            (w.best_m, w.since) = (dist_m, now);
+            return false;
         }
         if now.saturating_sub(w.since) < self.rules.progress_timeout {
-            return None;
+            return false;
         }
-        let node = w.node;
         self.current = None;
         self.counters.given_up += 1;
-        self.close(node, now);
-        Some(node)
+        self.close(goal, now);
+        self.close(waypoint, now);
+        true
     }
 
     /// A waypoint at `node` was refused before it was sent (not clear): closed like a goal
@@ -94,20 +99,6 @@ impl GoalWatch {
     fn close(&mut self, node: NodeId, now: Duration) {
         self.closed.retain(|c| c.0 != node);
         self.closed.push((node, now + self.rules.give_up_for));
-    }
-
-    /// The robot at `here` was sent to `goal` (viewpoint `node`) at `now`: a new goal starts
-    /// its timer; the same one keeps it.
-    pub fn sent(&mut self, node: NodeId, goal: Point2, here: Point2, now: Duration) {
-        if self.current.is_some_and(|w| w.node == node) {
-            return;
-        }
-        self.current = Some(Watched { node, goal, best_m: here.distance(goal), since: now });
-    }
-
-    /// No goal is out (the robot was told to stay).
-    pub fn clear(&mut self) {
-        self.current = None;
     }
 
     /// Closed viewpoints whose time is up at `now` (each once; the caller reopens them).
@@ -129,29 +120,28 @@ mod tests {
     fn a_goal_without_progress_is_given_up_after_the_timeout_and_reopened_later() {
         let rules = GoalRules { progress_timeout: S(30), give_up_for: S(60) };
         let mut w = GoalWatch::new(rules);
-        let (here, goal) = (Point2::new(0.0, 0.0), Point2::new(2.0, 0.0));
-        w.sent(NodeId(7), goal, here, S(0));
-        assert_eq!(w.stalled(here, S(29)), None);
-        // Progress restarts the timer.
-        let closer = Point2::new(0.5, 0.0);
-        assert_eq!(w.stalled(closer, S(29)), None);
-        w.sent(NodeId(7), goal, closer, S(29));
-        assert_eq!(w.stalled(Point2::new(0.55, 0.0), S(58)), None);
-        assert_eq!(w.stalled(closer, S(59)), Some(NodeId(7)));
+        let (goal, step) = (NodeId(7), NodeId(3));
+        assert!(!w.given_up(goal, step, 10.0, S(0)));
+        assert!(!w.given_up(goal, step, 10.0, S(29)));
+        // Progress restarts the timer; less than 0.1 m is not progress.
+        assert!(!w.given_up(goal, step, 9.0, S(29)));
+        assert!(!w.given_up(goal, NodeId(4), 8.95, S(58)));
+        assert!(w.given_up(goal, NodeId(4), 9.0, S(59)));
         assert_eq!(w.counters.given_up, 1);
-        assert_eq!(w.stalled(closer, S(200)), None, "given up once");
+        assert!(!w.given_up(goal, step, 9.0, S(60)), "watched afresh");
         assert!(w.expired(S(118)).is_empty());
-        assert_eq!(w.expired(S(119)), vec![NodeId(7)]);
-        assert_eq!(w.counters.reopened, 1);
+        let mut back = w.expired(S(119));
+        back.sort();
+        assert_eq!(back, vec![NodeId(4), NodeId(7)]);
+        assert_eq!(w.counters.reopened, 2);
     }
 
     #[test]
     fn a_new_goal_starts_its_own_timer() {
         let mut w = GoalWatch::new(GoalRules::default());
-        let here = Point2::new(0.0, 0.0);
-        w.sent(NodeId(1), Point2::new(1.0, 0.0), here, S(0));
-        w.sent(NodeId(2), Point2::new(0.0, 1.0), here, S(25));
-        assert_eq!(w.stalled(here, S(40)), None);
-        assert_eq!(w.stalled(here, S(55)), Some(NodeId(2)));
+        assert!(!w.given_up(NodeId(1), NodeId(9), 5.0, S(0)));
+        assert!(!w.given_up(NodeId(2), NodeId(9), 5.0, S(25)));
+        assert!(!w.given_up(NodeId(2), NodeId(9), 5.0, S(40)));
+        assert!(w.given_up(NodeId(2), NodeId(9), 5.0, S(55)));
     }
 }

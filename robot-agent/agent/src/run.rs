@@ -16,6 +16,7 @@ use crate::config::{AgentConfig, ConfigBase};
 use crate::decision::{Agent, Sensing};
 use crate::error::{Error, Result};
 use crate::goal_watch::{GoalCounters, GoalRules, GoalWatch};
+use crate::graph::NodeId;
 use crate::io::record::RunRecorder;
 use crate::io::{FareRobot, IoKind, IoReport, RobotIo, RobotReading, Ros2Config, Ros2Robot};
 use crate::link::{GuidanceSource, Link, open_session, zenoh_config};
@@ -326,7 +327,7 @@ fn drive(
 ) -> Result<RunEnd> {
     let clock = WallClock::start();
     let mut first = true;
-    let mut last_goal = None;
+    let mut last_goal: Option<(NodeId, Point2)> = None;
     loop {
         if let Some(g) = guidance.as_deref_mut() {
             g.before_decision(agent, clock.now());
@@ -336,27 +337,39 @@ fn drive(
         for n in watch.expired(now) {
             agent.model.graph.reopen(n, &agent.model.belief);
         }
-        // The robot was taken to stand on the node it was sent to; one that did not get
-        // within GOAL_TOLERANCE_M of its goal decides from the viewpoint nearest where it stands.
-        if !first && last_goal.is_none_or(|g: Point2| g.distance(here) > GOAL_TOLERANCE_M) {
-            agent.relocate(here);
-        }
-        if let Some(n) = watch.stalled(here, now)
-            && n != agent.robot()
-        {
-            tracing::warn!(node = n.0, "no progress towards the goal: given up for a while");
-            agent.model.graph.close(n);
+        // A robot within GOAL_TOLERANCE_M of its goal stands on the goal's node; one that did
+        // not get there decides from the viewpoint nearest where it stands (and the node it
+        // was sent to keeps its utility).
+        match last_goal {
+            Some((node, at)) if at.distance(here) <= GOAL_TOLERANCE_M => agent.arrive(node),
+            _ if !first => agent.relocate(here),
+            _ => {}
         }
         let mut d = agent.decide_on(Sensing::Map(&obs.map), clock.now());
         if first {
             agent.relocate(here);
             first = false;
         }
-        // The goal: the waypoint, moved to the nearest pixel with the body's clearance; a
-        // waypoint without one is closed and the decision taken again.
+        // The goal: the waypoint, moved to the nearest pixel with the body's clearance. A goal
+        // without progress for the timeout is given up, and a waypoint without clearance is
+        // closed; either way the decision is taken again.
         let mut goal = None;
         for _ in 0..=MAX_UNCLEAR {
             let Some(c) = d.choice else { break };
+            let dist = agent.model.paths.distance(c.goal).unwrap_or(f64::INFINITY);
+            if watch.given_up(c.goal, c.waypoint, dist, now) {
+                tracing::warn!(
+                    goal = c.goal.0,
+                    "no progress towards the goal: given up for a while"
+                );
+                for n in [c.goal, c.waypoint] {
+                    if n != agent.robot() {
+                        agent.model.graph.close(n);
+                    }
+                }
+                d = agent.decide_on(Sensing::Map(&obs.map), clock.now());
+                continue;
+            }
             let pos = agent.model.graph.node(c.waypoint).pos;
             let follower = agent.model.follower.as_ref();
             match follower.and_then(|f| f.clear_goal(pos, waits.clearance_m, waits.search_m)) {
@@ -393,9 +406,7 @@ fn drive(
                 let from = agent.model.graph.node(agent.robot()).pos;
                 tracing::debug!(from.x, from.y, here.x, here.y, at.x, at.y, "goal sent");
                 robot.send_goal(obs.map.header.seq, node.0, at.x, at.y)?;
-                watch.sent(node, at, here, now);
-                agent.arrive(node);
-                last_goal = Some(at);
+                last_goal = Some((node, at));
             }
             None => {
                 tracing::warn!("no waypoint is clear in the latest grid: no goal sent");
