@@ -69,7 +69,7 @@ fn smoke(t: &Target, mutations: usize) {
 }
 
 #[test]
-fn issue_16_every_target_has_a_corpus_and_survives_mutations_of_it() {
+fn every_target_has_a_corpus_and_survives_mutations_of_it() {
     for t in TARGETS {
         // The map targets write files and decode images: fewer rounds keep this in seconds.
         let n = if t.name.starts_with("map-") { 300 } else { 3000 };
