@@ -8,8 +8,8 @@
 //! served them to the end forgets every robot once it has left.
 
 use fare_e2e::{
-    Proc, client_config, free_port, guidance_events, metrics, remote_explorer, start_reasoner_with,
-    start_zenohd,
+    Proc, client_config, free_port, guidance_events, metrics, reasoner_summary, remote_explorer,
+    start_reasoner_with, start_zenohd,
 };
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -48,16 +48,6 @@ fn reasoner(dir: &Path, cfg: &Path, name: &str) -> Proc {
         FAULTY,
     ];
     start_reasoner_with(dir, name, &args, &[])
-}
-
-/// Reads `name.out`'s stop summary: "N graphs, N paths, N rejected, N robots, N dropped, …".
-fn summary(dir: &Path, name: &str, field: &str) -> u64 {
-    let out = std::fs::read_to_string(dir.join(format!("{name}.out"))).unwrap_or_default();
-    out.lines()
-        .find_map(|l| l.strip_prefix("reasoner-service: "))
-        .and_then(|l| l.split(", ").find(|s| s.ends_with(field)))
-        .and_then(|s| s.split(' ').next()?.parse().ok())
-        .unwrap_or_else(|| panic!("no {field:?} in {name}.out:\n{out}"))
 }
 
 /// `name.err` without terminal colours, one log record per line.
@@ -164,8 +154,11 @@ fn eight_robots_share_one_reasoner_through_router_and_reasoner_restarts() {
         std::thread::sleep(Duration::from_millis(200));
     }
     assert!(second.terminate(), "reasoner did not stop cleanly");
-    assert!(summary(d, "reasoner2", "robots") >= FLEET.len() as u64);
-    assert_eq!(summary(d, "reasoner2", "robots"), summary(d, "reasoner2", "dropped"));
+    assert!(reasoner_summary(d, "reasoner2", "robots") >= FLEET.len() as u64);
+    assert_eq!(
+        reasoner_summary(d, "reasoner2", "robots"),
+        reasoner_summary(d, "reasoner2", "dropped")
+    );
     // Every graph of the faulty robot failed to be answered, counted and logged; only its
     // state was ever dropped for it.
     for name in ["reasoner", "reasoner2"] {
@@ -177,7 +170,7 @@ fn eight_robots_share_one_reasoner_through_router_and_reasoner_restarts() {
             "{errors:#?}"
         );
     }
-    assert!(summary(d, "reasoner2", "robot errors") >= 1);
+    assert!(reasoner_summary(d, "reasoner2", "robot errors") >= 1);
     for (id, ..) in FLEET {
         let m = metrics(&d.join(id));
         assert_eq!(m["done_reason"], "complete", "{id}: {m}");

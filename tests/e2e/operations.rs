@@ -8,7 +8,9 @@
 use axum::Router;
 use axum::extract::State;
 use axum::routing::post;
-use fare_e2e::{Proc, binary, free_port, http_get, metrics_url, python, start_reasoner_with};
+use fare_e2e::{
+    Proc, binary, free_port, http_get, metrics_url, python, reasoner_summary, start_reasoner_with,
+};
 use fare_protocol::codec::encode;
 use fare_protocol::{GlobalGraphMsg, GraphEdge, GraphNode, Header, keys};
 use serde_json::{Value, json};
@@ -110,16 +112,6 @@ fn at(samples: &HashMap<String, f64>, key: &str) -> f64 {
     })
 }
 
-/// Reads `name.out`'s stop summary field ending in `field` ("graphs", "paths", …).
-fn summary(dir: &Path, name: &str, field: &str) -> f64 {
-    let out = std::fs::read_to_string(dir.join(format!("{name}.out"))).unwrap_or_default();
-    out.lines()
-        .find_map(|l| l.strip_prefix("reasoner-service: "))
-        .and_then(|l| l.split(", ").find(|s| s.ends_with(field)))
-        .and_then(|s| s.split(' ').next()?.parse().ok())
-        .unwrap_or_else(|| panic!("no {field:?} in {name}.out:\n{out}"))
-}
-
 #[test]
 fn metrics_read_by_prometheus_parsers_count_what_the_robots_sent() {
     let dir = tempfile::tempdir().unwrap();
@@ -213,9 +205,9 @@ fn metrics_read_by_prometheus_parsers_count_what_the_robots_sent() {
     assert!(at(&om, "process_resident_memory_bytes") > 1e6);
     // The stop summary agrees.
     assert!(reasoner.terminate(), "reasoner did not stop cleanly");
-    assert_eq!(summary(d, "reasoner", "graphs"), 9.0);
-    assert_eq!(summary(d, "reasoner", "paths"), 6.0 + exchanges);
-    assert_eq!(summary(d, "reasoner", "rejected"), 2.0);
+    assert_eq!(reasoner_summary(d, "reasoner", "graphs") as f64, 9.0);
+    assert_eq!(reasoner_summary(d, "reasoner", "paths") as f64, 6.0 + exchanges);
+    assert_eq!(reasoner_summary(d, "reasoner", "rejected") as f64, 2.0);
 }
 
 #[test]

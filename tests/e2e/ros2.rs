@@ -26,13 +26,13 @@ fn small_house() -> PathBuf {
 }
 
 /// A `[ros2]` file that replans quickly (the stand-in's TF keeps one stamp).
-pub(crate) fn ros2_config(dir: &Path, extra: &str) -> PathBuf {
+fn ros2_config(dir: &Path, extra: &str) -> PathBuf {
     let path = dir.join("ros2.toml");
     std::fs::write(&path, format!("[ros2]\nreplan_period_s = 0.3\n{extra}")).unwrap();
     path
 }
 
-pub(crate) fn log(dir: &Path, name: &str) -> String {
+fn log(dir: &Path, name: &str) -> String {
     let f =
         |ext: &str| std::fs::read_to_string(dir.join(format!("{name}.{ext}"))).unwrap_or_default();
     format!("{}{}", f("out"), f("err"))
@@ -40,7 +40,7 @@ pub(crate) fn log(dir: &Path, name: &str) -> String {
 
 /// Starts `robot-agent run --io ros2 --reasoner none` with `extra` arguments, writing
 /// metrics.json to `out`.
-pub(crate) fn agent(d: &Path, cfg: &Path, ros2: &Path, out: &Path, extra: &[&str]) -> Proc {
+fn agent(d: &Path, cfg: &Path, ros2: &Path, out: &Path, extra: &[&str]) -> Proc {
     let mut args = vec!["run", "--io", "ros2", "--reasoner", "none"];
     args.extend(["--ros2-config", ros2.to_str().unwrap(), "--zenoh-config", cfg.to_str().unwrap()]);
     args.extend(["--out", out.to_str().unwrap()]);
@@ -109,49 +109,46 @@ fn agent_joins_a_ros2_robot_late_takes_its_latched_map_and_sends_checked_goals()
     assert!(m["robot_bad_messages"].as_u64().unwrap() >= 2, "{m:#}");
 }
 
-#[test]
-fn closed_loop_sim_and_agent_over_ros2_explore_a_real_map_and_record_it() {
-    let dir = tempfile::tempdir().unwrap();
-    let d = dir.path();
+/// The closed loop `sim --io ros2` + `run --io ros2 --reasoner none` through a zenohd on
+/// `world`, with `sim_args` and `agent_args`, logs and outputs in `d`: the sim must finish
+/// within `limit` and both must exit successfully. Returns (sim metrics, agent metrics).
+pub(crate) fn closed_loop(
+    d: &Path,
+    world: &Path,
+    sim_args: &[&str],
+    agent_args: &[&str],
+    limit: Duration,
+) -> (Value, Value) {
     let port = free_port();
     let _router = start_zenohd(port, d, "zenohd");
     let cfg = client_config(d, port);
     let ros2 = ros2_config(d, "");
-    let (sim_out, agent_out, mcap) = (d.join("sim"), d.join("agent"), d.join("run.mcap"));
-    let world = small_house();
-    let mut sim = Proc::start(
-        "sim",
-        &binary("sim"),
-        &[
-            "--io",
-            "ros2",
-            "--ros2-config",
-            ros2.to_str().unwrap(),
-            "--world",
-            world.to_str().unwrap(),
-            "--zenoh-config",
-            cfg.to_str().unwrap(),
-            "--timeout-s",
-            "60",
-            "--out",
-            sim_out.to_str().unwrap(),
-        ],
-        d,
-    );
-    let mut agent = agent(
-        d,
-        &cfg,
-        &ros2,
-        &agent_out,
-        &["--timeout-s", "20", "--record", mcap.to_str().unwrap()],
-    );
-    let st = sim.wait_for(Duration::from_secs(240)).expect("sim finishes within 240 s");
+    let (sim_out, agent_out) = (d.join("sim"), d.join("agent"));
+    let mut args = vec!["--io", "ros2", "--ros2-config", ros2.to_str().unwrap()];
+    args.extend(["--world", world.to_str().unwrap(), "--zenoh-config", cfg.to_str().unwrap()]);
+    args.extend(["--timeout-s", "60", "--out", sim_out.to_str().unwrap()]);
+    args.extend_from_slice(sim_args);
+    let mut sim = Proc::start("sim", &binary("sim"), &args, d);
+    let mut a = vec!["--timeout-s", "20"];
+    a.extend_from_slice(agent_args);
+    let mut agent = agent(d, &cfg, &ros2, &agent_out, &a);
+    let st = sim.wait_for(limit).unwrap_or_else(|| panic!("sim finishes within {limit:?}"));
     let sm = metrics(&sim_out);
-    assert!(st.success(), "sim: {sm:#}\n{}\n{}", log(d, "sim"), log(d, "agent"));
-    assert_eq!(sm["done_reason"], "complete", "{sm:#}");
+    let world = world.display();
+    assert!(st.success(), "{world}: sim {sm:#}\n{}\n{}", log(d, "sim"), log(d, "agent"));
     let st = agent.wait_for(Duration::from_secs(60)).expect("agent ends after the sim");
     assert!(st.success(), "{}", log(d, "agent"));
-    let am = metrics(&agent_out);
+    (sm, metrics(&agent_out))
+}
+
+#[test]
+fn closed_loop_sim_and_agent_over_ros2_explore_a_real_map_and_record_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let mcap = d.join("run.mcap");
+    let record = ["--record", mcap.to_str().unwrap()];
+    let (sm, am) = closed_loop(d, &small_house(), &[], &record, Duration::from_secs(240));
+    assert_eq!(sm["done_reason"], "complete", "{sm:#}");
     let r = &am["io"]["ros2"];
     assert_eq!(r["grids_rejected"], serde_json::json!({}), "{am:#}");
     assert!(r["goals_sent"].as_u64().unwrap() >= sm["steps"].as_u64().unwrap(), "{am:#}\n{sm:#}");

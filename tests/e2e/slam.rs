@@ -2,8 +2,7 @@
 //! through zenohd: grids that grow and move their origin as slam_toolbox's do (the default
 //! `--map-view slam`), grids re-rendered by a loop closure, and a goal the robot cannot reach.
 
-use super::ros2::{agent, log, repo, ros2_config};
-use fare_e2e::{Proc, binary, client_config, free_port, metrics, start_zenohd};
+use super::ros2::repo;
 use serde_json::Value;
 use std::time::Duration;
 
@@ -11,30 +10,12 @@ use std::time::Duration;
 const REAL_MAPS: [&str; 6] =
     ["small_house", "ipa_office", "ucsd_6f", "nav2_warehouse", "stata_basement", "ipa_plant"];
 
-/// One closed loop on `map` with `sim_args` and `agent_args`: (sim metrics, agent metrics).
+/// One closed loop on `maps/real/<map>` with `sim_args` and `agent_args`
+/// ([`super::ros2::closed_loop`]): (sim metrics, agent metrics).
 fn closed_loop(map: &str, sim_args: &[&str], agent_args: &[&str]) -> (Value, Value) {
     let dir = tempfile::tempdir().unwrap();
-    let d = dir.path();
-    let port = free_port();
-    let _router = start_zenohd(port, d, "zenohd");
-    let cfg = client_config(d, port);
-    let ros2 = ros2_config(d, "");
-    let (sim_out, agent_out) = (d.join("sim"), d.join("agent"));
     let world = repo().join("maps/real").join(map).join("map.yaml");
-    let mut args = vec!["--io", "ros2", "--ros2-config", ros2.to_str().unwrap()];
-    args.extend(["--world", world.to_str().unwrap(), "--zenoh-config", cfg.to_str().unwrap()]);
-    args.extend(["--timeout-s", "60", "--out", sim_out.to_str().unwrap()]);
-    args.extend_from_slice(sim_args);
-    let mut sim = Proc::start("sim", &binary("sim"), &args, d);
-    let mut a = vec!["--timeout-s", "20"];
-    a.extend_from_slice(agent_args);
-    let mut agent = agent(d, &cfg, &ros2, &agent_out, &a);
-    let st = sim.wait_for(Duration::from_secs(900)).expect("sim finishes within 900 s");
-    let sm = metrics(&sim_out);
-    assert!(st.success(), "{map}: sim {sm:#}\n{}\n{}", log(d, "sim"), log(d, "agent"));
-    agent.wait_for(Duration::from_secs(60)).expect("agent ends after the sim");
-    let am = metrics(&agent_out);
-    (sm, am)
+    super::ros2::closed_loop(dir.path(), &world, sim_args, agent_args, Duration::from_secs(900))
 }
 
 fn n(v: &Value) -> u64 {

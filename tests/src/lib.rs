@@ -267,6 +267,17 @@ pub fn start_reasoner_with(dir: &Path, name: &str, args: &[&str], env: &[(&str, 
     p
 }
 
+/// One field of `reasoner-service`'s stop summary in `dir/<name>.out` ("N graphs, N paths,
+/// N rejected, N robots, N dropped, …"), by the words it ends in (`"graphs"`, `"robot errors"`).
+pub fn reasoner_summary(dir: &Path, name: &str, field: &str) -> u64 {
+    let out = std::fs::read_to_string(dir.join(format!("{name}.out"))).unwrap_or_default();
+    out.lines()
+        .find_map(|l| l.strip_prefix("reasoner-service: "))
+        .and_then(|l| l.split(", ").find(|s| s.ends_with(field)))
+        .and_then(|s| s.split(' ').next()?.parse().ok())
+        .unwrap_or_else(|| panic!("no {field:?} in {name}.out:\n{out}"))
+}
+
 /// The base URL (`http://ADDR`) of the `/metrics` and `/healthz` endpoint `reasoner-service
 /// --metrics-listen` logged in `dir/<name>.err`.
 pub fn metrics_url(dir: &Path, name: &str) -> String {

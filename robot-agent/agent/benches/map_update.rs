@@ -60,30 +60,21 @@ fn map_update(c: &mut Criterion) {
         ch.cells.len()
     );
     let mut group = c.benchmark_group("map_update");
-    group.bench_function("2000x2000_0.05m_10m_box_changed", |bench| {
-        bench.iter_batched(
-            || agent.model.clone(),
-            |mut m| {
-                let mut ch = ChangeSet::default();
-                m.follow_map(black_box(&b), &mut ch).expect("same resolution");
-                m.frontiers.update(&m.belief, &ch);
-                black_box(ch.cells.len())
-            },
-            BatchSize::LargeInput,
-        )
-    });
-    group.bench_function("2000x2000_0.05m_unchanged", |bench| {
-        bench.iter_batched(
-            || agent.model.clone(),
-            |mut m| {
-                let mut ch = ChangeSet::default();
-                m.follow_map(black_box(&a), &mut ch).expect("same resolution");
-                m.frontiers.update(&m.belief, &ch);
-                black_box(ch.cells.len())
-            },
-            BatchSize::LargeInput,
-        )
-    });
+    for (name, next) in [("2000x2000_0.05m_10m_box_changed", &b), ("2000x2000_0.05m_unchanged", &a)]
+    {
+        group.bench_function(name, |bench| {
+            bench.iter_batched(
+                || agent.model.clone(),
+                |mut m| {
+                    let mut ch = ChangeSet::default();
+                    m.follow_map(black_box(next), &mut ch).expect("same resolution");
+                    m.frontiers.update(&m.belief, &ch);
+                    black_box(ch.cells.len())
+                },
+                BatchSize::LargeInput,
+            )
+        });
+    }
     group.finish();
 }
 

@@ -112,9 +112,8 @@ impl Agent {
     ) -> Self {
         let cell_m = cfg.map_cell_m.max(first.resolution_m);
         let stride = i64::from(cfg.stride_cells(cell_m));
-        let align = MapFollower::align_for(stride, i64::from(cfg.frontier_block_cells));
-        let margin = (crate::belief::slam::MARGIN_M / cell_m).ceil() as i64;
-        let follower = MapFollower::new(first.resolution_m, align, margin);
+        let block = i64::from(cfg.frontier_block_cells);
+        let follower = MapFollower::for_belief(first.resolution_m, stride, block, cell_m);
         let spec = follower.initial_spec(first, cell_m);
         let mut agent = Self::new(spec, start, cfg, planner);
         agent.model.follower = Some(follower);
@@ -143,8 +142,9 @@ impl Agent {
     }
 
     /// Integrates what was sensed since the last decision and picks the next waypoint, at
-    /// `now` on the robot's clock. A map update that does not fit the belief is logged and
-    /// ignored (the decision still runs).
+    /// `now` on the robot's clock. A SLAM grid is followed as it grows and changes
+    /// ([`WorldModel::follow_map`]); one it refuses is logged and ignored (the decision still
+    /// runs).
     pub fn decide_on(&mut self, sensing: Sensing<'_>, now: Duration) -> Decision {
         let mut t = StageTimings::default();
         let m = &mut self.model;
@@ -173,12 +173,7 @@ impl Agent {
         let t0 = Instant::now();
         let robot = m.robot();
         m.utility.mark_visited(robot);
-        let whole = CellBox {
-            x0: 0,
-            y0: 0,
-            x1: m.belief.spec().width as i64 - 1,
-            y1: m.belief.spec().height as i64 - 1,
-        };
+        let whole = CellBox::covering(m.belief.spec());
         let recount = if recount_all { &whole } else { &changes.bbox };
         m.utility.update(&m.graph, &m.belief, &m.frontiers, recount, &created);
         t.utility_ms = ms_since(t0);

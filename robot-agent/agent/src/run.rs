@@ -326,7 +326,6 @@ fn drive(
     mut recorder: Option<&mut RunRecorder>,
 ) -> Result<RunEnd> {
     let clock = WallClock::start();
-    let mut first = true;
     let mut last_goal: Option<(NodeId, Point2)> = None;
     loop {
         if let Some(g) = guidance.as_deref_mut() {
@@ -339,17 +338,13 @@ fn drive(
         }
         // A robot within GOAL_TOLERANCE_M of its goal stands on the goal's node; one that did
         // not get there decides from the viewpoint nearest where it stands (and the node it
-        // was sent to keeps its utility).
+        // was sent to keeps its utility). Before the first decision no node is active, and the
+        // robot stays on its start node, which stands where it does.
         match last_goal {
             Some((node, at)) if at.distance(here) <= GOAL_TOLERANCE_M => agent.arrive(node),
-            _ if !first => agent.relocate(here),
-            _ => {}
+            _ => agent.relocate(here),
         }
         let mut d = agent.decide_on(Sensing::Map(&obs.map), clock.now());
-        if first {
-            agent.relocate(here);
-            first = false;
-        }
         // The goal: the waypoint, moved to the nearest pixel with the body's clearance. A goal
         // without progress for the timeout is given up, and a waypoint without clearance is
         // closed; either way the decision is taken again.
@@ -388,35 +383,28 @@ fn drive(
         if let Some(g) = guidance.as_deref_mut() {
             g.after_decision(agent, None, here, clock.now());
         }
-        if d.choice.is_none() {
-            robot.send_goal(obs.map.header.seq, agent.robot().0, here.x, here.y)?;
-            robot.show(agent)?;
-            if let Some(r) = recorder.as_deref_mut() {
-                let t_ns = fare_protocol::now_ms().saturating_mul(1_000_000);
-                r.decision(agent, t_ns, here, obs.pose.yaw, Some(here))?;
+        // Without a choice the robot is sent to where it stands: exploration is done.
+        let sent = if d.choice.is_none() { Some((agent.robot(), here)) } else { goal };
+        match sent {
+            Some((node, at)) => {
+                let from = agent.model.graph.node(agent.robot()).pos;
+                tracing::debug!(from.x, from.y, here.x, here.y, at.x, at.y, "goal sent");
+                robot.send_goal(obs.map.header.seq, node.0, at.x, at.y)?;
             }
+            None => tracing::warn!("no waypoint is clear in the latest grid: no goal sent"),
+        }
+        last_goal = goal;
+        robot.show(agent)?;
+        if let Some(r) = recorder.as_deref_mut() {
+            let t_ns = fare_protocol::now_ms().saturating_mul(1_000_000);
+            r.decision(agent, t_ns, here, obs.pose.yaw, sent.map(|g| g.1))?;
+        }
+        if d.choice.is_none() {
             tracing::info!(
                 decision = agent.guidance.decision(),
                 "no utility left: exploration done"
             );
             return Ok(RunEnd::NoUtility);
-        }
-        match goal {
-            Some((node, at)) => {
-                let from = agent.model.graph.node(agent.robot()).pos;
-                tracing::debug!(from.x, from.y, here.x, here.y, at.x, at.y, "goal sent");
-                robot.send_goal(obs.map.header.seq, node.0, at.x, at.y)?;
-                last_goal = Some((node, at));
-            }
-            None => {
-                tracing::warn!("no waypoint is clear in the latest grid: no goal sent");
-                last_goal = None;
-            }
-        }
-        robot.show(agent)?;
-        if let Some(r) = recorder.as_deref_mut() {
-            let t_ns = fare_protocol::now_ms().saturating_mul(1_000_000);
-            r.decision(agent, t_ns, here, obs.pose.yaw, goal.map(|g| g.1))?;
         }
         match wait_next(robot, waits.timeout, waits.stop) {
             Ok(Some(o)) => obs = o,

@@ -151,15 +151,12 @@ impl WorldModel {
         map: &fare_protocol::MapUpdateMsg,
         changes: &mut ChangeSet,
     ) -> Result<bool, MapRefusal> {
-        let align = MapFollower::align_for(self.graph.stride(), self.frontiers.block());
+        let (stride, block, cell_m) =
+            (self.graph.stride(), self.frontiers.block(), self.belief.spec().resolution_m);
         let f = self.follower.get_or_insert_with(|| {
-            MapFollower::new(map.resolution_m, align, MapFollower::margin_cells(self.belief.spec()))
+            MapFollower::for_belief(map.resolution_m, stride, block, cell_m)
         });
-        let grown = f.grown_spec(map, self.belief.spec()).and_then(|g| {
-            f.check(map)?;
-            Ok(g)
-        });
-        let grown = match grown {
+        let grown = match f.grown_spec(map, self.belief.spec()) {
             Ok(g) => g,
             Err(e) => {
                 f.refused(&e);

@@ -34,12 +34,7 @@ fn assert_matches_brute_force(ep: &Episode, what: &str) {
     // same edges), so no change was missed.
     let mut fresh = ViewpointGraph::new(spec, a.graph.stride() as u32);
     fresh.add_extra_node(a.graph.node(fare_agent::graph::NodeId(0)).pos);
-    let all = fare_agent::belief::CellBox {
-        x0: 0,
-        y0: 0,
-        x1: spec.width as i64 - 1,
-        y1: spec.height as i64 - 1,
-    };
+    let all = fare_agent::belief::CellBox::covering(&spec);
     fresh.update(&a.belief, &all);
     let key = |g: &ViewpointGraph| {
         let mut e: Vec<_> = g

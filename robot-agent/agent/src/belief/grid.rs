@@ -31,6 +31,11 @@ impl CellBox {
     /// The empty box.
     pub const EMPTY: CellBox = CellBox { x0: i64::MAX, y0: i64::MAX, x1: i64::MIN, y1: i64::MIN };
 
+    /// Every cell of `spec`.
+    pub fn covering(spec: &GridSpec) -> CellBox {
+        CellBox { x0: 0, y0: 0, x1: spec.width as i64 - 1, y1: spec.height as i64 - 1 }
+    }
+
     /// Whether the box holds no cell.
     pub fn is_empty(&self) -> bool {
         self.x0 > self.x1 || self.y0 > self.y1

@@ -119,9 +119,37 @@ pub struct MapFollower {
 /// side, not at every update.
 pub const MARGIN_M: f64 = 16.0;
 
-/// A pixel's state by map_server's thresholds ([`Truth::from_occupancy`]).
-fn truth(v: i8) -> Truth {
-    Truth::from_occupancy(v)
+/// One axis of a grid against the belief's: which planning cell holds each pixel's centre.
+struct Axis {
+    pixels: i64,
+    /// From the belief's origin to the grid's, metres.
+    offset_m: f64,
+    pixel_m: f64,
+    cell_m: f64,
+}
+
+impl Axis {
+    fn x(map: &MapUpdateMsg, spec: &GridSpec) -> Self {
+        Self::new(map.width, map.origin.x - spec.origin.x, map.resolution_m, spec.resolution_m)
+    }
+
+    fn y(map: &MapUpdateMsg, spec: &GridSpec) -> Self {
+        Self::new(map.height, map.origin.y - spec.origin.y, map.resolution_m, spec.resolution_m)
+    }
+
+    fn new(pixels: u32, offset_m: f64, pixel_m: f64, cell_m: f64) -> Self {
+        Self { pixels: i64::from(pixels.max(1)), offset_m, pixel_m, cell_m }
+    }
+
+    /// The planning cell holding pixel `i`'s centre.
+    fn cell(&self, i: i64) -> i64 {
+        ((self.offset_m + (i as f64 + 0.5) * self.pixel_m) / self.cell_m).floor() as i64
+    }
+
+    /// The planning cell of every pixel, in order.
+    fn cells(&self) -> Vec<i64> {
+        (0..self.pixels).map(|i| self.cell(i)).collect()
+    }
 }
 
 fn belief_state(t: Truth) -> CellState {
@@ -142,21 +170,17 @@ impl MapFollower {
         Self { source_m, align, margin, last: None, counters: FollowCounters::default() }
     }
 
-    /// The multiple of cells a belief's origin may move by so that lattice points (every
-    /// `stride` cells) and frontier blocks (every `block` cells) stay where they are: their
-    /// least common multiple.
-    pub fn align_for(stride: i64, block: i64) -> i64 {
+    /// A follower for grids of `source_m` metres per pixel feeding a belief whose lattice
+    /// points lie every `stride` cells and whose frontier blocks are `block` cells: the
+    /// belief's origin moves by their least common multiple (so both stay where they are),
+    /// with [`MARGIN_M`] of `cell_m` cells to spare.
+    pub fn for_belief(source_m: f64, stride: i64, block: i64, cell_m: f64) -> Self {
         let (a, b) = (stride.max(1), block.max(1));
         let (mut x, mut y) = (a, b);
         while y != 0 {
             (x, y) = (y, x % y);
         }
-        a / x * b
-    }
-
-    /// [`MARGIN_M`] in cells of `spec`.
-    pub fn margin_cells(spec: &GridSpec) -> i64 {
-        (MARGIN_M / spec.resolution_m).ceil() as i64
+        Self::new(source_m, a / x * b, (MARGIN_M / cell_m).ceil() as i64)
     }
 
     /// What this follower did so far.
@@ -218,26 +242,8 @@ impl MapFollower {
 
     /// The planning cells (x0, y0, x1, y1) of `spec` that hold the centres of `map`'s pixels.
     fn pixel_box(&self, map: &MapUpdateMsg, spec: &GridSpec) -> (i64, i64, i64, i64) {
-        let (cx, cy) = (self.columns(map, spec), self.rows(map, spec));
-        (cx[0], cy[0], *cx.last().unwrap_or(&0), *cy.last().unwrap_or(&0))
-    }
-
-    /// The planning column of `spec` holding each pixel column of `map`.
-    fn columns(&self, map: &MapUpdateMsg, spec: &GridSpec) -> Vec<i64> {
-        let (r, c) = (map.resolution_m, spec.resolution_m);
-        let off = map.origin.x - spec.origin.x;
-        (0..map.width.max(1) as i64)
-            .map(|x| ((off + (x as f64 + 0.5) * r) / c).floor() as i64)
-            .collect()
-    }
-
-    /// The planning row of `spec` holding each pixel row of `map`.
-    fn rows(&self, map: &MapUpdateMsg, spec: &GridSpec) -> Vec<i64> {
-        let (r, c) = (map.resolution_m, spec.resolution_m);
-        let off = map.origin.y - spec.origin.y;
-        (0..map.height.max(1) as i64)
-            .map(|y| ((off + (y as f64 + 0.5) * r) / c).floor() as i64)
-            .collect()
+        let (x, y) = (Axis::x(map, spec), Axis::y(map, spec));
+        (x.cell(0), y.cell(0), x.cell(x.pixels - 1), y.cell(y.pixels - 1))
     }
 
     /// Refuses a grid this follower cannot integrate (see [`MapRefusal`]).
@@ -254,12 +260,14 @@ impl MapFollower {
     /// `None` when it fits.
     ///
     /// # Errors
-    /// [`MapRefusal::TooLarge`] past [`MAX_BELIEF_CELLS`].
+    /// [`MapRefusal::Resolution`] (see [`MapFollower::check`]), [`MapRefusal::TooLarge`] past
+    /// [`MAX_BELIEF_CELLS`].
     pub fn grown_spec(
         &self,
         map: &MapUpdateMsg,
         spec: &GridSpec,
     ) -> Result<Option<Growth>, MapRefusal> {
+        self.check(map)?;
         let (x0, y0, x1, y1) = self.pixel_box(map, spec);
         let (w, h) = (spec.width as i64, spec.height as i64);
         if x0 >= 0 && y0 >= 0 && x1 < w && y1 < h {
@@ -301,7 +309,7 @@ impl MapFollower {
         }
         self.counters.updates += 1;
         let spec = *belief.spec();
-        let (cols, rows) = (self.columns(map, &spec), self.rows(map, &spec));
+        let (cols, rows) = (Axis::x(map, &spec).cells(), Axis::y(map, &spec).cells());
         let (w, h) = (map.width as usize, map.height as usize);
         let dirty = self.dirty_cells(map, &cols, &rows);
         // Pixel ranges of each planning column / row the grid covers (both monotonic).
@@ -323,7 +331,7 @@ impl MapFollower {
             let mut count = PoolCount::default();
             for py in py0..py1 {
                 for &v in &map.cells[py * w + px0..py * w + px1] {
-                    count.add(truth(v));
+                    count.add(Truth::from_occupancy(v));
                 }
             }
             let cell = CellIndex::new(cx, cy);
@@ -423,7 +431,7 @@ impl MapFollower {
                 && y >= 0
                 && (x as usize) < g.width
                 && (y as usize) < g.height
-                && truth(g.cells[y as usize * g.width + x as usize]) == Truth::Free
+                && Truth::from_occupancy(g.cells[y as usize * g.width + x as usize]) == Truth::Free
         };
         let k = (clearance_m / r).ceil() as i64;
         let disk: Vec<(i64, i64)> = (-k..=k)

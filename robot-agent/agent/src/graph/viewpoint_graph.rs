@@ -508,7 +508,7 @@ mod tests {
     }
 
     fn whole(b: &BeliefGrid) -> CellBox {
-        CellBox { x0: 0, y0: 0, x1: b.spec().width as i64 - 1, y1: b.spec().height as i64 - 1 }
+        CellBox::covering(b.spec())
     }
 
     #[test]
