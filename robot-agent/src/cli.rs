@@ -267,6 +267,11 @@ pub struct BenchArgs {
     /// A folder of map files to run instead of generated worlds (one run per map).
     #[arg(long)]
     pub maps: Option<PathBuf>,
+    /// With `--maps`: this many random starts per map (drawn from `--seed-base` among the cells
+    /// the robot's footprint can reach from the map's own start) instead of the map's start;
+    /// the `seed` column of results.csv numbers them, starts.csv lists them.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..), requires = "maps")]
+    pub starts: Option<u32>,
     /// Planner TOML overriding the embedded defaults.
     #[arg(long)]
     pub config: Option<PathBuf>,

@@ -216,6 +216,23 @@ impl World {
         self.grid.reachable_from(self.grid.spec.cell_at(self.start), footprint)
     }
 
+    /// `n` starts drawn uniformly, without repeats, from the cells the robot of `footprint`
+    /// can reach from this world's start (so each one has the footprint's clearance and sees
+    /// the same observable area), as cell centres; the same `seed` draws the same starts.
+    /// Fewer than `n` when fewer cells are reachable.
+    pub fn random_starts(&self, footprint: &Footprint, n: usize, seed: u64) -> Vec<Point2> {
+        use rand::seq::IndexedRandom;
+        let cells: Vec<usize> = self
+            .reachable(footprint)
+            .iter()
+            .enumerate()
+            .filter_map(|(i, r)| r.then_some(i))
+            .collect();
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(seed);
+        let spec = self.grid.spec;
+        cells.choose_multiple(&mut rng, n).map(|&i| spec.center(spec.cell_of_index(i))).collect()
+    }
+
     /// Canonical bytes of the world (grid + start), for exact comparisons and hashing.
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut b = self.grid.to_bytes();
@@ -228,6 +245,33 @@ impl World {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn random_starts_are_distinct_reachable_cells_and_follow_the_seed() {
+        let spec = GridSpec { width: 20, height: 10, resolution_m: 0.5, origin: Point2::default() };
+        let mut grid = OccupancyGrid::new_free(spec);
+        // A wall at x = 5 cells leaves the robot the left side only.
+        for y in 0..10 {
+            grid.set(CellIndex::new(5, y), Truth::Occupied);
+        }
+        let world = World::new("w", grid, Point2::new(1.25, 2.25)).unwrap();
+        let fp = Footprint::new(0.2, 0.5);
+        let reach = world.reachable(&fp);
+        let a = world.random_starts(&fp, 8, 7);
+        assert_eq!(a.len(), 8);
+        for p in &a {
+            let c = spec.cell_at(*p);
+            assert!(reach[spec.index(c).unwrap()], "{p:?} not reachable");
+        }
+        let mut cells: Vec<_> = a.iter().map(|p| spec.cell_at(*p)).collect();
+        cells.sort_by_key(|c| (c.x, c.y));
+        cells.dedup();
+        assert_eq!(cells.len(), 8, "starts repeat: {a:?}");
+        assert_eq!(world.random_starts(&fp, 8, 7), a);
+        assert_ne!(world.random_starts(&fp, 8, 8), a);
+        let all = reach.iter().filter(|r| **r).count();
+        assert_eq!(world.random_starts(&fp, all + 5, 1).len(), all);
+    }
 
     #[test]
     fn occupancy_values_follow_map_servers_thresholds() {

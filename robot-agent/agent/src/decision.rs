@@ -182,6 +182,7 @@ impl Agent {
         m.paths = ShortestPaths::compute(&m.graph, robot);
         let paths = &m.paths;
         m.utility.sweep_if_exhausted(&m.graph, |id| paths.reachable(id));
+        m.bridge_if_exhausted();
         t.paths_ms = ms_since(t0);
 
         let t0 = Instant::now();

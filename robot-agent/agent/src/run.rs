@@ -182,6 +182,9 @@ pub struct RunReport {
     pub map: FollowCounters,
     /// Goals given up without progress, waypoints refused as not clear, viewpoints reopened.
     pub goals: GoalCounters,
+    /// Viewpoints added where the lattice missed what the body could reach
+    /// ([`crate::graph::bridge`]).
+    pub bridges: u64,
 }
 
 /// How long one receive from the robot may block before the stop flag is looked at again.
@@ -275,6 +278,8 @@ pub fn run(spec: &RunSpec, stop: &StopFlag) -> Result<RunReport> {
         tracing::info!(messages = r.messages(), "recording written");
         r.finish()?;
     }
+    // The embedded reasoner (a thread, with `embedded-reasoner`) stops here, not before.
+    #[allow(clippy::drop_non_drop)]
     drop(embedded);
     let c = agent.guidance.counters;
     Ok(RunReport {
@@ -291,6 +296,7 @@ pub fn run(spec: &RunSpec, stop: &StopFlag) -> Result<RunReport> {
         planning_cell_m: agent.model.belief.spec().resolution_m,
         map: agent.model.follower.as_ref().map(|f| f.counters()).unwrap_or_default(),
         goals: watch.counters,
+        bridges: agent.model.bridges,
     })
 }
 

@@ -6,9 +6,9 @@
 //! gets both as one [`PlanView`] (step 7). Nothing here knows about planners, the policy or
 //! guidance; they all know this module.
 
-use crate::belief::{BeliefGrid, ChangeSet, FrontierMap, MapFollower, MapRefusal};
+use crate::belief::{BeliefGrid, CellBox, ChangeSet, FrontierMap, MapFollower, MapRefusal};
 use crate::communities::{GlobalGraph, GlobalGraphState, GlobalId};
-use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph};
+use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph, bridge};
 use fare_protocol::GuidepostWeights;
 use fare_sim::Point2;
 
@@ -29,6 +29,8 @@ pub struct WorldModel {
     pub global: GlobalGraphState,
     /// How SLAM grids are followed, once the robot sends them (`None` in the simulator).
     pub follower: Option<MapFollower>,
+    /// Bridges added so far ([`WorldModel::bridge_if_exhausted`]).
+    pub bridges: u64,
     robot: NodeId,
 }
 
@@ -90,6 +92,7 @@ impl WorldModel {
             paths: ShortestPaths::default(),
             global,
             follower: None,
+            bridges: 0,
             robot,
         }
     }
@@ -187,6 +190,51 @@ impl WorldModel {
     /// Rebuilds the global belief graph now, on the graph and paths of the last decision.
     pub fn refresh_global(&mut self) {
         self.global.refresh(&self.graph, &self.utility, &self.paths, self.robot);
+    }
+
+    /// When no reachable viewpoint is worth a visit (after the last decision's paths and
+    /// sweep), adds a [`bridge`] to the nearest cell the body can walk to that sees a frontier
+    /// cell — not one where the robot stood or a goal was given up — and recomputes utility,
+    /// paths and the sweep. Returns whether it added one.
+    pub fn bridge_if_exhausted(&mut self) -> bool {
+        if self.utility.any_worth(&self.graph, |id| self.paths.reachable(id)) {
+            return false;
+        }
+        let from = self.graph.node(self.robot).cell;
+        let done: std::collections::HashSet<fare_sim::CellIndex> = (0..self.graph.nodes().len())
+            .map(|i| NodeId(i as u32))
+            .filter(|&id| self.utility.is_visited(id) || self.graph.is_closed(id))
+            .map(|id| self.graph.node(id).cell)
+            .collect();
+        let max_leg = 2 * self.graph.stride() - 1;
+        let Some(ends) =
+            bridge::find(&self.belief, &self.frontiers, from, max_leg, |c| done.contains(&c))
+        else {
+            return false;
+        };
+        let mut bbox = CellBox::EMPTY;
+        bbox.include(from);
+        let mut ids = Vec::with_capacity(ends.len());
+        for c in ends {
+            bbox.include(c);
+            let at = CellBox { x0: c.x, y0: c.y, x1: c.x, y1: c.y };
+            let existing =
+                self.graph.nodes_in(&at).into_iter().find(|&id| !self.graph.is_closed(id));
+            ids.push(
+                existing.unwrap_or_else(|| self.graph.add_extra_node(self.belief.spec().center(c))),
+            );
+        }
+        self.graph.update(&self.belief, &bbox);
+        self.utility.update(&self.graph, &self.belief, &self.frontiers, &CellBox::EMPTY, &ids);
+        if let Some(&end) = ids.last() {
+            self.utility.promise(end);
+        }
+        self.paths = ShortestPaths::compute(&self.graph, self.robot);
+        let paths = &self.paths;
+        self.utility.sweep_if_exhausted(&self.graph, |id| paths.reachable(id));
+        self.bridges += 1;
+        tracing::debug!(legs = ids.len(), "bridged to a frontier the lattice missed");
+        true
     }
 }
 

@@ -4,6 +4,7 @@
 use fare_agent::episode::{DoneReason, Episode};
 use fare_agent::planner::PlannerKind;
 use fare_agent::scenario::{ScenarioSpec, WorldSource};
+use fare_sim::Footprint;
 use std::path::{Path, PathBuf};
 
 fn small_house() -> PathBuf {
@@ -51,33 +52,97 @@ fn a_0_05_m_map_and_the_same_map_pooled_to_0_4_m_end_alike() {
 /// the lattice (ipa_office's rooms and ring, ucsd_6f's last rooms) are reached and seen.
 #[test]
 fn every_repository_map_ends_complete_with_greedy_and_fare() {
-    let maps = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../maps/real");
-    let mut names: Vec<_> = std::fs::read_dir(&maps)
-        .unwrap()
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.join("map.yaml").is_file())
-        .collect();
-    names.sort();
-    assert!(names.len() >= 6, "{names:?}");
-    let runs: Vec<_> = names
+    let runs: Vec<_> = repository_maps()
         .iter()
-        .flat_map(|dir| [PlannerKind::Greedy, PlannerKind::Fare].map(|p| (dir.join("map.yaml"), p)))
+        .flat_map(|dir| {
+            [PlannerKind::Greedy, PlannerKind::Fare]
+                .map(|p| (ScenarioSpec::new(WorldSource::MapFile(dir.clone())), p))
+        })
         .collect();
-    let results: Vec<_> = std::thread::scope(|s| {
+    for (spec, planner, end) in run_all(runs) {
+        assert_eq!(end.done, DoneReason::Complete, "{:?}: {planner} {end:?}", spec.world);
+    }
+}
+
+/// Every `maps/real/*/map.yaml`, sorted.
+fn repository_maps() -> Vec<PathBuf> {
+    let maps = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../maps/real");
+    let mut v: Vec<_> = std::fs::read_dir(&maps)
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path().join("map.yaml")))
+        .filter(|p| p.is_file())
+        .collect();
+    v.sort();
+    assert!(v.len() >= 6, "{v:?}");
+    v
+}
+
+/// How one episode ended.
+#[derive(Debug, Clone, Copy)]
+struct End {
+    done: DoneReason,
+    coverage: f64,
+    /// Bridges the world model added ([`fare_agent::graph::bridge`]).
+    bridges: u64,
+}
+
+/// Runs every (scenario, planner) episode on its own thread.
+fn run_all(runs: Vec<(ScenarioSpec, PlannerKind)>) -> Vec<(ScenarioSpec, PlannerKind, End)> {
+    std::thread::scope(|s| {
         let handles: Vec<_> = runs
-            .iter()
-            .map(|(map, planner)| {
+            .into_iter()
+            .map(|(spec, planner)| {
                 s.spawn(move || {
-                    let sc = ScenarioSpec::new(WorldSource::MapFile(map.clone())).build().unwrap();
+                    let sc = spec.build().unwrap();
                     let mut ep = Episode::new(sc.world, &sc.config, planner.build().unwrap());
                     let done = ep.run_planned(planner.uses_strategy(), |_| {}).unwrap();
-                    (map.clone(), *planner, done, ep.sim.coverage())
+                    let end =
+                        End { done, coverage: ep.sim.coverage(), bridges: ep.agent.model.bridges };
+                    (spec, planner, end)
                 })
             })
             .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
-    });
-    for (map, planner, done, coverage) in results {
-        assert_eq!(done, DoneReason::Complete, "{}: {planner} at {coverage:.3}", map.display());
+    })
+}
+
+/// From starts drawn at random among the cells the footprint reaches (two per map, a seed
+/// no tuning used), every map in the repository ends complete too.
+#[test]
+fn every_repository_map_ends_complete_from_random_starts() {
+    let mut runs = Vec::new();
+    for map in repository_maps() {
+        let map = WorldSource::MapFile(map);
+        let sc = ScenarioSpec::new(map.clone()).build().unwrap();
+        let body = Footprint::new(sc.config.sim.body.radius_m, sc.world.grid.spec.resolution_m);
+        for start in sc.world.random_starts(&body, 2, 20261225) {
+            let spec = ScenarioSpec { start: Some(start), ..ScenarioSpec::new(map.clone()) };
+            runs.push((spec, PlannerKind::Greedy));
+        }
+    }
+    assert_eq!(runs.len(), 2 * repository_maps().len());
+    for (spec, planner, end) in run_all(runs) {
+        assert_eq!(
+            end.done,
+            DoneReason::Complete,
+            "{:?} from {:?}: {planner} {end:?}",
+            spec.world,
+            spec.start
+        );
+    }
+}
+
+/// A corridor strewn with single-pixel specks (tests/data/specked_corridor): from its start
+/// the lattice alone reaches no viewpoint that sees a frontier after two decisions (2.3 % of
+/// the observable area); the bridges walk the body through the gaps, and the run completes.
+#[test]
+fn bridges_take_the_robot_through_gaps_the_lattice_misses() {
+    let map = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/specked_corridor/map.yaml");
+    let runs = [PlannerKind::Greedy, PlannerKind::Fare]
+        .map(|p| (ScenarioSpec::new(WorldSource::MapFile(map.clone())), p))
+        .to_vec();
+    for (_, planner, end) in run_all(runs) {
+        assert_eq!(end.done, DoneReason::Complete, "{planner}: {end:?}");
+        assert!(end.coverage >= 0.99 && end.bridges >= 1, "{planner}: {end:?}");
     }
 }

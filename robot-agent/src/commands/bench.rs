@@ -21,8 +21,8 @@ use crate::report::{RunSummary, draw_trajectory};
 use fare_agent::config::AgentConfig;
 use fare_agent::episode::DoneReason;
 use fare_agent::scenario::{Scenario, ScenarioSpec, WorldSource};
-use fare_sim::World;
 use fare_sim::mapfile::dungeon::DungeonOptions;
+use fare_sim::{Footprint, Point2, World};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -123,7 +123,10 @@ struct Job {
     world: WorldSource,
     /// The table row group: the world's name, or the maps folder's.
     group: String,
+    /// The seed of a generated world; the start's number with `--starts`; 0 otherwise.
     seed: u64,
+    /// A start drawn by `--starts`, overriding the map's own.
+    start: Option<Point2>,
     planner: LabPlanner,
 }
 
@@ -195,13 +198,16 @@ pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
     let results = run_jobs(args, protocol, &jobs, &worlds[0]);
     let (csv, summaries, curves) = results_csv(&jobs, results);
     write(&args.out.join("results.csv"), &csv)?;
+    if args.starts.is_some() {
+        write(&args.out.join("starts.csv"), &starts_csv(&jobs))?;
+    }
     write(&args.out.join("table.md"), &table(&jobs, &summaries, &planners, protocol, args))?;
     charts(&jobs, &curves, &planners, &args.out)?;
     Ok(summaries.into_iter().map(|(_, s)| s).collect())
 }
 
 /// The worlds (generated kinds on the first seed, or the maps) and every episode: each world
-/// × seed × planner, in that order.
+/// × seed (or start) × planner, in that order.
 fn plan(args: &BenchArgs, planners: &[LabPlanner]) -> Result<(Vec<WorldSource>, Vec<Job>)> {
     let seeds: Vec<u64> = if args.maps.is_some() {
         vec![0]
@@ -227,7 +233,15 @@ fn plan(args: &BenchArgs, planners: &[LabPlanner]) -> Result<(Vec<WorldSource>, 
     };
     let mut jobs = Vec::new();
     for w in &worlds {
-        for &seed in &seeds {
+        let starts: Vec<(u64, Option<Point2>)> = match args.starts {
+            Some(n) => random_starts(args, w, n)?
+                .into_iter()
+                .enumerate()
+                .map(|(k, p)| (k as u64, Some(p)))
+                .collect(),
+            None => seeds.iter().map(|&s| (s, None)).collect(),
+        };
+        for &(seed, start) in &starts {
             let world = match w {
                 WorldSource::Generated { kind, size, .. } => {
                     WorldSource::Generated { kind: *kind, size: *size, seed }
@@ -235,11 +249,33 @@ fn plan(args: &BenchArgs, planners: &[LabPlanner]) -> Result<(Vec<WorldSource>, 
                 map => map.clone(),
             };
             for &planner in planners {
-                jobs.push(Job { world: world.clone(), group: group_of(w), seed, planner });
+                jobs.push(Job { world: world.clone(), group: group_of(w), seed, start, planner });
             }
         }
     }
     Ok((worlds, jobs))
+}
+
+/// `n` starts on the map `world` ([`fare_sim::World::random_starts`] with the configured
+/// body), drawn from `--seed-base`.
+fn random_starts(args: &BenchArgs, world: &WorldSource, n: u32) -> Result<Vec<Point2>> {
+    let spec = ScenarioSpec { config: args.config.clone(), ..ScenarioSpec::new(world.clone()) };
+    let Scenario { world, config } = spec.build()?;
+    let footprint = Footprint::new(config.sim.body.radius_m, world.grid.spec.resolution_m);
+    Ok(world.random_starts(&footprint, n as usize, args.seed_base))
+}
+
+/// `starts.csv`: the start of every `--starts` episode, once per map and number.
+fn starts_csv(jobs: &[Job]) -> String {
+    let mut csv = String::from("world,seed,x_m,y_m\n");
+    let mut seen = Vec::new();
+    for j in jobs {
+        if let Some(p) = j.start.filter(|_| !seen.contains(&(&j.world, j.seed))) {
+            seen.push((&j.world, j.seed));
+            let _ = writeln!(csv, "{},{},{:.3},{:.3}", j.world, j.seed, p.x, p.y);
+        }
+    }
+    csv
 }
 
 /// Runs `jobs` on `--jobs` threads (one per core by default), with a progress bar; a result
@@ -276,7 +312,7 @@ fn results_csv(
     let mut summaries = Vec::new();
     let mut curves = Vec::new();
     let mut csv = String::from(
-        "world,seed,planner,distance_m,distance_px,retraced_m,retraced_share,time_s,steps,coverage,done_reason,decision_ms_mean,fallback_share,error\n",
+        "world,seed,planner,distance_m,distance_px,retraced_m,retraced_share,time_s,steps,coverage,done_reason,decision_ms_mean,decision_ms_p95,fallback_share,error\n",
     );
     for (job, r) in jobs.iter().zip(results) {
         match r {
@@ -287,7 +323,7 @@ fn results_csv(
                     .map_or(String::new(), |d| format!("{d:.1}"));
                 let _ = writeln!(
                     csv,
-                    "{},{},{},{:.3},{},{:.3},{:.4},{:.3},{},{:.6},{},{:.4},{:.4},",
+                    "{},{},{},{:.3},{},{:.3},{:.4},{:.3},{},{:.6},{},{:.4},{:.4},{:.4},",
                     job.world,
                     job.seed,
                     s.planner,
@@ -300,6 +336,7 @@ fn results_csv(
                     s.coverage,
                     s.done_reason.name(),
                     s.decision_ms_mean,
+                    s.decision_ms_p95,
                     s.guidance.fallback_steps as f64 / decisions
                 );
                 summaries.push((job.clone(), s));
@@ -308,7 +345,7 @@ fn results_csv(
                 curves.push(None);
                 let _ = writeln!(
                     csv,
-                    "{},{},{},,,,,,,,error,,,\"{}\"",
+                    "{},{},{},,,,,,,,error,,,,\"{}\"",
                     job.world,
                     job.seed,
                     job.planner,
@@ -337,14 +374,18 @@ fn episode(
     job: &Job,
     first_world: &WorldSource,
 ) -> Result<(RunSummary, Curve)> {
-    let spec = ScenarioSpec { config: args.config.clone(), ..ScenarioSpec::new(job.world.clone()) };
+    let spec = ScenarioSpec {
+        config: args.config.clone(),
+        start: job.start,
+        ..ScenarioSpec::new(job.world.clone())
+    };
     let Scenario { world, config: mut cfg } = spec.build()?;
     protocol.apply(&mut cfg, &world);
     let mut ep = job.planner.episode(world, &cfg, args.model.as_deref())?;
     let done = ep.run_planned(job.planner.uses_strategy(), |_| {})?;
     let summary = RunSummary::from_episode(&ep, job.seed, done, cfg.node_resolution_m);
     let first = match first_world {
-        WorldSource::MapFile(_) => job.world == *first_world,
+        WorldSource::MapFile(_) => job.world == *first_world && job.seed == 0,
         WorldSource::Generated { .. } => job.seed == args.seed_base,
     };
     if first {
@@ -439,7 +480,12 @@ fn table(
     let _ = writeln!(t, "# Exploration benchmark\n");
     let planner_list: Vec<&str> = planners.iter().map(|p| p.name()).collect();
     let what = match &args.maps {
-        Some(dir) => format!("--maps {}", dir.display()),
+        Some(dir) => match args.starts {
+            Some(n) => {
+                format!("--maps {} --starts {n} --seed-base {}", dir.display(), args.seed_base)
+            }
+            None => format!("--maps {}", dir.display()),
+        },
         None => format!(
             "--worlds {} --runs {} --seed-base {} --size {}",
             args.worlds.join(","),
@@ -600,6 +646,44 @@ mod tests {
         let planners = LabPlanner::ALL.to_vec();
         check_args(&a, &planners).unwrap();
         assert_eq!(plan(&a, &planners).unwrap().1[0].seed, u64::MAX);
+    }
+
+    /// `--starts N` runs every map from N starts the footprint reaches, the same N for every
+    /// planner, numbered by the seed column and listed in starts.csv; it needs `--maps`.
+    #[test]
+    fn random_starts_are_shared_by_the_planners_and_listed() {
+        let dir = tempfile::tempdir().unwrap();
+        let world = WorldSource::parse("indoor", fare_sim::generate::WorldSize::Small, 4)
+            .unwrap()
+            .build()
+            .unwrap();
+        let maps = dir.path().join("maps");
+        std::fs::create_dir(&maps).unwrap();
+        fare_sim::mapfile::ros::save(&world, &maps.join("indoor.yaml")).unwrap();
+        let m = maps.to_str().unwrap();
+        let a = args(&["--maps", m, "--starts", "3", "--planners", "greedy,nearest"]);
+        let (_, jobs) = plan(&a, &LabPlanner::ALL[..2]).unwrap();
+        assert_eq!(jobs.len(), 6);
+        for k in 0..3u64 {
+            let same: Vec<_> = jobs.iter().filter(|j| j.seed == k).collect();
+            assert_eq!(same.len(), 2);
+            assert!(same[0].start.is_some() && same[0].start == same[1].start, "{same:?}");
+        }
+        assert_ne!(jobs[0].start, jobs[2].start);
+        let csv = starts_csv(&jobs);
+        assert_eq!(csv.lines().count(), 4, "{csv}");
+        // Every start is a valid start of that map.
+        for j in &jobs {
+            ScenarioSpec {
+                start: j.start,
+                max_steps: Some(1),
+                ..ScenarioSpec::new(j.world.clone())
+            }
+            .build()
+            .unwrap();
+        }
+        let argv = ["robot-agent", "bench", "--starts", "3"];
+        assert!(Cli::try_parse_from(argv).is_err(), "--starts without --maps");
     }
 
     /// "× oracle" is the ratio of the mean distances in results.csv (every run

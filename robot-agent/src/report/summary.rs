@@ -75,6 +75,9 @@ pub struct RunSummary {
     pub graph_nodes: usize,
     /// Edges at the end.
     pub graph_edges: usize,
+    /// Viewpoints added where the lattice missed what the body could reach
+    /// ([`fare_agent::graph::bridge`]).
+    pub bridges: u64,
     /// Full community refreshes of the global graph during the run.
     pub global_refreshes: u32,
     /// Global nodes at the end.
@@ -141,6 +144,7 @@ impl RunSummary {
             map_size_m: spec.extent_m(),
             graph_nodes: ep.agent.model.graph.active_count(),
             graph_edges: ep.agent.model.graph.edge_count(),
+            bridges: ep.agent.model.bridges,
             global_refreshes: ep.agent.model.global.refreshes(),
             global_nodes: ep.agent.model.global.current().map_or(0, |g| g.nodes.len()),
             reasoner: "none".into(),

@@ -4,8 +4,10 @@
 //! edges to lattice neighbours in a 5 × 5 neighbourhood that cross only known free cells
 //! ([`edge_check`]). [`Utility`] counts, per node, the down-sampled frontiers within range and
 //! in line of sight (paper eq. 3). [`paths`] gives shortest paths from the robot. All of it is
-//! updated around the cells that changed, never rebuilt whole.
+//! updated around the cells that changed, never rebuilt whole. Where the lattice misses what
+//! the body can walk to, [`bridge`] adds viewpoints before an episode would end.
 
+pub mod bridge;
 pub mod edge_check;
 pub mod paths;
 pub mod utility;

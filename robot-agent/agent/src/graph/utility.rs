@@ -22,13 +22,22 @@ pub struct Utility {
     min_utility: u32,
     raw: Vec<u32>,
     visited: Vec<bool>,
+    /// Nodes worth at least 1 until visited ([`Utility::promise`]).
+    promised: Vec<bool>,
     sweeping: bool,
 }
 
 impl Utility {
     /// Empty utilities: `range_m` is the utility range, counts ≤ `min_utility` count as 0.
     pub fn new(range_m: f64, min_utility: u32) -> Self {
-        Self { range_m, min_utility, raw: Vec::new(), visited: Vec::new(), sweeping: false }
+        Self {
+            range_m,
+            min_utility,
+            raw: Vec::new(),
+            visited: Vec::new(),
+            promised: Vec::new(),
+            sweeping: false,
+        }
     }
 
     /// Utility range, metres.
@@ -37,11 +46,37 @@ impl Utility {
     }
 
     /// The utility a planner sees: 0 for visited nodes and for counts ≤ `min_utility` (unless
-    /// [sweeping](Self::sweep_if_exhausted)).
+    /// [sweeping](Self::sweep_if_exhausted)); at least 1 for a [promised](Self::promise) node
+    /// not yet visited.
     pub fn value(&self, id: NodeId) -> u32 {
         let raw = self.raw(id);
         let floor = if self.sweeping { 0 } else { self.min_utility };
-        if self.visited.get(id.index()).copied().unwrap_or(false) || raw <= floor { 0 } else { raw }
+        let i = id.index();
+        if self.visited.get(i).copied().unwrap_or(false) {
+            0
+        } else if self.promised.get(i).copied().unwrap_or(false) {
+            raw.max(1)
+        } else if raw <= floor {
+            0
+        } else {
+            raw
+        }
+    }
+
+    /// Makes `id` worth a visit (at least 1) until the robot stands on it, whatever it sees
+    /// from there: the end of a [bridge](super::bridge), placed to see a frontier cell the
+    /// down-sampled points may not show.
+    pub fn promise(&mut self, id: NodeId) {
+        self.grow(id.index() + 1);
+        self.promised[id.index()] = true;
+    }
+
+    /// Whether some active, unvisited node for which `reachable` holds is worth a visit now.
+    pub fn any_worth(&self, graph: &ViewpointGraph, reachable: impl Fn(NodeId) -> bool) -> bool {
+        (0..graph.nodes().len()).any(|i| {
+            let id = NodeId(i as u32);
+            graph.nodes()[i].active && self.value(id) > 0 && reachable(id)
+        })
     }
 
     /// Decides, for this decision, whether counts ≤ `min_utility` count: they do exactly when
@@ -53,11 +88,7 @@ impl Utility {
         reachable: impl Fn(NodeId) -> bool,
     ) -> bool {
         self.sweeping = false;
-        let worth = |i: usize| {
-            let id = NodeId(i as u32);
-            graph.nodes()[i].active && self.value(id) > 0 && reachable(id)
-        };
-        self.sweeping = !(0..graph.nodes().len()).any(worth);
+        self.sweeping = !self.any_worth(graph, reachable);
         self.sweeping
     }
 
@@ -86,6 +117,7 @@ impl Utility {
         if self.raw.len() < n {
             self.raw.resize(n, 0);
             self.visited.resize(n, false);
+            self.promised.resize(n, false);
         }
     }
 
