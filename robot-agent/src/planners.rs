@@ -28,9 +28,10 @@ pub enum LabPlanner {
 impl LabPlanner {
     /// All planners, in a fixed order (the order of tables and chart colours): the explorers,
     /// then the oracle.
-    pub const ALL: [LabPlanner; 10] = [
+    pub const ALL: [LabPlanner; 11] = [
         LabPlanner::Explorer(PlannerKind::Nearest),
         LabPlanner::Explorer(PlannerKind::Greedy),
+        LabPlanner::Explorer(PlannerKind::ExploreLite),
         LabPlanner::Explorer(PlannerKind::Guided),
         LabPlanner::Explorer(PlannerKind::Tare),
         LabPlanner::Explorer(PlannerKind::Dsvp),

@@ -201,7 +201,11 @@ pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
     if args.starts.is_some() {
         write(&args.out.join("starts.csv"), &starts_csv(&jobs))?;
     }
-    write(&args.out.join("table.md"), &table(&jobs, &summaries, &planners, protocol, args))?;
+    let mut text = table(&jobs, &summaries, &planners, protocol, args);
+    if planners.contains(&LabPlanner::Oracle) {
+        text += &gap_table(&jobs, &curves, &planners);
+    }
+    write(&args.out.join("table.md"), &text)?;
     charts(&jobs, &curves, &planners, &args.out)?;
     Ok(summaries.into_iter().map(|(_, s)| s).collect())
 }
@@ -398,8 +402,64 @@ fn episode(
     Ok((summary, curve))
 }
 
+/// The coverage levels of the where-the-gap-lives table.
+pub const GAP_LEVELS: [f64; 5] = [0.50, 0.75, 0.90, 0.95, 0.99];
+
+/// The distance at which `curve` first reaches `level` of coverage, metres.
+fn distance_to(curve: &Curve, level: f64) -> Option<f64> {
+    curve.iter().find(|(_, c)| *c >= level - 1e-9).map(|(d, _)| *d)
+}
+
+/// Where the gap lives: for each coverage level of [`GAP_LEVELS`], the distance a planner
+/// needed to reach it ÷ the oracle's on the same episodes (summed over the episodes where
+/// both reached it); the oracle's row gives its own mean distance in metres.
+fn gap_table(jobs: &[Job], curves: &[Option<Curve>], planners: &[LabPlanner]) -> String {
+    let mut t = String::from(
+        "\n## Where the gap lives\n\nDistance to reach each share of the observable area, ÷ the oracle's on the same episode (sums over the episodes where both reached it; the oracle's row: its mean distance, m).\n\n| world | planner |",
+    );
+    for l in GAP_LEVELS {
+        let _ = write!(t, " {:.0} % |", l * 100.0);
+    }
+    t += "\n|---|---|";
+    t += &"---|".repeat(GAP_LEVELS.len());
+    t += "\n";
+    let mut groups: Vec<&str> = jobs.iter().map(|j| j.group.as_str()).collect();
+    groups.dedup();
+    let curve_of = |world: &WorldSource, seed: u64, p: LabPlanner| {
+        jobs.iter()
+            .zip(curves)
+            .find(|(j, _)| j.world == *world && j.seed == seed && j.planner == p)
+            .and_then(|(_, c)| c.as_ref())
+    };
+    for g in groups {
+        let episodes: Vec<&Job> =
+            jobs.iter().filter(|j| j.group == g && j.planner == LabPlanner::Oracle).collect();
+        for &p in planners {
+            let _ = write!(t, "| {g} | {p} |");
+            for level in GAP_LEVELS {
+                let (mut mine, mut theirs, mut n) = (0.0, 0.0, 0);
+                for o in &episodes {
+                    let at = |p| curve_of(&o.world, o.seed, p).and_then(|c| distance_to(c, level));
+                    if let (Some(a), Some(b)) = (at(p), at(LabPlanner::Oracle)) {
+                        (mine, theirs, n) = (mine + a, theirs + b, n + 1);
+                    }
+                }
+                let cell = match (n, p) {
+                    (0, _) => " — |".to_string(),
+                    (_, LabPlanner::Oracle) => format!(" {:.0} m |", theirs / n as f64),
+                    _ if theirs > 0.0 => format!(" {:.2} |", mine / theirs),
+                    _ => " — |".to_string(),
+                };
+                t += &cell;
+            }
+            t += "\n";
+        }
+    }
+    t
+}
+
 /// Chart colours, told apart at a glance (after the Okabe–Ito and Tableau palettes).
-const PALETTE: [[u8; 3]; 8] = [
+const PALETTE: [[u8; 3]; 11] = [
     [31, 100, 200],
     [230, 120, 20],
     [30, 150, 60],
@@ -408,6 +468,9 @@ const PALETTE: [[u8; 3]; 8] = [
     [120, 80, 40],
     [220, 80, 170],
     [90, 90, 90],
+    [0, 160, 160],
+    [160, 150, 0],
+    [0, 0, 0],
 ];
 
 /// Line colour of a planner: its position in [`LabPlanner::ALL`] picks a palette entry, so

@@ -8,6 +8,9 @@
 //!
 //! - [`nearest`]: go to the nearest frontier node (Yamauchi 1997);
 //! - [`greedy`]: go to the node with the best utility per metre of path;
+//! - [`explore_lite`]: explore_lite's frontier rule with its shipped parameters (the
+//!   explorer most ROS users run): the cheapest frontier by distance and size, goals that
+//!   make no progress blacklisted;
 //! - [`guided`]: follow the reasoner's global path, fall back to `greedy`;
 //! - [`tare`]: a TARE-like hierarchy (Cao et al. 2021): a set cover of the local frontier by
 //!   viewpoints, toured by path length inside a horizon, and a global tour of coarse
@@ -27,6 +30,7 @@
 //! (which frontier points a position sees).
 
 pub mod dsvp;
+pub mod explore_lite;
 pub mod greedy;
 pub mod guided;
 pub mod loop_guard;
@@ -91,6 +95,8 @@ pub enum PlannerKind {
     Nearest,
     /// The best utility per metre of path (`greedy::GreedyUtility`).
     Greedy,
+    /// explore_lite's frontier rule and defaults (`explore_lite::ExploreLite`).
+    ExploreLite,
     /// The frontier choice weighted by the reasoner's strategy and target
     /// (`guided::GuidedPlanner`).
     Guided,
@@ -120,9 +126,10 @@ pub struct PlannerParams {
 
 impl PlannerKind {
     /// All planners, in a fixed order (the order of tables and chart colours).
-    pub const ALL: [PlannerKind; 9] = [
+    pub const ALL: [PlannerKind; 10] = [
         PlannerKind::Nearest,
         PlannerKind::Greedy,
+        PlannerKind::ExploreLite,
         PlannerKind::Guided,
         PlannerKind::Tare,
         PlannerKind::Dsvp,
@@ -137,6 +144,7 @@ impl PlannerKind {
         match self {
             PlannerKind::Nearest => "nearest",
             PlannerKind::Greedy => "greedy",
+            PlannerKind::ExploreLite => "explore-lite",
             PlannerKind::Guided => "guided",
             PlannerKind::Tare => "tare",
             PlannerKind::Dsvp => "dsvp",
@@ -187,6 +195,7 @@ impl PlannerKind {
         Ok(match self {
             PlannerKind::Nearest => Box::new(nearest::NearestFrontier),
             PlannerKind::Greedy => Box::new(greedy::GreedyUtility),
+            PlannerKind::ExploreLite => Box::new(explore_lite::ExploreLite::default()),
             PlannerKind::Guided => Box::new(guided::GuidedPlanner::default()),
             PlannerKind::Tare => Box::new(tare::TareLike::new(params.tare)),
             PlannerKind::Dsvp => Box::new(dsvp::DsvpLike::new(params.dsvp)),
