@@ -118,8 +118,11 @@ pub struct SensorSection {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EpisodeSection {
-    /// Decision cap.
+    /// Decision cap, at least.
     pub max_steps: u32,
+    /// Decisions allowed per square metre of the map's free area, when that is more than
+    /// `max_steps`.
+    pub max_steps_per_m2: f64,
     /// Speed for time, m/s.
     pub speed_mps: f64,
     /// Scan spacing while moving, metres.
@@ -150,8 +153,11 @@ pub struct AgentConfig {
     /// The robot's body (footprint, sensor) and the simulator's motion (speed, scan
     /// spacing).
     pub sim: SimConfig,
-    /// Decision cap.
+    /// Decision cap: a failure guard, not a budget ([`AgentConfig::cap_for`] raises it for a
+    /// large map).
     pub max_steps: u32,
+    /// Decisions allowed per m² of free area (`episode.max_steps_per_m2`).
+    pub max_steps_per_m2: f64,
     /// Coverage that ends an episode as complete, 0–1.
     pub complete_coverage: f64,
     /// Parameters of the planners that have any.
@@ -264,6 +270,13 @@ impl ConfigFile {
             "between 1 and 1000000",
             f64::from(e.max_steps),
         )?;
+        c.within(
+            e.max_steps_per_m2,
+            0.0,
+            100.0,
+            "episode.max_steps_per_m2",
+            "between 0 and 100 decisions per square metre",
+        )?;
         c.within(e.speed_mps, 0.01, 100.0, "episode.speed_mps", "between 0.01 and 100 m/s")?;
         let spacing = e.scan_spacing_m;
         c.within(spacing, 0.05, 100.0, "episode.scan_spacing_m", "between 0.05 and 100 metres")?;
@@ -333,6 +346,7 @@ impl ConfigFile {
                 scan_spacing_m: e.scan_spacing_m,
             },
             max_steps: e.max_steps,
+            max_steps_per_m2: e.max_steps_per_m2,
             complete_coverage: e.complete_coverage,
             planner: self.planner,
         }
@@ -345,6 +359,14 @@ fn parse_table(text: &str, source_name: &str) -> Result<toml::Table> {
 }
 
 impl AgentConfig {
+    /// The decision cap for a map with `free_m2` of free area: `max_steps`, or
+    /// `max_steps_per_m2` per square metre when that is more (a campus is not cut off where a
+    /// building would be done; the cap stays a failure when hit).
+    pub fn cap_for(&self, free_m2: f64) -> u32 {
+        let by_area = (self.max_steps_per_m2 * free_m2.max(0.0)).ceil().min(f64::from(u32::MAX));
+        self.max_steps.max(by_area as u32)
+    }
+
     /// The embedded default for `base`.
     pub fn embedded(base: ConfigBase) -> Result<Self> {
         Self::load(base, None)
@@ -387,6 +409,18 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_decision_cap_grows_with_the_free_area_beyond_max_steps() {
+        let c = AgentConfig::embedded(ConfigBase::Indoor).unwrap();
+        assert_eq!((c.max_steps, c.max_steps_per_m2), (4000, 0.5));
+        // An 80 x 60 m building keeps the floor; a 400 x 300 m campus does not.
+        assert_eq!(c.cap_for(80.0 * 60.0), 4000);
+        assert_eq!(c.cap_for(400.0 * 300.0), 60_000);
+        assert_eq!(c.cap_for(-1.0), 4000);
+        let none = AgentConfig { max_steps_per_m2: 0.0, ..c };
+        assert_eq!(none.cap_for(1e9), 4000);
+    }
+
+    #[test]
     fn embedded_defaults_are_valid() {
         for b in [ConfigBase::Indoor, ConfigBase::Forest, ConfigBase::Warehouse, ConfigBase::Map] {
             let c = AgentConfig::embedded(b).unwrap();
@@ -417,6 +451,7 @@ mod tests {
             ("[episode]\nscan_spacing_m = inf\n", "episode.scan_spacing_m must be"),
             ("[episode]\nmax_steps = 0\n", "episode.max_steps must be between 1"),
             ("[episode]\nmax_steps = -1\n", "episode.max_steps is not valid"),
+            ("[episode]\nmax_steps_per_m2 = -0.5\n", "episode.max_steps_per_m2 must be between 0"),
             ("[episode]\ncomplete_coverage = nan\n", "episode.complete_coverage"),
             ("[communities]\nrefresh_growth = 1e300\n", "communities.refresh_growth must be"),
             ("[communities]\ntop_k = 1.5\n", "communities.top_k is not valid"),

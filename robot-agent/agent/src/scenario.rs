@@ -148,9 +148,10 @@ impl ScenarioSpec {
             start: self.start,
         };
         let world = self.world.build_with(&opts)?;
-        if let Some(n) = self.max_steps {
-            config.max_steps = n.max(1);
-        }
+        config.max_steps = match self.max_steps {
+            Some(n) => n.max(1),
+            None => config.cap_for(world.grid.free_count() as f64 * world.grid.spec.cell_area_m2()),
+        };
         Ok(Scenario { world, config })
     }
 }
@@ -216,6 +217,18 @@ mod tests {
         let mut ep = crate::episode::Episode::new(s.world, &s.config, planner);
         ep.run(|_| {}).unwrap();
         ep
+    }
+
+    #[test]
+    fn the_decision_cap_follows_the_size_of_the_world_unless_one_is_asked_for() {
+        let cap = |size: WorldSize, max_steps: Option<u32>| {
+            let world = WorldSource::Generated { kind: WorldKind::Forest, size, seed: 1 };
+            ScenarioSpec { max_steps, ..ScenarioSpec::new(world) }.build().unwrap().config.max_steps
+        };
+        assert_eq!(cap(WorldSize::Medium, None), 4000);
+        let campus = cap(WorldSize::Custom { width_m: 400.0, height_m: 300.0 }, None);
+        assert!((40_000..=60_000).contains(&campus), "{campus}");
+        assert_eq!(cap(WorldSize::Custom { width_m: 400.0, height_m: 300.0 }, Some(10)), 10);
     }
 
     #[test]

@@ -171,10 +171,8 @@ impl ExploreLite {
     /// A new plan: the node nearest the cheapest frontier's centroid not on the blacklist;
     /// frontiers the robot cannot get nearer to go on it.
     fn plan(&mut self, view: &PlanView<'_>) -> Option<NodeId> {
-        let mut fs: Vec<Frontier> = frontiers(view)
-            .into_iter()
-            .filter(|f| f.size_m >= Self::MIN_FRONTIER_SIZE_M)
-            .collect();
+        let mut fs: Vec<Frontier> =
+            frontiers(view).into_iter().filter(|f| f.size_m >= Self::MIN_FRONTIER_SIZE_M).collect();
         // Cheapest first; the search order breaks ties, as explore_lite's stable sort does.
         fs.sort_by(|a, b| Self::cost(a).total_cmp(&Self::cost(b)));
         for f in fs {
@@ -224,11 +222,8 @@ mod tests {
 
     #[test]
     fn cost_weighs_a_metre_of_frontier_as_6_7_metres_of_distance() {
-        let f = |d: f64, s: f64| Frontier {
-            centroid: Point2::default(),
-            min_distance_m: d,
-            size_m: s,
-        };
+        let f =
+            |d: f64, s: f64| Frontier { centroid: Point2::default(), min_distance_m: d, size_m: s };
         // 3.0 · 0.05 · d − 1.0 · (s / 0.05) · 0.05 = 0.15 d − s.
         assert!((ExploreLite::cost(&f(10.0, 2.0)) - (1.5 - 2.0)).abs() < 1e-12);
         let tie = 1.0 / (ExploreLite::POTENTIAL_SCALE * ExploreLite::COSTMAP_RESOLUTION_M);
