@@ -1,8 +1,10 @@
 //! One decision cycle (scan integration → frontiers → graph → utility → paths → global
-//! graph → planner),
-//! measured midway through an exploration (50 % explored) of indoor worlds of three sizes.
+//! graph → planner), measured midway through an exploration (50 % explored) of generated
+//! indoor and forest worlds of 80 × 60, 130 × 100, 260 × 200 and 400 × 300 m: how the cost
+//! of a decision grows with the map.
 //!
-//! `cargo bench -p fare-agent --bench decision`
+//! `cargo bench -p fare-agent --bench decision` (`-- decision_cycle/forest` for one kind;
+//! the 400 × 300 m worlds take a few minutes to explore halfway before they are measured).
 //!
 //! The agent is cloned outside the timed section, so each sample is exactly one `decide` on
 //! the scans of the last move.
@@ -14,10 +16,12 @@ use fare_agent::planner::PlannerKind;
 use fare_sim::generate::{WorldKind, WorldSize, generate};
 use std::hint::black_box;
 
-/// Runs greedy exploration until half the reachable area is known.
-fn midway(size: WorldSize) -> Episode {
-    let cfg = AgentConfig::embedded(ConfigBase::Indoor).expect("embedded config");
-    let world = generate(WorldKind::Indoor, size, 1).expect("world");
+/// Runs greedy exploration of the `kind` world of `size` (seed 1) until half the reachable
+/// area is known.
+fn midway(kind: WorldKind, size: WorldSize) -> Episode {
+    let world = generate(kind, size, 1).expect("world");
+    let base = ConfigBase::for_world(world.kind);
+    let cfg = AgentConfig::embedded(base).expect("embedded config");
     let mut ep = Episode::new(world, &cfg, PlannerKind::Greedy.build().unwrap());
     while ep.sim.coverage() < 0.5 {
         if ep.step().expect("step").is_some() {
@@ -29,39 +33,40 @@ fn midway(size: WorldSize) -> Episode {
 
 fn decision_cycle(c: &mut Criterion) {
     let mut group = c.benchmark_group("decision_cycle");
-    for (name, size) in [
-        ("indoor_40x30", WorldSize::Small),
-        ("indoor_80x60", WorldSize::Medium),
-        ("indoor_130x100", WorldSize::Large),
-    ] {
-        let ep = midway(size);
-        eprintln!(
-            "{name}: {} active nodes, {} edges, {} frontier cells, {} pending scans at {:.0}% explored",
-            ep.agent.model.graph.active_count(),
-            ep.agent.model.graph.edge_count(),
-            ep.agent.model.frontiers.cell_count(),
-            ep.pending_scans().len(),
-            ep.sim.coverage() * 100.0
-        );
-        let scans = ep.pending_scans().to_vec();
-        // One untimed run of the measured decision, by stage: a snapshot that lands on a
-        // global refresh (Louvain) costs far more than an ordinary decision.
-        let t = ep.agent.clone().decide(&scans, std::time::Duration::ZERO).timings;
-        eprintln!(
-            "{name}: stages (ms) mapping {:.2}, graph {:.2}, utility {:.2}, paths {:.2}, communities {:.2}, planning {:.2}",
-            t.mapping_ms, t.graph_ms, t.utility_ms, t.paths_ms, t.communities_ms, t.planning_ms
-        );
-        group.bench_function(name, |b| {
-            // The agent is returned so that dropping it happens outside the timed section.
-            b.iter_batched(
-                || ep.agent.clone(),
-                |mut agent| {
-                    let d = agent.decide(&scans, std::time::Duration::ZERO);
-                    (agent, black_box(d))
-                },
-                BatchSize::LargeInput,
-            )
-        });
+    let sizes = [(80.0, 60.0), (130.0, 100.0), (260.0, 200.0), (400.0, 300.0)];
+    for kind in [WorldKind::Indoor, WorldKind::Forest] {
+        for (w, h) in sizes {
+            let size = WorldSize::Custom { width_m: w, height_m: h };
+            let name = format!("{}_{w}x{h}", kind.name());
+            let ep = midway(kind, size);
+            eprintln!(
+                "{name}: {} active nodes, {} edges, {} frontier cells, {} pending scans at {:.0}% explored",
+                ep.agent.model.graph.active_count(),
+                ep.agent.model.graph.edge_count(),
+                ep.agent.model.frontiers.cell_count(),
+                ep.pending_scans().len(),
+                ep.sim.coverage() * 100.0
+            );
+            let scans = ep.pending_scans().to_vec();
+            // One untimed run of the measured decision, by stage: a snapshot that lands on a
+            // global refresh (Louvain) costs far more than an ordinary decision.
+            let t = ep.agent.clone().decide(&scans, std::time::Duration::ZERO).timings;
+            eprintln!(
+                "{name}: stages (ms) mapping {:.2}, graph {:.2}, utility {:.2}, paths {:.2}, communities {:.2}, planning {:.2}",
+                t.mapping_ms, t.graph_ms, t.utility_ms, t.paths_ms, t.communities_ms, t.planning_ms
+            );
+            group.bench_function(&name, |b| {
+                // The agent is returned so that dropping it happens outside the timed section.
+                b.iter_batched(
+                    || ep.agent.clone(),
+                    |mut agent| {
+                        let d = agent.decide(&scans, std::time::Duration::ZERO);
+                        (agent, black_box(d))
+                    },
+                    BatchSize::LargeInput,
+                )
+            });
+        }
     }
     group.finish();
 }
@@ -70,7 +75,7 @@ fn decision_cycle(c: &mut Criterion) {
 /// costs) on the 130 m × 100 m indoor world midway; per decision it is amortised over the
 /// refresh interval (see `global_refreshes` / `steps` in an explore run's metrics.json).
 fn global_refresh(c: &mut Criterion) {
-    let mut ep = midway(WorldSize::Large);
+    let mut ep = midway(WorldKind::Indoor, WorldSize::Large);
     let scans = ep.pending_scans().to_vec();
     ep.agent.decide(&scans, std::time::Duration::ZERO);
     eprintln!("global_refresh: G_t of {} viewpoints", ep.agent.model.paths.reachable_count());

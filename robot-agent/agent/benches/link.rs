@@ -1,7 +1,7 @@
 //! The edge/cloud link: encoded message sizes on each world, and the round trip graph → path
 //! through a reasoner service on another Zenoh session over loopback TCP.
 //!
-//! `cargo bench -p fare-agent --bench link`
+//! `cargo bench -p fare-agent --features embedded-reasoner --bench link`
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use fare_agent::config::AgentConfig;

@@ -749,6 +749,48 @@ mod tests {
         assert!(Cli::try_parse_from(argv).is_err(), "--starts without --maps");
     }
 
+    /// The gap table sums, per level, the distances at which each run first reached it,
+    /// over the episodes where both the planner and the oracle did.
+    #[test]
+    fn the_gap_table_is_the_ratio_of_the_distances_to_each_level() {
+        let world = |seed| WorldSource::Generated {
+            kind: fare_sim::generate::WorldKind::Forest,
+            size: fare_sim::generate::WorldSize::Small,
+            seed,
+        };
+        let job = |seed, planner| Job {
+            world: world(seed),
+            group: "forest".into(),
+            seed,
+            start: None,
+            planner,
+        };
+        let greedy = LabPlanner::ALL[1];
+        let jobs = vec![
+            job(1, greedy),
+            job(1, LabPlanner::Oracle),
+            job(2, greedy),
+            job(2, LabPlanner::Oracle),
+        ];
+        let c = |pts: &[(f64, f64)]| Some(pts.to_vec());
+        let curves = vec![
+            c(&[(10.0, 0.5), (30.0, 0.8), (60.0, 0.99)]),
+            c(&[(20.0, 0.6), (25.0, 0.99)]),
+            c(&[(40.0, 0.5), (50.0, 0.9)]), // never reached 95 %
+            None,                           // the oracle's second run failed
+        ];
+        assert_eq!(distance_to(curves[0].as_ref().unwrap(), 0.75), Some(30.0));
+        assert_eq!(distance_to(curves[0].as_ref().unwrap(), 0.995), None);
+        let t = gap_table(&jobs, &curves, &[greedy, LabPlanner::Oracle]);
+        let cells = |p: &str| -> Vec<String> {
+            let l = t.lines().find(|l| l.starts_with(&format!("| forest | {p} |"))).unwrap();
+            l.split('|').skip(3).map(|c| c.trim().to_string()).filter(|c| !c.is_empty()).collect()
+        };
+        // Only seed 1 pairs: 10/20, 30/25, 60/25 at 90, 95 and 99 %.
+        assert_eq!(cells("greedy"), ["0.50", "1.20", "2.40", "2.40", "2.40"]);
+        assert_eq!(cells("oracle"), ["20 m", "25 m", "25 m", "25 m", "25 m"]);
+    }
+
     /// "× oracle" is the ratio of the mean distances in results.csv (every run
     /// succeeds here, so the same episodes are the table's), and the oracle's own row is 1.
     #[test]
@@ -789,6 +831,25 @@ mod tests {
         let cell = |planner: &str| rows.iter().find(|r| r[2] == planner).unwrap()[col];
         assert_eq!(cell("greedy"), format!("{:.2}", g / o));
         assert_eq!(cell("oracle"), "1.00");
+        // Where the gap lives: the oracle's row in metres, greedy's ratios at each level are
+        // the ratio of the distances at which each run first reached it.
+        let gap = &table[table.find("## Where the gap lives").expect("a gap table")..];
+        let row = |planner: &str| -> Vec<String> {
+            let line = gap.lines().find(|l| l.starts_with(&format!("| forest | {planner} |")));
+            line.unwrap()
+                .split('|')
+                .skip(3)
+                .map(|c| c.trim().to_string())
+                .filter(|c| !c.is_empty())
+                .collect()
+        };
+        let (gr, or) = (row("greedy"), row("oracle"));
+        assert_eq!((gr.len(), or.len()), (GAP_LEVELS.len(), GAP_LEVELS.len()), "{gap}");
+        assert!(or.iter().all(|c| c.ends_with(" m")), "{or:?}");
+        for (k, level) in GAP_LEVELS.iter().enumerate() {
+            let ratio: f64 = gr[k].parse().unwrap_or_else(|_| panic!("{level}: {}", gr[k]));
+            assert!(ratio > 0.2 && ratio < 5.0, "{level}: {ratio}");
+        }
         // Without the oracle there is no column.
         let out2 = dir.path().join("c");
         run(&forests("1", "greedy", &out2)).unwrap();
