@@ -66,7 +66,9 @@ fn bench_writes_every_episode_and_a_table() {
 fn failed_episodes_stay_in_the_results() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    std::fs::write(d.join("short.toml"), "[episode]\nmax_steps = 4\n").unwrap();
+    // A cap of exactly 4: the cap grows with the free area unless max_steps_per_m2 is 0.
+    std::fs::write(d.join("short.toml"), "[episode]\nmax_steps = 4\nmax_steps_per_m2 = 0\n")
+        .unwrap();
     let run = robot_agent(
         &[
             "bench",
@@ -120,6 +122,7 @@ fn the_default_planners_are_every_planner() {
     let planners = [
         "nearest",
         "greedy",
+        "explore-lite",
         "guided",
         "tare",
         "dsvp",
