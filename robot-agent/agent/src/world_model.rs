@@ -31,6 +31,8 @@ pub struct WorldModel {
     pub follower: Option<MapFollower>,
     /// Bridges added so far ([`WorldModel::bridge_if_exhausted`]).
     pub bridges: u64,
+    /// Each bridge's aimed frontier cell and its end node.
+    bridge_aims: Vec<(fare_sim::CellIndex, NodeId)>,
     robot: NodeId,
 }
 
@@ -93,6 +95,7 @@ impl WorldModel {
             global,
             follower: None,
             bridges: 0,
+            bridge_aims: Vec::new(),
             robot,
         }
     }
@@ -181,6 +184,9 @@ impl WorldModel {
         self.belief = self.belief.regridded(spec, shift);
         self.frontiers = self.frontiers.rebuilt(&self.belief);
         self.graph.regrid(spec, shift);
+        for (aim, _) in &mut self.bridge_aims {
+            *aim = fare_sim::CellIndex::new(aim.x + shift.0, aim.y + shift.1);
+        }
         if let Some(f) = &mut self.follower {
             f.grew();
         }
@@ -194,24 +200,46 @@ impl WorldModel {
 
     /// When no reachable viewpoint is worth a visit (after the last decision's paths and
     /// sweep), adds a [`bridge`] to the nearest cell the body can walk to that sees a frontier
-    /// cell — not one where the robot stood or a goal was given up — and recomputes utility,
-    /// paths and the sweep. Returns whether it added one.
+    /// cell — keeping off viewpoints given up, not ending where the robot stood, not aiming
+    /// again at a frontier cell an earlier bridge's end was stood on without clearing — and
+    /// recomputes utility, paths and the sweep. A bridge end whose frontier cell was cleared
+    /// on the way is no longer promised a visit. Returns whether it added a bridge.
     pub fn bridge_if_exhausted(&mut self) -> bool {
+        for &(aim, end) in &self.bridge_aims {
+            if !self.frontiers.is_frontier_cell(aim) {
+                self.utility.unpromise(end);
+            }
+        }
         if self.utility.any_worth(&self.graph, |id| self.paths.reachable(id)) {
             return false;
         }
         let from = self.graph.node(self.robot).cell;
-        let done: std::collections::HashSet<fare_sim::CellIndex> = (0..self.graph.nodes().len())
-            .map(|i| NodeId(i as u32))
-            .filter(|&id| self.utility.is_visited(id) || self.graph.is_closed(id))
-            .map(|id| self.graph.node(id).cell)
+        let cells_of =
+            |keep: &dyn Fn(NodeId) -> bool| -> std::collections::HashSet<fare_sim::CellIndex> {
+                (0..self.graph.nodes().len() as u32)
+                    .map(NodeId)
+                    .filter(|&id| keep(id))
+                    .map(|id| self.graph.node(id).cell)
+                    .collect()
+            };
+        let closed = cells_of(&|id| self.graph.is_closed(id));
+        let stood = cells_of(&|id| self.utility.is_visited(id));
+        let spent: std::collections::HashSet<fare_sim::CellIndex> = self
+            .bridge_aims
+            .iter()
+            .filter(|(_, end)| self.utility.is_visited(*end))
+            .map(|(aim, _)| *aim)
             .collect();
+        let avoid = bridge::Avoid {
+            blocked: &|c| closed.contains(&c),
+            stood: &|c| stood.contains(&c),
+            spent: &|c| spent.contains(&c),
+        };
         let max_leg = 2 * self.graph.stride() - 1;
-        let Some(ends) =
-            bridge::find(&self.belief, &self.frontiers, from, max_leg, |c| done.contains(&c))
-        else {
+        let Some(b) = bridge::find(&self.belief, &self.frontiers, from, max_leg, &avoid) else {
             return false;
         };
+        let ends = b.ends;
         let mut bbox = CellBox::EMPTY;
         bbox.include(from);
         let mut ids = Vec::with_capacity(ends.len());
@@ -228,6 +256,7 @@ impl WorldModel {
         self.utility.update(&self.graph, &self.belief, &self.frontiers, &CellBox::EMPTY, &ids);
         if let Some(&end) = ids.last() {
             self.utility.promise(end);
+            self.bridge_aims.push((b.aim, end));
         }
         self.paths = ShortestPaths::compute(&self.graph, self.robot);
         let paths = &self.paths;

@@ -9,7 +9,8 @@
 //! does, the small counts count ([`Utility::sweep_if_exhausted`]): from the robot's side a
 //! door that pools to one cell shows one or two frontier points, just like a wall cell no beam
 //! has hit yet, so rather than stop beside a room it has not seen, the robot visits what is
-//! left, smallest views last, and stops only when no reachable node sees a frontier point.
+//! left, smallest views last; once no reachable node sees a frontier point, the world model
+//! may still add a [bridge](super::bridge) whose end is [promised](Utility::promise) a visit.
 
 use super::edge_check::segment_is_free;
 use super::viewpoint_graph::{NodeId, ViewpointGraph};
@@ -71,6 +72,13 @@ impl Utility {
         self.promised[id.index()] = true;
     }
 
+    /// Takes a [promise](Self::promise) back (its frontier cell was cleared).
+    pub fn unpromise(&mut self, id: NodeId) {
+        if let Some(p) = self.promised.get_mut(id.index()) {
+            *p = false;
+        }
+    }
+
     /// Whether some active, unvisited node for which `reachable` holds is worth a visit now.
     pub fn any_worth(&self, graph: &ViewpointGraph, reachable: impl Fn(NodeId) -> bool) -> bool {
         (0..graph.nodes().len()).any(|i| {
@@ -80,7 +88,8 @@ impl Utility {
     }
 
     /// Decides, for this decision, whether counts ≤ `min_utility` count: they do exactly when
-    /// no unvisited node for which `reachable` holds sees more than `min_utility` points.
+    /// no unvisited node for which `reachable` holds is worth a visit by the usual rule (more
+    /// than `min_utility` points, or a promise).
     /// Returns whether it is sweeping.
     pub fn sweep_if_exhausted(
         &mut self,

@@ -173,7 +173,8 @@ impl ExploreLite {
     fn plan(&mut self, view: &PlanView<'_>) -> Option<NodeId> {
         let mut fs: Vec<Frontier> =
             frontiers(view).into_iter().filter(|f| f.size_m >= Self::MIN_FRONTIER_SIZE_M).collect();
-        // Cheapest first; the search order breaks ties, as explore_lite's stable sort does.
+        // Cheapest first; ties keep the search order (explore_lite's std::sort leaves them in
+        // no set order).
         fs.sort_by(|a, b| Self::cost(a).total_cmp(&Self::cost(b)));
         for f in fs {
             if self.on_blacklist(f.centroid) {
