@@ -173,16 +173,18 @@ impl Agent {
         let t0 = Instant::now();
         let robot = m.robot();
         m.utility.mark_visited(robot);
-        let whole = CellBox::covering(m.belief.spec());
-        let recount = if recount_all { &whole } else { &changes.bbox };
-        m.utility.update(&m.graph, &m.belief, &m.frontiers, recount, &created);
+        let recount = if recount_all { CellBox::covering(m.belief.spec()) } else { changes.bbox };
+        m.utility.update(&m.graph, &m.belief, &m.frontiers, &recount, &created);
         t.utility_ms = ms_since(t0);
 
         let t0 = Instant::now();
         m.paths = ShortestPaths::compute(&m.graph, robot);
+        m.drop_stale_promises();
         let paths = &m.paths;
-        m.utility.sweep_if_exhausted(&m.graph, |id| paths.reachable(id));
-        m.bridge_if_exhausted();
+        // Only a sweeping decision can have nothing left worth a visit.
+        if m.utility.sweep_if_exhausted(&m.graph, |id| paths.reachable(id)) {
+            m.bridge_if_exhausted();
+        }
         t.paths_ms = ms_since(t0);
 
         let t0 = Instant::now();

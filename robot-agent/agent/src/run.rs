@@ -296,7 +296,7 @@ pub fn run(spec: &RunSpec, stop: &StopFlag) -> Result<RunReport> {
         planning_cell_m: agent.model.belief.spec().resolution_m,
         map: agent.model.follower.as_ref().map(|f| f.counters()).unwrap_or_default(),
         goals: watch.counters,
-        bridges: agent.model.bridges,
+        bridges: agent.model.bridges(),
     })
 }
 

@@ -29,9 +29,8 @@ pub struct WorldModel {
     pub global: GlobalGraphState,
     /// How SLAM grids are followed, once the robot sends them (`None` in the simulator).
     pub follower: Option<MapFollower>,
-    /// Bridges added so far ([`WorldModel::bridge_if_exhausted`]).
-    pub bridges: u64,
-    /// Each bridge's aimed frontier cell and its end node.
+    /// Each bridge added so far ([`WorldModel::bridge_if_exhausted`]): its aimed frontier
+    /// cell and its end node.
     bridge_aims: Vec<(fare_sim::CellIndex, NodeId)>,
     robot: NodeId,
 }
@@ -94,7 +93,6 @@ impl WorldModel {
             paths: ShortestPaths::default(),
             global,
             follower: None,
-            bridges: 0,
             bridge_aims: Vec::new(),
             robot,
         }
@@ -198,18 +196,28 @@ impl WorldModel {
         self.global.refresh(&self.graph, &self.utility, &self.paths, self.robot);
     }
 
-    /// When no reachable viewpoint is worth a visit (after the last decision's paths and
-    /// sweep), adds a [`bridge`] to the nearest cell the body can walk to that sees a frontier
-    /// cell — keeping off viewpoints given up, not ending where the robot stood, not aiming
-    /// again at a frontier cell an earlier bridge's end was stood on without clearing — and
-    /// recomputes utility, paths and the sweep. A bridge end whose frontier cell was cleared
-    /// on the way is no longer promised a visit. Returns whether it added a bridge.
-    pub fn bridge_if_exhausted(&mut self) -> bool {
+    /// Bridges added so far ([`WorldModel::bridge_if_exhausted`]).
+    pub fn bridges(&self) -> u64 {
+        self.bridge_aims.len() as u64
+    }
+
+    /// Takes back the promise of every bridge end whose frontier cell is no longer frontier
+    /// (cleared on the way): before the sweep, so that a stale promise neither counts as worth
+    /// a visit nor keeps the small views from counting.
+    pub fn drop_stale_promises(&mut self) {
         for &(aim, end) in &self.bridge_aims {
             if !self.frontiers.is_frontier_cell(aim) {
                 self.utility.unpromise(end);
             }
         }
+    }
+
+    /// When no reachable viewpoint is worth a visit (after the last decision's paths and
+    /// sweep), adds a [`bridge`] to the nearest cell the body can walk to that sees a frontier
+    /// cell — keeping off viewpoints given up, not ending where the robot stood, not aiming
+    /// again at a frontier cell an earlier bridge's end was stood on without clearing — and
+    /// recomputes utility, paths and the sweep. Returns whether it added a bridge.
+    pub fn bridge_if_exhausted(&mut self) -> bool {
         if self.utility.any_worth(&self.graph, |id| self.paths.reachable(id)) {
             return false;
         }
@@ -261,7 +269,6 @@ impl WorldModel {
         self.paths = ShortestPaths::compute(&self.graph, self.robot);
         let paths = &self.paths;
         self.utility.sweep_if_exhausted(&self.graph, |id| paths.reachable(id));
-        self.bridges += 1;
         tracing::debug!(legs = ids.len(), "bridged to a frontier the lattice missed");
         true
     }

@@ -96,8 +96,11 @@ fn run_all(runs: Vec<(ScenarioSpec, PlannerKind)>) -> Vec<(ScenarioSpec, Planner
                     let sc = spec.build().unwrap();
                     let mut ep = Episode::new(sc.world, &sc.config, planner.build().unwrap());
                     let done = ep.run_planned(planner.uses_strategy(), |_| {}).unwrap();
-                    let end =
-                        End { done, coverage: ep.sim.coverage(), bridges: ep.agent.model.bridges };
+                    let end = End {
+                        done,
+                        coverage: ep.sim.coverage(),
+                        bridges: ep.agent.model.bridges(),
+                    };
                     (spec, planner, end)
                 })
             })

@@ -436,11 +436,20 @@ fn gap_table(jobs: &[Job], curves: &[Option<Curve>], planners: &[LabPlanner]) ->
             jobs.iter().filter(|j| j.group == g && j.planner == LabPlanner::Oracle).collect();
         for &p in planners {
             let _ = write!(t, "| {g} | {p} |");
+            // The planner's and the oracle's curve of each episode where both ran.
+            let pairs: Vec<(&Curve, &Curve)> = episodes
+                .iter()
+                .filter_map(|o| {
+                    Some((
+                        curve_of(&o.world, o.seed, p)?,
+                        curve_of(&o.world, o.seed, LabPlanner::Oracle)?,
+                    ))
+                })
+                .collect();
             for level in GAP_LEVELS {
                 let (mut mine, mut theirs, mut n) = (0.0, 0.0, 0);
-                for o in &episodes {
-                    let at = |p| curve_of(&o.world, o.seed, p).and_then(|c| distance_to(c, level));
-                    if let (Some(a), Some(b)) = (at(p), at(LabPlanner::Oracle)) {
+                for (c, o) in &pairs {
+                    if let (Some(a), Some(b)) = (distance_to(c, level), distance_to(o, level)) {
                         (mine, theirs, n) = (mine + a, theirs + b, n + 1);
                     }
                 }

@@ -144,7 +144,7 @@ impl RunSummary {
             map_size_m: spec.extent_m(),
             graph_nodes: ep.agent.model.graph.active_count(),
             graph_edges: ep.agent.model.graph.edge_count(),
-            bridges: ep.agent.model.bridges,
+            bridges: ep.agent.model.bridges(),
             global_refreshes: ep.agent.model.global.refreshes(),
             global_nodes: ep.agent.model.global.current().map_or(0, |g| g.nodes.len()),
             reasoner: "none".into(),
