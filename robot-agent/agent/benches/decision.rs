@@ -7,9 +7,13 @@
 //! the 400 × 300 m worlds take a few minutes to explore halfway before they are measured).
 //!
 //! The agent is cloned outside the timed section, so each sample is exactly one `decide` on
-//! the scans of the last move.
+//! the scans of the last move. Before each size it prints the stages of that decision and, for
+//! the communities (updated from the last refresh once G_t is past
+//! `communities.incremental_from`), their modularity against a full Louvain run on the same
+//! graph.
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use fare_agent::communities::{louvain, total_modularity};
 use fare_agent::config::{AgentConfig, ConfigBase};
 use fare_agent::episode::Episode;
 use fare_agent::planner::PlannerKind;
@@ -46,6 +50,19 @@ fn decision_cycle(c: &mut Criterion) {
                 ep.agent.model.frontiers.cell_count(),
                 ep.pending_scans().len(),
                 ep.sim.coverage() * 100.0
+            );
+            // The communities of a large G_t are updated from the last refresh: check them
+            // against a full Louvain run on the same graph.
+            let mut check = ep.agent.clone();
+            check.refresh_global();
+            let a = &check.model.global.current().expect("a global graph midway").analysis;
+            let full = louvain(&a.adjacency, 0);
+            eprintln!(
+                "{name}: G_t of {} viewpoints, modularity {:.4} against {:.4} of a full Louvain run ({:.2} %)",
+                a.nodes.len(),
+                a.modularity,
+                total_modularity(&a.adjacency, &full),
+                100.0 * a.modularity / total_modularity(&a.adjacency, &full)
             );
             let scans = ep.pending_scans().to_vec();
             // One untimed run of the measured decision, by stage: a snapshot that lands on a

@@ -247,6 +247,12 @@ impl ConfigFile {
             "between 1 and 1000000",
             f64::from(k.refresh_interval),
         )?;
+        c.check(
+            k.incremental_from >= 1,
+            "communities.incremental_from",
+            "at least 1 viewpoint",
+            k.incremental_from as f64,
+        )?;
         let gd = &self.guidance;
         c.check(
             (1..=86_400_000).contains(&gd.stale_ms),

@@ -8,7 +8,7 @@
 use crate::belief::{BeliefGrid, CellBox, ChangeSet, FrontierMap, MapFollower};
 use crate::communities::GlobalGraphState;
 use crate::config::AgentConfig;
-use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph};
+use crate::graph::{NodeId, Utility, ViewpointGraph};
 use crate::guidance::Guidance;
 use crate::planner::{Choice, Planner};
 use crate::world_model::WorldModel;
@@ -178,7 +178,7 @@ impl Agent {
         t.utility_ms = ms_since(t0);
 
         let t0 = Instant::now();
-        m.paths = ShortestPaths::compute(&m.graph, robot);
+        m.recompute_paths();
         m.drop_stale_promises();
         let paths = &m.paths;
         // Only a sweeping decision can have nothing left worth a visit.

@@ -357,7 +357,8 @@ fn drive(
         let mut goal = None;
         for _ in 0..=MAX_UNCLEAR {
             let Some(c) = d.choice else { break };
-            let dist = agent.model.paths.distance(c.goal).unwrap_or(f64::INFINITY);
+            let dist =
+                agent.model.paths.distance(&agent.model.graph, c.goal).unwrap_or(f64::INFINITY);
             if watch.given_up(c.goal, c.waypoint, dist, now) {
                 tracing::warn!(
                     goal = c.goal.0,

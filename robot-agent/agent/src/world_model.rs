@@ -191,6 +191,14 @@ impl WorldModel {
         tracing::debug!(width = spec.width, height = spec.height, "belief grew");
     }
 
+    /// Shortest paths from the robot's node on the graph as it is now (its component updated
+    /// from the edges that changed since the last time).
+    pub fn recompute_paths(&mut self) {
+        let changes = self.graph.take_edge_changes();
+        self.paths.recompute(&self.graph, self.robot, &changes);
+        self.global.note_changes(&changes);
+    }
+
     /// Rebuilds the global belief graph now, on the graph and paths of the last decision.
     pub fn refresh_global(&mut self) {
         self.global.refresh(&self.graph, &self.utility, &self.paths, self.robot);
@@ -266,7 +274,7 @@ impl WorldModel {
             self.utility.promise(end);
             self.bridge_aims.push((b.aim, end));
         }
-        self.paths = ShortestPaths::compute(&self.graph, self.robot);
+        self.recompute_paths();
         let paths = &self.paths;
         self.utility.sweep_if_exhausted(&self.graph, |id| paths.reachable(id));
         tracing::debug!(legs = ids.len(), "bridged to a frontier the lattice missed");
@@ -274,9 +282,10 @@ impl WorldModel {
     }
 }
 
-impl PlanView<'_> {
+impl<'a> PlanView<'a> {
     /// Reachable nodes other than the robot's with positive utility, as (node, utility,
-    /// path length in metres), in node order.
+    /// path length in metres), in node order. Settles the paths to all of them; planners that
+    /// can stop early read [`PlanView::frontier_by_distance`].
     pub fn frontier_nodes(&self) -> impl Iterator<Item = (NodeId, u32, f64)> + '_ {
         (0..self.graph.nodes().len() as u32).map(NodeId).filter(|&n| n != self.robot).filter_map(
             |n| {
@@ -284,9 +293,44 @@ impl PlanView<'_> {
                 if u == 0 {
                     return None;
                 }
-                self.paths.distance(n).map(|d| (n, u, d))
+                self.distance(n).map(|d| (n, u, d))
             },
         )
+    }
+
+    /// The same nodes as [`PlanView::frontier_nodes`], nearest first (ties by id): paths are
+    /// settled only as far as the iteration goes.
+    pub fn frontier_by_distance(&self) -> impl Iterator<Item = (NodeId, u32, f64)> + 'a {
+        let (robot, utility) = (self.robot, self.utility);
+        self.paths.by_distance(self.graph).filter_map(move |(n, d)| {
+            let u = utility.value(n);
+            (n != robot && u > 0).then_some((n, u, d))
+        })
+    }
+
+    /// Reachable nodes with their path lengths, nearest first (ties by id), the robot's first.
+    pub fn by_distance(&self) -> impl Iterator<Item = (NodeId, f64)> + 'a {
+        self.paths.by_distance(self.graph)
+    }
+
+    /// Path length from the robot to `n`, metres (`None` when unreachable).
+    pub fn distance(&self, n: NodeId) -> Option<f64> {
+        self.paths.distance(self.graph, n)
+    }
+
+    /// Whether the robot can reach `n`.
+    pub fn reachable(&self, n: NodeId) -> bool {
+        self.paths.reachable(n)
+    }
+
+    /// Nodes from the robot's to `n`, both included (`None` when unreachable).
+    pub fn path_to(&self, n: NodeId) -> Option<Vec<NodeId>> {
+        self.paths.path_to(self.graph, n)
+    }
+
+    /// The first node after the robot's on the shortest path to `n`.
+    pub fn first_hop(&self, n: NodeId) -> Option<NodeId> {
+        self.paths.first_hop(self.graph, n)
     }
 
     /// The same view with local frontier guidance ([`Steer::LOCAL`]).

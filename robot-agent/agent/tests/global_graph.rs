@@ -125,3 +125,51 @@ fn ids_persist_while_communities_persist() {
         before.nodes.len()
     );
 }
+
+#[test]
+fn past_incremental_from_refreshes_update_the_partition_and_new_viewpoints_join_between() {
+    use fare_agent::communities::{DEFAULT_THRESHOLD, louvain_with_threshold, total_modularity};
+    use fare_agent::graph::NodeId;
+    for kind in WorldKind::ALL {
+        let mut cfg = AgentConfig::embedded(ConfigBase::from(kind)).unwrap();
+        cfg.communities.incremental_from = 300;
+        let world = fare_sim::generate::generate(kind, WorldSize::Medium, 4).unwrap();
+        let mut ep = Episode::new(world, &cfg, PlannerKind::Greedy.build().unwrap());
+        let (mut updated, mut last, mut worst) = (0, 0, f64::INFINITY);
+        for step in 0..400 {
+            if ep.step().unwrap().is_some() {
+                break;
+            }
+            let m = &ep.agent.model;
+            let Some(g) = m.global.current() else { continue };
+            // Between refreshes too (past the threshold: below it the next refresh comes within
+            // `refresh_interval` decisions), every viewpoint the robot can reach is in a global
+            // node, whose members stay sorted.
+            let joined = m.paths.reachable_count() >= 300;
+            for (i, n) in m.graph.nodes().iter().enumerate().filter(|_| joined) {
+                let id = NodeId(i as u32);
+                if n.active && m.paths.reachable(id) {
+                    assert!(g.node_of(id).is_some(), "{kind:?} decision {step}: {id:?} in no node");
+                }
+            }
+            for n in &g.nodes {
+                assert!(n.members.windows(2).all(|w| w[0] < w[1]));
+            }
+            // A refresh past the threshold updated the last partition: within 1 % of the
+            // modularity of a plain Louvain run on the same G_t.
+            if m.global.refreshes() != last {
+                last = m.global.refreshes();
+                let a = &g.analysis;
+                if a.nodes.len() >= 300 && last > 1 {
+                    let full = louvain_with_threshold(&a.adjacency, 0, DEFAULT_THRESHOLD);
+                    let ratio = a.modularity / total_modularity(&a.adjacency, &full);
+                    worst = worst.min(ratio);
+                    updated += 1;
+                }
+            }
+        }
+        assert!(updated >= 3, "{kind:?}: {updated} updated refreshes");
+        assert!(worst >= 0.99, "{kind:?}: modularity down to {worst:.4} of a full run");
+        eprintln!("{kind:?}: {updated} updated refreshes, modularity ≥ {worst:.4} of a full run");
+    }
+}

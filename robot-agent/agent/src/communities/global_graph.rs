@@ -11,17 +11,25 @@
 //! whenever G_t is, and every viewpoint (so every frontier-bearing one) belongs to a global
 //! node. Ids are kept across refreshes by matching groups on shared members.
 //!
-//! Refreshing runs Louvain on all of G_t, so [`GlobalGraphState::update`] only does it when
-//! G_t has grown by `refresh_growth` since the last refresh or `refresh_interval` decisions
-//! have passed; in between it refreshes utilities, explored flags and the robot's node.
+//! Refreshing clusters G_t again, so [`GlobalGraphState::update`] only does it when G_t has
+//! grown by `refresh_growth` since the last refresh or `refresh_interval` decisions have
+//! passed; in between it refreshes utilities, explored flags and the robot's node.
+//!
+//! Up to `incremental_from` viewpoints ([`INCREMENTAL_FROM`] by default) a refresh runs
+//! Louvain on all of G_t. Above, where a refresh costs tens of milliseconds however little
+//! changed (G_t is indexed again and the global edges costed by path searches through their
+//! two groups), a refresh updates the last partition where edges changed since
+//! ([`louvain_from`], within 1 % of the modularity of a full run), keeps the edge costs of
+//! groups that did not change, and comes only with growth: in between, new viewpoints join
+//! the global node of a neighbour that is a member.
 
-use super::louvain::{Partition, louvain};
+use super::louvain::{Partition, louvain, louvain_from};
 use super::modularity::{CommunityTerm, community_terms, total_modularity};
-use crate::graph::paths::distance_within;
-use crate::graph::{NodeId, ShortestPaths, Utility, ViewpointGraph};
+use crate::graph::paths::RestrictedSearch;
+use crate::graph::{EdgeChanges, NodeId, ShortestPaths, Utility, ViewpointGraph};
 use fare_sim::Point2;
 use serde::Serialize;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// How the global graph is built and refreshed (`[communities]` in the planner TOML).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]
@@ -33,15 +41,36 @@ pub struct GlobalGraphConfig {
     pub seed: u64,
     /// Refresh when G_t has this many more nodes, as a fraction of its size at the last refresh.
     pub refresh_growth: f64,
-    /// Refresh at least every this many decisions (when G_t changed at all).
+    /// Refresh at least every this many decisions (when G_t changed at all), below
+    /// `incremental_from` viewpoints.
     pub refresh_interval: u32,
+    /// Size of G_t (viewpoints) from which refreshes update the last partition and come only
+    /// with growth (see the module documentation); [`INCREMENTAL_FROM`] when not given.
+    #[serde(default = "default_incremental_from")]
+    pub incremental_from: usize,
+}
+
+fn default_incremental_from() -> usize {
+    INCREMENTAL_FROM
 }
 
 impl Default for GlobalGraphConfig {
     fn default() -> Self {
-        Self { top_k: 16, seed: 0, refresh_growth: 0.1, refresh_interval: 20 }
+        Self {
+            top_k: 16,
+            seed: 0,
+            refresh_growth: 0.1,
+            refresh_interval: 20,
+            incremental_from: INCREMENTAL_FROM,
+        }
     }
 }
+
+/// The default size of G_t (viewpoints) from which a refresh updates the last partition
+/// instead of running Louvain on all of G_t (`communities.incremental_from`): above every
+/// graph of the 80 × 60 and 130 × 100 m benchmarks (≤ 7 700 viewpoints), so their
+/// communities are those of a full run.
+pub const INCREMENTAL_FROM: usize = 10_000;
 
 /// Id of a global node, stable across refreshes while its community persists.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
@@ -119,6 +148,9 @@ pub struct GlobalGraph {
     /// How this graph was made.
     pub analysis: CommunityAnalysis,
     member_of: HashMap<NodeId, usize>,
+    /// Centroid pairs (lower group first at build time) whose edge cost was found within
+    /// their two groups: the costs a later refresh may keep.
+    within: HashSet<(NodeId, NodeId)>,
 }
 
 impl GlobalGraph {
@@ -155,6 +187,50 @@ impl GlobalGraph {
         seen.len() == self.nodes.len()
     }
 
+    /// Puts the viewpoints of `fresh` that joined G_t since the last refresh (and those they
+    /// bring in) into the global node of a neighbour that is a member, the lowest such
+    /// neighbour's, so that frontier found between refreshes belongs to a global node. Used
+    /// on large graphs, where refreshes wait for G_t to grow by the configured share.
+    fn join_new(&mut self, graph: &ViewpointGraph, paths: &ShortestPaths, fresh: &[NodeId]) {
+        let mut line: std::collections::VecDeque<NodeId> = fresh
+            .iter()
+            .copied()
+            .filter(|n| paths.reachable(*n) && !self.member_of.contains_key(n))
+            .collect();
+        let mut waiting = 0;
+        while let Some(v) = line.pop_front() {
+            if self.member_of.contains_key(&v) {
+                continue;
+            }
+            let home = graph
+                .node(v)
+                .neighbors
+                .iter()
+                .filter_map(|e| self.member_of.get(&e.0).map(|&i| (e.0, i)))
+                .min();
+            match home {
+                Some((_, i)) => {
+                    let members = &mut self.nodes[i].members;
+                    let at = members.binary_search(&v).unwrap_or_else(|k| k);
+                    members.insert(at, v);
+                    self.member_of.insert(v, i);
+                    waiting = 0;
+                    for e in &graph.node(v).neighbors {
+                        if paths.reachable(e.0) && !self.member_of.contains_key(&e.0) {
+                            line.push_back(e.0);
+                        }
+                    }
+                }
+                // No member beside it yet: try again once the others have joined.
+                None if waiting <= line.len() => {
+                    waiting += 1;
+                    line.push_back(v);
+                }
+                None => {}
+            }
+        }
+    }
+
     /// Refreshes utilities, explored flags and the robot's node without re-clustering.
     fn refresh_values(&mut self, graph: &ViewpointGraph, utility: &Utility, robot: NodeId) {
         for n in &mut self.nodes {
@@ -187,6 +263,14 @@ pub struct GlobalGraphState {
     decisions_since: u32,
     next_id: u32,
     refreshes: u32,
+    /// Each viewpoint's Louvain community at the last refresh (`u32::MAX` outside G_t).
+    labels: Vec<u32>,
+    /// Viewpoints whose edges changed since the last refresh.
+    touched: Vec<bool>,
+    /// Whether changes were lost since (then the next refresh runs in full).
+    lost_changes: bool,
+    /// Viewpoints whose edges changed since the last decision.
+    fresh: Vec<NodeId>,
 }
 
 impl GlobalGraphState {
@@ -199,6 +283,24 @@ impl GlobalGraphState {
             decisions_since: 0,
             next_id: 0,
             refreshes: 0,
+            labels: Vec::new(),
+            touched: Vec::new(),
+            lost_changes: false,
+            fresh: Vec::new(),
+        }
+    }
+
+    /// Notes the viewpoints whose edges changed, for the next refresh.
+    pub fn note_changes(&mut self, changes: &EdgeChanges) {
+        self.lost_changes |= changes.overflowed;
+        for &(a, b) in &changes.pairs {
+            for n in [a, b] {
+                if self.touched.len() <= n.index() {
+                    self.touched.resize(n.index() + 1, false);
+                }
+                self.touched[n.index()] = true;
+                self.fresh.push(n);
+            }
         }
     }
 
@@ -224,13 +326,19 @@ impl GlobalGraphState {
         self.decisions_since += 1;
         let size = paths.reachable_count();
         let grown = size as f64 >= self.nodes_at_refresh as f64 * (1.0 + self.cfg.refresh_growth);
-        let due =
-            self.decisions_since >= self.cfg.refresh_interval && size != self.nodes_at_refresh;
+        // On a large G_t new viewpoints join between refreshes instead (see `join_new`).
+        let due = self.decisions_since >= self.cfg.refresh_interval
+            && size != self.nodes_at_refresh
+            && size < self.cfg.incremental_from;
+        let fresh = std::mem::take(&mut self.fresh);
         if self.current.is_none() || grown || due {
             self.refresh(graph, utility, paths, robot);
             true
         } else {
             if let Some(g) = &mut self.current {
+                if size >= self.cfg.incremental_from {
+                    g.join_new(graph, paths, &fresh);
+                }
                 g.refresh_values(graph, utility, robot);
             }
             false
@@ -245,7 +353,19 @@ impl GlobalGraphState {
         paths: &ShortestPaths,
         robot: NodeId,
     ) {
-        let mut g = build(graph, utility, paths, robot, &self.cfg);
+        let prior = (!self.lost_changes && !self.labels.is_empty()).then_some(Prior {
+            labels: &self.labels,
+            touched: &self.touched,
+            graph: self.current.as_ref(),
+        });
+        let mut g = build(graph, utility, paths, robot, &self.cfg, prior);
+        self.labels.clear();
+        self.labels.resize(graph.nodes().len(), u32::MAX);
+        for (d, &n) in g.analysis.nodes.iter().enumerate() {
+            self.labels[n.index()] = g.analysis.partition.community[d];
+        }
+        self.touched.clear();
+        self.lost_changes = false;
         self.assign_ids(&mut g);
         self.nodes_at_refresh = paths.reachable_count();
         self.decisions_since = 0;
@@ -309,18 +429,73 @@ impl GlobalGraphState {
     }
 }
 
+/// The last refresh's communities and what changed since.
+struct Prior<'a> {
+    /// Community per viewpoint (`u32::MAX` outside the last G_t).
+    labels: &'a [u32],
+    /// Viewpoints whose edges changed since.
+    touched: &'a [bool],
+    /// The last global graph.
+    graph: Option<&'a GlobalGraph>,
+}
+
+impl Prior<'_> {
+    /// The cost of the last graph's edge between the nodes on viewpoints `a` and `b`, when both
+    /// nodes are still exactly `members_a` and `members_b` and no member's edges changed since:
+    /// the path between them through the two is then the same.
+    fn unchanged_cost(
+        &self,
+        (a, members_a): (NodeId, &[NodeId]),
+        (b, members_b): (NodeId, &[NodeId]),
+    ) -> Option<f64> {
+        let g = self.graph?;
+        let same = |v: NodeId, members: &[NodeId]| {
+            g.nodes.iter().find(|n| n.viewpoint == v).is_some_and(|n| {
+                n.members == members
+                    && !members
+                        .iter()
+                        .any(|m| self.touched.get(m.index()).copied().unwrap_or(false))
+            })
+        };
+        if !same(a, members_a) || !same(b, members_b) {
+            return None;
+        }
+        let id = |v: NodeId| g.nodes.iter().find(|n| n.viewpoint == v).map(|n| n.id);
+        let (ia, ib) = (id(a)?, id(b)?);
+        let (lo, hi) = if ia < ib { (ia, ib) } else { (ib, ia) };
+        g.edges.iter().find(|e| e.a == lo && e.b == hi).map(|e| e.cost_m)
+    }
+}
+
 /// Builds a global graph with provisional ids (= group index), stage by stage: G_t densely
-/// indexed → Louvain → top k by Q(c) → pruned communities merged into groups → one global
-/// node per group → global edges with path-length costs.
+/// indexed → Louvain (or, on a large G_t, the `prior` partition updated) → top k by Q(c) →
+/// pruned communities merged into groups → one global node per group → global edges with
+/// path-length costs.
 fn build(
     graph: &ViewpointGraph,
     utility: &Utility,
     paths: &ShortestPaths,
     robot: NodeId,
     cfg: &GlobalGraphConfig,
+    prior: Option<Prior<'_>>,
 ) -> GlobalGraph {
     let dense = Dense::of(graph, paths);
-    let partition = louvain(&dense.adjacency, cfg.seed);
+    let partition = match &prior {
+        Some(p) if dense.nodes.len() >= cfg.incremental_from => {
+            let start: Vec<u32> = dense
+                .nodes
+                .iter()
+                .map(|n| p.labels.get(n.index()).copied().unwrap_or(u32::MAX))
+                .collect();
+            let revisit: Vec<u32> = (0..dense.nodes.len() as u32)
+                .filter(|&d| {
+                    p.touched.get(dense.nodes[d as usize].index()).copied().unwrap_or(false)
+                })
+                .collect();
+            louvain_from(&dense.adjacency, cfg.seed, &start, &revisit)
+        }
+        _ => louvain(&dense.adjacency, cfg.seed),
+    };
     let terms = community_terms(&dense.adjacency, &partition);
     let modularity = total_modularity(&dense.adjacency, &partition);
 
@@ -332,7 +507,7 @@ fn build(
     let between = edges_between(&dense.adjacency, &partition);
     let groups = Groups::merge(&partition, &order, &kept, &between);
     let global_nodes = groups.nodes(graph, utility, robot, &dense, &order);
-    let edges = groups.edges(graph, &dense, &between, &global_nodes);
+    let (edges, within) = groups.edges(graph, &dense, &between, &global_nodes, prior.as_ref());
 
     let robot_group = dense
         .index
@@ -352,6 +527,7 @@ fn build(
         robot: GlobalId(robot_group as u32),
         analysis: CommunityAnalysis { nodes, adjacency, partition, terms, modularity, kept },
         member_of,
+        within,
     }
 }
 
@@ -538,14 +714,17 @@ impl Groups {
 
     /// A global edge between every two groups that share G_t edges, costing the shortest
     /// path between their centroids through the two groups (through all of G_t when the two
-    /// alone do not connect them).
+    /// alone do not connect them). A cost found within the two groups is taken from `prior`
+    /// when neither group changed since ([`Prior::unchanged_cost`]). Returns the edges and the
+    /// centroid pairs costed within their two groups.
     fn edges(
         &self,
         graph: &ViewpointGraph,
         dense: &Dense,
         between: &HashMap<(u32, u32), u32>,
         nodes: &[GlobalNode],
-    ) -> Vec<GlobalEdge> {
+        prior: Option<&Prior<'_>>,
+    ) -> (Vec<GlobalEdge>, HashSet<(NodeId, NodeId)>) {
         let mut pairs: Vec<(usize, usize)> = Vec::new();
         for &(a, b) in between.keys() {
             let group = |c: u32| self.of_community[c as usize].unwrap_or(0);
@@ -556,26 +735,32 @@ impl Groups {
         }
         pairs.sort_unstable();
         pairs.dedup();
-        pairs
+        let mut search = RestrictedSearch::default();
+        let mut within = HashSet::new();
+        let edges = pairs
             .into_iter()
             .map(|(a, b)| {
                 let (sa, sb) = (nodes[a].viewpoint, nodes[b].viewpoint);
+                let kept = prior
+                    .filter(|p| p.graph.is_some_and(|g| g.within.contains(&(sa, sb))))
+                    .and_then(|p| {
+                        p.unchanged_cost((sa, &nodes[a].members), (sb, &nodes[b].members))
+                    });
                 let in_pair = |v: NodeId| {
                     let d = dense.index[v.index()];
                     d != u32::MAX
                         && (self.of_node[d as usize] == a || self.of_node[d as usize] == b)
                 };
-                let cost = distance_within(graph, sa, sb, in_pair)
-                    .or_else(|| paths_between(graph, sa, sb))
+                let found = kept.or_else(|| search.distances(graph, sa, &[sb], in_pair)[0]);
+                if found.is_some() {
+                    within.insert((sa, sb));
+                }
+                let cost = found
+                    .or_else(|| search.distances(graph, sa, &[sb], |_| true)[0])
                     .unwrap_or(f64::INFINITY);
                 GlobalEdge { a: GlobalId(a as u32), b: GlobalId(b as u32), cost_m: cost }
             })
-            .collect()
+            .collect();
+        (edges, within)
     }
-}
-
-/// Shortest path between two viewpoints over all of G_t (when the two groups alone do not
-/// connect their centroids).
-fn paths_between(graph: &ViewpointGraph, a: NodeId, b: NodeId) -> Option<f64> {
-    distance_within(graph, a, b, |_| true)
 }

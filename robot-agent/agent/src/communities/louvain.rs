@@ -193,6 +193,152 @@ pub fn louvain_with(adjacency: &[Vec<u32>], seed: u64, opts: &LouvainOptions) ->
     Partition::from_labels(&best.expect("at least one restart ran").1)
 }
 
+/// Louvain communities of `adjacency` updated from an earlier partition instead of found
+/// from scratch, for a graph that changed in a few places since.
+///
+/// `start[u]` is node `u`'s community in the earlier partition (any labels; `u32::MAX` for a
+/// node that is new: it starts alone); `revisit` lists the nodes whose edges changed (new nodes
+/// are revisited anyway). Local moving visits only those, in a seeded shuffled order, and a
+/// node that moves puts its neighbours outside its new community back in line (the queue of
+/// Traag et al.'s Leiden local moving), until no move gains; the communities are then
+/// aggregated and the usual levels run on top, so they can still merge as the graph grows.
+/// Work is proportional to the changed part and the number of communities, apart from the
+/// linear passes that build and aggregate the graph. Deterministic for a given input and
+/// `seed`. The modularity is checked against [`louvain`] on the same graphs in the tests and
+/// in the decision bench.
+///
+/// # Panics
+///
+/// If a neighbour id is not below `adjacency.len()`, or `start` has another length.
+pub fn louvain_from(
+    adjacency: &[Vec<u32>],
+    seed: u64,
+    start: &[u32],
+    revisit: &[u32],
+) -> Partition {
+    assert_eq!(start.len(), adjacency.len(), "one earlier label per node");
+    let graph = WeightedGraph::from_adjacency(adjacency);
+    let n = graph.len();
+    if graph.two_m == 0 {
+        return Partition::singletons(n);
+    }
+    // Earlier labels renumbered below n; new nodes alone.
+    let mut dense: HashMap<u32, u32> = HashMap::new();
+    let mut community: Vec<u32> = Vec::with_capacity(n);
+    let mut line: Vec<u32> = Vec::new();
+    for (u, &label) in start.iter().enumerate() {
+        if label == u32::MAX {
+            community.push(u32::MAX);
+            line.push(u as u32);
+        } else {
+            let next = dense.len() as u32;
+            community.push(*dense.entry(label).or_insert(next));
+        }
+    }
+    // The communities a change touches start again from singletons: a community that grew
+    // at its edge may be better cut another way now.
+    let mut affected = vec![false; dense.len()];
+    let touched = revisit.iter().copied().filter(|&u| (u as usize) < n);
+    for u in touched.chain(line.clone()) {
+        for v in std::iter::once(u as usize).chain(graph.arcs(u as usize).map(|(v, _)| v)) {
+            if let Some(a) = affected.get_mut(community[v] as usize) {
+                *a = true;
+            }
+        }
+    }
+    let mut next = dense.len() as u32;
+    let mut reset = vec![false; n];
+    for (u, c) in community.iter_mut().enumerate() {
+        if *c == u32::MAX || affected[*c as usize] {
+            if *c != u32::MAX {
+                line.push(u as u32);
+            }
+            reset[u] = true;
+            *c = next;
+            next += 1;
+        }
+    }
+    line.sort_unstable();
+    line.dedup();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    line.shuffle(&mut rng);
+    let mut scratch = Scratch::default();
+    queued_moves(&graph, &mut community, line, &mut scratch);
+    // The levels above run on a graph of communities, small next to G_t: rounds from the
+    // last partition (see [`louvain_with`]) are cheap there.
+    let (level, ids) = aggregate(&graph, &community, &mut scratch);
+    let mut top: Option<Vec<u32>> = None;
+    let mut score = i128::MIN;
+    for _ in 0..4 {
+        let next = run_levels(&level, top.as_deref(), DEFAULT_THRESHOLD, &mut rng, &mut scratch);
+        let next_score = level.partition_score(&next, &mut scratch);
+        if next_score <= score {
+            break;
+        }
+        (top, score) = (Some(next), next_score);
+    }
+    let top = top.expect("one round ran");
+    // Then one pass over the nodes on the borders of the communities that changed.
+    let mut labels: Vec<u32> = community.iter().map(|&c| top[ids[c as usize] as usize]).collect();
+    let border: Vec<u32> = (0..n as u32)
+        .filter(|&u| reset[u as usize] || graph.arcs(u as usize).any(|(v, _)| reset[v]))
+        .filter(|&u| graph.arcs(u as usize).any(|(v, _)| labels[v] != labels[u as usize]))
+        .collect();
+    let labels_dense = Partition::from_labels(&labels).community;
+    labels = labels_dense;
+    queued_moves(&graph, &mut labels, border, &mut scratch);
+    // Last, one round of the levels over all of G_t from that partition (the refinement of
+    // [`louvain_with`]): a linear pass or two that repairs what the local update missed, kept
+    // only if it gains.
+    let labels = Partition::from_labels(&labels).community;
+    let round = run_levels(&graph, Some(&labels), DEFAULT_THRESHOLD, &mut rng, &mut scratch);
+    if graph.partition_score(&round, &mut scratch) > graph.partition_score(&labels, &mut scratch) {
+        return Partition::from_labels(&round);
+    }
+    Partition::from_labels(&labels)
+}
+
+/// Local moving of the nodes in `line` and of those their moves put back in line, on the
+/// partition `community` (ids below `graph.len()`), each move to the neighbouring community of
+/// largest gain (ties as in [`local_moving`]), until the line is empty.
+fn queued_moves(
+    graph: &WeightedGraph,
+    community: &mut [u32],
+    line: Vec<u32>,
+    scratch: &mut Scratch,
+) {
+    let n = graph.len();
+    let mut tot = vec![0u64; n];
+    for (u, &c) in community.iter().enumerate() {
+        tot[c as usize] += graph.degrees[u];
+    }
+    let mut queued = vec![false; n];
+    for &u in &line {
+        queued[u as usize] = true;
+    }
+    let mut line: std::collections::VecDeque<u32> = line.into();
+    scratch.reset(n);
+    while let Some(u) = line.pop_front() {
+        let u = u as usize;
+        queued[u] = false;
+        let k_u = graph.degrees[u];
+        if k_u == 0 {
+            continue;
+        }
+        let (own, best, _) = best_move(graph, u, community, &mut tot, scratch);
+        tot[best] += k_u;
+        if best != own {
+            community[u] = best as u32;
+            for (v, _) in graph.arcs(u) {
+                if !queued[v] && community[v] as usize != best {
+                    queued[v] = true;
+                    line.push_back(v as u32);
+                }
+            }
+        }
+    }
+}
+
 /// The Louvain levels on `graph`, from singletons or from the partition `start` (labels per
 /// node): local moving, aggregation, again on the aggregated graph, until a level moves nothing
 /// or gains no more than `threshold`. Returns each node's community label.
@@ -343,6 +489,43 @@ impl Scratch {
     }
 }
 
+/// Node `u` (of positive degree) taken out of its community: its community, the neighbouring
+/// community of largest modularity gain (its own unless some gain is strictly larger; ties
+/// to the lowest id), and that gain over staying, times 2m². `tot[own]` loses `u`'s degree;
+/// the caller adds it to the chosen community's.
+fn best_move(
+    graph: &WeightedGraph,
+    u: usize,
+    community: &[u32],
+    tot: &mut [u64],
+    scratch: &mut Scratch,
+) -> (usize, usize, i128) {
+    let k_u = graph.degrees[u];
+    let own = community[u] as usize;
+    for (v, w) in graph.arcs(u) {
+        scratch.add(community[v] as usize, w);
+    }
+    tot[own] -= k_u;
+    let two_m = i128::from(graph.two_m);
+    // Gain of joining c (u already removed), times 2m²: 2m·k_{u,c} − k_u·Σ_tot(c).
+    let score =
+        |k_uc: u64, tot_c: u64| two_m * i128::from(k_uc) - i128::from(k_u) * i128::from(tot_c);
+    let own_score = score(scratch.acc[own], tot[own]);
+    let (mut best, mut best_score) = (own, own_score);
+    for &c in &scratch.touched {
+        let c = c as usize;
+        if c == own {
+            continue;
+        }
+        let s = score(scratch.acc[c], tot[c]);
+        if s > best_score || (s == best_score && best != own && c < best) {
+            (best, best_score) = (c, s);
+        }
+    }
+    scratch.clear_touched();
+    (own, best, best_score - own_score)
+}
+
 /// The local-moving phase on `graph`, starting from singletons or from `initial` (a community
 /// id below `graph.len()` per node), visiting nodes in one seeded shuffled order. Passes repeat
 /// while nodes move and a pass gains more than `threshold`. Returns each node's community (ids
@@ -377,42 +560,13 @@ fn local_moving(
             if k_u == 0 {
                 continue;
             }
-            let own = community[u] as usize;
-            let arcs = graph.offsets[u]..graph.offsets[u + 1];
-            for (&v, &w) in graph.targets[arcs.clone()].iter().zip(&graph.weights[arcs]) {
-                let c = community[v as usize];
-                let acc = &mut scratch.acc[c as usize];
-                if *acc == 0 {
-                    scratch.touched.push(c);
-                }
-                *acc += w;
-            }
-            tot[own] -= k_u;
-            // Gain of joining c (u already removed), times 2m²: 2m·k_{u,c} − k_u·Σ_tot(c).
-            let score = |k_uc: u64, tot_c: u64| {
-                two_m * i128::from(k_uc) - i128::from(k_u) * i128::from(tot_c)
-            };
-            let mut best = own;
-            let own_score = score(scratch.acc[own], tot[own]);
-            let mut best_score = own_score;
-            for &c in &scratch.touched {
-                let c = c as usize;
-                if c == own {
-                    continue;
-                }
-                let s = score(scratch.acc[c], tot[c]);
-                if s > best_score || (s == best_score && best != own && c < best) {
-                    best = c;
-                    best_score = s;
-                }
-            }
+            let (own, best, gain) = best_move(graph, u, &community, &mut tot, scratch);
             tot[best] += k_u;
             if best != own {
                 community[u] = best as u32;
                 moves += 1;
-                pass_gain += best_score - own_score;
+                pass_gain += gain;
             }
-            scratch.clear_touched();
         }
         if moves == 0 {
             break;
@@ -703,6 +857,105 @@ mod tests {
             graph.partition_score(&fixed.community, &mut scratch)
                 > graph.partition_score(&bad, &mut scratch)
         );
+    }
+
+    /// A viewpoint-like graph grown as an exploration grows it: a `w` × `h` lattice with a
+    /// sixth of its points blocked and edges to the 5 × 5 neighbourhood (a few cut), its nodes
+    /// numbered in breadth-first order from a corner; step `k` holds the first `k`.
+    fn lattice(w: i64, h: i64, seed: u64) -> (usize, impl Fn(usize) -> Vec<Vec<u32>>) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let free: Vec<bool> = (0..w * h).map(|_| rng.random::<f64>() > 0.16).collect();
+        let cut: Vec<f64> = (0..w * h * 25).map(|_| rng.random()).collect();
+        let at =
+            |x: i64, y: i64| (x >= 0 && y >= 0 && x < w && y < h).then(|| (y * w + x) as usize);
+        let mut edges: Vec<Vec<usize>> = vec![Vec::new(); (w * h) as usize];
+        for y in 0..h {
+            for x in 0..w {
+                let u = at(x, y).unwrap();
+                for (k, (dx, dy)) in
+                    (-2..=2).flat_map(|dy| (-2..=2).map(move |dx| (dx, dy))).enumerate()
+                {
+                    if let Some(v) = at(x + dx, y + dy)
+                        && v > u
+                        && free[u]
+                        && free[v]
+                        && cut[u * 25 + k] > 0.1
+                    {
+                        edges[u].push(v);
+                        edges[v].push(u);
+                    }
+                }
+            }
+        }
+        // Breadth-first order from the first free point.
+        let mut order = vec![usize::MAX; edges.len()];
+        let first = (0..edges.len()).find(|&u| free[u]).unwrap();
+        let mut queue = std::collections::VecDeque::from([first]);
+        order[first] = 0;
+        let mut count = 1;
+        while let Some(u) = queue.pop_front() {
+            for &v in &edges[u] {
+                if order[v] == usize::MAX {
+                    order[v] = count;
+                    count += 1;
+                    queue.push_back(v);
+                }
+            }
+        }
+        let make = move |k: usize| {
+            let mut adj = vec![Vec::new(); k];
+            for (u, es) in edges.iter().enumerate() {
+                if order[u] < k {
+                    adj[order[u]] =
+                        es.iter().map(|&v| order[v]).filter(|&o| o < k).map(|o| o as u32).collect();
+                    adj[order[u]].sort_unstable();
+                }
+            }
+            adj
+        };
+        (count, make)
+    }
+
+    #[test]
+    fn updating_a_growing_graph_stays_within_a_percent_of_louvain_from_scratch() {
+        for seed in 0..2u64 {
+            let (total, make) = lattice(130, 100, seed);
+            let mut labels: Vec<u32> = Vec::new();
+            let mut before: Vec<Vec<u32>> = Vec::new();
+            // The global graph's rule: again once G_t has grown by a tenth.
+            let mut k = 3000;
+            while k <= total {
+                let adj = make(k);
+                let mut start = labels.clone();
+                start.resize(k, u32::MAX);
+                let revisit: Vec<u32> = (0..before.len() as u32)
+                    .filter(|&u| adj[u as usize] != before[u as usize])
+                    .collect();
+                let p = if labels.is_empty() {
+                    louvain(&adj, 0)
+                } else {
+                    louvain_from(&adj, 0, &start, &revisit)
+                };
+                let (q, full) =
+                    (total_modularity(&adj, &p), total_modularity(&adj, &louvain(&adj, 0)));
+                eprintln!("seed {seed}, {k} nodes: {q} against {full}: {}", q / full);
+                assert!(q >= 0.99 * full, "seed {seed}, {k} nodes: {q} against {full}");
+                labels = p.community;
+                before = adj;
+                k = (k as f64 * 1.1).ceil() as usize;
+            }
+        }
+    }
+
+    #[test]
+    fn an_update_with_nothing_changed_keeps_the_partition_or_improves_it() {
+        let adj = geometric(600, 0.08, 5);
+        let p = louvain(&adj, 0);
+        let again = louvain_from(&adj, 0, &p.community, &[]);
+        assert!(total_modularity(&adj, &again) >= total_modularity(&adj, &p) - 1e-12);
+        // Every node new: Louvain from singletons, local moving first.
+        let fresh = louvain_from(&adj, 0, &vec![u32::MAX; adj.len()], &[]);
+        assert!(total_modularity(&adj, &fresh) >= 0.97 * total_modularity(&adj, &p));
     }
 
     #[test]

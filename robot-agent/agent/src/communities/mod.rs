@@ -31,7 +31,8 @@ pub use global_graph::{
     GlobalEdge, GlobalGraph, GlobalGraphConfig, GlobalGraphState, GlobalId, GlobalNode,
 };
 pub use louvain::{
-    DEFAULT_THRESHOLD, LouvainOptions, Partition, louvain, louvain_with, louvain_with_threshold,
+    DEFAULT_THRESHOLD, LouvainOptions, Partition, louvain, louvain_from, louvain_with,
+    louvain_with_threshold,
 };
 pub use modularity::{
     CommunityTerm, community_shares, community_terms, edge_count, total_modularity,

@@ -79,6 +79,13 @@ impl Utility {
         }
     }
 
+    /// An upper bound of every node's [`value`](Self::value): the largest count, at least 1
+    /// while a node is promised.
+    pub fn max_value(&self) -> u32 {
+        let raw = self.raw.iter().copied().max().unwrap_or(0);
+        if self.promised.iter().any(|&p| p) { raw.max(1) } else { raw }
+    }
+
     /// Whether some active, unvisited node for which `reachable` holds is worth a visit now.
     pub fn any_worth(&self, graph: &ViewpointGraph, reachable: impl Fn(NodeId) -> bool) -> bool {
         (0..graph.nodes().len()).any(|i| {

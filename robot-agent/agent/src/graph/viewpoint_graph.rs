@@ -73,7 +73,26 @@ pub struct ViewpointGraph {
     resnap: Vec<(i64, i64)>,
     /// Nodes given up for now ([`ViewpointGraph::close`]): they keep no edges.
     closed: Vec<NodeId>,
+    /// Edges added or removed since the last [`ViewpointGraph::take_edge_changes`].
+    changes: EdgeChanges,
 }
+
+/// The node pairs whose edge was added or removed since the last
+/// [`ViewpointGraph::take_edge_changes`] (in any order, possibly both and repeatedly: the
+/// graph says which edges are there now), for what is kept up to date from them
+/// ([`super::reach::Reach`]).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct EdgeChanges {
+    /// Node pairs whose edge changed.
+    pub pairs: Vec<(NodeId, NodeId)>,
+    /// Whether pairs were dropped because nobody took them for long (then everything may
+    /// have changed).
+    pub overflowed: bool,
+}
+
+/// Logged edge changes beyond which the log is dropped and marked overflowed: a graph nobody
+/// takes changes from does not grow a log without bound.
+const MAX_LOGGED_CHANGES: usize = 1 << 20;
 
 /// Lattice offsets of the 5 × 5 neighbourhood, without the centre (K = 25 with the node itself).
 const NEIGHBOURHOOD: i64 = 2;
@@ -102,6 +121,7 @@ impl ViewpointGraph {
             pinned: None,
             resnap: Vec::new(),
             closed: Vec::new(),
+            changes: EdgeChanges::default(),
         }
     }
 
@@ -163,6 +183,27 @@ impl ViewpointGraph {
     /// Whether node `a` is closed.
     pub fn is_closed(&self, a: NodeId) -> bool {
         self.closed.contains(&a)
+    }
+
+    /// Whether the edge a–b is there.
+    pub fn has_edge(&self, a: NodeId, b: NodeId) -> bool {
+        self.nodes[a.index()].neighbors.iter().any(|e| e.0 == b)
+    }
+
+    /// The edges added or removed since the last call (or since the graph was made).
+    pub fn take_edge_changes(&mut self) -> EdgeChanges {
+        std::mem::take(&mut self.changes)
+    }
+
+    fn log_change(&mut self, a: NodeId, b: NodeId) {
+        if self.changes.overflowed {
+            return;
+        }
+        if self.changes.pairs.len() >= MAX_LOGGED_CHANGES {
+            self.changes = EdgeChanges { pairs: Vec::new(), overflowed: true };
+        } else {
+            self.changes.pairs.push((a, b));
+        }
     }
 
     /// Geometry of the map the graph lives on.
@@ -458,6 +499,9 @@ impl ViewpointGraph {
     /// Adds (Some(length)) or removes (None) the undirected edge a–b.
     fn set_edge(&mut self, a: NodeId, b: NodeId, length: Option<f64>) {
         let pos = self.nodes[a.index()].neighbors.iter().position(|e| e.0 == b);
+        if pos.is_some() != length.is_some() {
+            self.log_change(a, b);
+        }
         match (pos, length) {
             (None, Some(d)) => {
                 self.nodes[a.index()].neighbors.push((b, d));

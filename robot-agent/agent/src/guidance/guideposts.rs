@@ -37,14 +37,38 @@ pub fn best_frontier(
     let score = |n: NodeId, u: u32, d: f64| {
         f64::from(u).powf(exponent) / d.max(1e-6) * if in_target(n) { bonus } else { 1.0 }
     };
-    // One pass: a viewpoint at the minimum beats any below it, then the better score wins.
+    // A viewpoint at the minimum beats any below it, then the better score wins.
     let key = |&(n, u, d): &(NodeId, u32, f64)| (u >= w.min_utility, score(n, u, d));
-    view.frontier_nodes()
-        .max_by(|a, b| {
-            let ((qa, sa), (qb, sb)) = (key(a), key(b));
-            qa.cmp(&qb).then(sa.total_cmp(&sb)).then(b.0.cmp(&a.0))
-        })
-        .map(|(n, _, _)| n)
+    let better = |a: &(NodeId, u32, f64), b: &(NodeId, u32, f64)| {
+        let ((qa, sa), (qb, sb)) = (key(a), key(b));
+        qa.cmp(&qb).then(sa.total_cmp(&sb)).then(b.0.cmp(&a.0)).is_gt()
+    };
+    // Nearest first, so the search can stop once no farther viewpoint can win: none scores
+    // more than the largest utility at the distance reached (the score falls with distance),
+    // and none can lift the best into a higher class once it is at the minimum or no
+    // viewpoint reaches it. Exact: a farther tie would need a bound equal to the best score.
+    let u_max = view.utility.max_value();
+    let can_reach_min = u_max >= w.min_utility;
+    let bounded = exponent >= 0.0;
+    let ceiling = f64::from(u_max).powf(exponent);
+    let mut best: Option<(NodeId, u32, f64)> = None;
+    for f in view.frontier_by_distance() {
+        if let Some(b) = best {
+            let (b_min, b_score) = key(&b);
+            if bounded
+                && (b_min || !can_reach_min)
+                && ceiling / f.2.max(1e-6) * bonus.max(1.0) < b_score
+            {
+                break;
+            }
+            if better(&f, &b) {
+                best = Some(f);
+            }
+        } else {
+            best = Some(f);
+        }
+    }
+    best.map(|(n, _, _)| n)
 }
 
 /// Local frontier guidance: the frontier viewpoint with the best utility per metre of path
@@ -97,7 +121,7 @@ pub struct Guideposts {
 impl Guideposts {
     /// The shortest path from the robot to `goal`.
     pub fn towards(view: &PlanView<'_>, goal: NodeId) -> Self {
-        let mut path = view.paths.path_to(goal).unwrap_or_default();
+        let mut path = view.path_to(goal).unwrap_or_default();
         if path.first() == Some(&view.robot) {
             path.remove(0);
         }
@@ -120,6 +144,7 @@ pub fn guideposts(view: &PlanView<'_>, follow: Follow) -> Guideposts {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::graph::ShortestPaths;
     use crate::testutil::{explored_episode, plan_view};
 
     fn score(u: u32, d: f64, exponent: f64) -> f64 {
@@ -135,7 +160,68 @@ mod tests {
         assert!(view.frontier_nodes().all(|(_, v, e)| score(v, e, 1.0) <= score(u, d, 1.0)));
         assert_eq!(guided_goal(&view), Some(goal), "no path: the local goal");
         assert_eq!(guideposts(&view, Follow::Path).path.last(), Some(&goal));
-        assert_eq!(guideposts(&view, Follow::Path).next(), view.paths.first_hop(goal));
+        assert_eq!(guideposts(&view, Follow::Path).next(), view.first_hop(goal));
+    }
+
+    /// `best_frontier` by its definition: the best key over every frontier viewpoint.
+    fn exhaustive(
+        view: &PlanView<'_>,
+        w: &GuidepostWeights,
+        in_target: impl Fn(NodeId) -> bool,
+    ) -> Option<NodeId> {
+        let (e, bonus) = (f64::from(w.utility_exponent), 1.0 + f64::from(w.target_bonus));
+        let key = |&(n, u, d): &(NodeId, u32, f64)| {
+            let s = f64::from(u).powf(e) / d.max(1e-6) * if in_target(n) { bonus } else { 1.0 };
+            (u >= w.min_utility, s)
+        };
+        view.frontier_nodes()
+            .max_by(|a, b| {
+                let ((qa, sa), (qb, sb)) = (key(a), key(b));
+                qa.cmp(&qb).then(sa.total_cmp(&sb)).then(b.0.cmp(&a.0))
+            })
+            .map(|f| f.0)
+    }
+
+    #[test]
+    fn the_nearest_first_search_stops_early_on_the_exhaustive_choice() {
+        let mut stopped_early = 0;
+        for (kind, steps) in [("indoor", 10), ("forest", 12), ("warehouse", 25), ("indoor", 40)] {
+            let x = explored_episode(kind, steps);
+            let m = &x.ep.agent.model;
+            let base = plan_view(&x);
+            let hi = m.utility.max_value();
+            let weights = [
+                GuidepostWeights::FRONTIER,
+                GuidepostWeights { utility_exponent: 2.0, ..GuidepostWeights::FRONTIER },
+                GuidepostWeights {
+                    utility_exponent: 0.5,
+                    min_utility: hi / 2,
+                    ..GuidepostWeights::FRONTIER
+                },
+                GuidepostWeights { min_utility: hi + 1, ..GuidepostWeights::FRONTIER },
+                GuidepostWeights {
+                    target_bonus: GuidepostWeights::MAX_TARGET_BONUS,
+                    ..GuidepostWeights::FRONTIER
+                },
+            ];
+            let far: Vec<NodeId> =
+                base.frontier_nodes().map(|f| f.0).filter(|n| n.0 % 3 == 0).collect();
+            for w in &weights {
+                let in_target = |n: NodeId| far.binary_search(&n).is_ok();
+                let fresh = ShortestPaths::compute(&m.graph, m.robot());
+                let view = PlanView { paths: &fresh, ..base };
+                let got = best_frontier(&view, w, in_target);
+                let settled = fresh.settled_count();
+                assert_eq!(got, exhaustive(&view, w, in_target), "{kind} {steps}: {w:?}");
+                if settled < fresh.reachable_count() {
+                    stopped_early += 1;
+                }
+            }
+        }
+        assert!(
+            stopped_early >= 5,
+            "the bound should stop the search early ({stopped_early} of 20)"
+        );
     }
 
     #[test]

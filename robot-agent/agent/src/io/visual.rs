@@ -118,7 +118,8 @@ pub fn planned_path(agent: &Agent, frame: &str, stamp: Time, goal: Option<(f64, 
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(i, _)| crate::graph::NodeId(i as u32))
     });
-    let nodes = target.and_then(|t| m.paths.path_to(t)).unwrap_or_else(|| vec![m.robot()]);
+    let nodes =
+        target.and_then(|t| m.paths.path_to(&m.graph, t)).unwrap_or_else(|| vec![m.robot()]);
     let poses = nodes
         .iter()
         .map(|&n| {

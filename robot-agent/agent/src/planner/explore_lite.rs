@@ -160,7 +160,7 @@ fn node_near(view: &PlanView<'_>, p: Point2) -> Option<NodeId> {
     let nodes = view.graph.nodes();
     (0..nodes.len() as u32)
         .map(NodeId)
-        .filter(|&id| nodes[id.index()].active && view.paths.reachable(id))
+        .filter(|&id| nodes[id.index()].active && view.reachable(id))
         .min_by(|&a, &b| {
             let d = |id: NodeId| nodes[id.index()].pos.distance(p);
             d(a).total_cmp(&d(b)).then(a.cmp(&b))
@@ -242,7 +242,7 @@ mod tests {
         }
         let mut p = ExploreLite::default();
         let c = p.choose(&view).expect("a goal");
-        assert_eq!(Some(c.waypoint), view.paths.first_hop(c.goal));
+        assert_eq!(Some(c.waypoint), view.first_hop(c.goal));
         // Until it arrives or has driven REPLAN_M, it keeps that goal.
         assert_eq!(p.choose(&view), Some(c));
         let mut ranked: Vec<&Frontier> =

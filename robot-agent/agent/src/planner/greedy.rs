@@ -34,6 +34,6 @@ mod tests {
         let view = plan_view(&x);
         let goal = local_goal(&view).unwrap();
         let c = GreedyUtility.choose(&view).unwrap();
-        assert_eq!((c.goal, Some(c.waypoint)), (goal, view.paths.first_hop(goal)));
+        assert_eq!((c.goal, Some(c.waypoint)), (goal, view.first_hop(goal)));
     }
 }

@@ -36,7 +36,7 @@ impl Planner for GuidedPlanner {
             Some(g) => g,
             None => {
                 let g = guided_goal(view)?;
-                let next = view.paths.first_hop(g)?;
+                let next = view.first_hop(g)?;
                 self.guard.check(view, next).unwrap_or(g)
             }
         };

@@ -23,7 +23,7 @@ impl LoopGuard {
     pub fn escape(&mut self, view: &PlanView<'_>) -> Option<NodeId> {
         self.escape = self
             .escape
-            .filter(|&g| g != view.robot && view.utility.value(g) > 0 && view.paths.reachable(g));
+            .filter(|&g| g != view.robot && view.utility.value(g) > 0 && view.reachable(g));
         self.escape
     }
 

@@ -230,7 +230,7 @@ impl fmt::Display for PlannerKind {
 
 /// The choice for heading to `goal` along the shortest path.
 pub(crate) fn towards(view: &PlanView<'_>, goal: NodeId) -> Option<Choice> {
-    view.paths.first_hop(goal).map(|waypoint| Choice { waypoint, goal })
+    view.first_hop(goal).map(|waypoint| Choice { waypoint, goal })
 }
 
 /// The choice for staying on course to `goal`, a goal chosen earlier, while it is still worth

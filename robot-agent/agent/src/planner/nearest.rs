@@ -14,8 +14,8 @@ impl Planner for NearestFrontier {
     }
 
     fn choose(&mut self, view: &PlanView<'_>) -> Option<Choice> {
-        let (goal, _, _) =
-            view.frontier_nodes().min_by(|a, b| a.2.total_cmp(&b.2).then(a.0.cmp(&b.0)))?;
+        // Nearest first, ties by id: the first one is the goal.
+        let (goal, _, _) = view.frontier_by_distance().next()?;
         towards(view, goal)
     }
 

@@ -118,7 +118,7 @@ impl RlPlanner {
         }
         if p.escape.is_none()
             && let Some(g) = self.guard.check(view, *p.obs.slot_nodes.get(action)?)
-            && let Some(t) = view.paths.first_hop(g).and_then(|n| p.obs.slot_of(n))
+            && let Some(t) = view.first_hop(g).and_then(|n| p.obs.slot_of(n))
         {
             teacher = Some(t);
             action = t;

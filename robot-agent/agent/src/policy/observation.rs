@@ -66,20 +66,14 @@ pub fn observe(view: &PlanView<'_>, guideposts: &[NodeId], window_m: f64) -> Opt
     neighbours.truncate(MAX_SLOTS);
 
     // The nearest nodes by path length, robot first; neighbours are always included.
-    let mut near: Vec<(f64, NodeId)> = (0..view.graph.nodes().len() as u32)
-        .map(NodeId)
-        .filter(|&n| n != robot)
-        .filter_map(|n| view.paths.distance(n).map(|d| (d, n)))
-        .collect();
     // The loop below reads at most MAX_NODES − 1 entries of `near` (each either fills a place
-    // or is one of the neighbours already in): select those, then sort only them.
-    let by_path = |a: &(f64, NodeId), b: &(f64, NodeId)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
-    let keep = MAX_NODES - 1;
-    if keep < near.len() {
-        near.select_nth_unstable_by(keep, by_path);
-        near.truncate(keep);
-    }
-    near.sort_by(by_path);
+    // or is one of the neighbours already in): the search settles only those.
+    let near: Vec<(f64, NodeId)> = view
+        .by_distance()
+        .filter(|&(n, _)| n != robot)
+        .take(MAX_NODES - 1)
+        .map(|(n, d)| (d, n))
+        .collect();
     let mut local: Vec<NodeId> = vec![robot];
     local.extend(neighbours.iter().map(|&(n, _)| n));
     for &(_, n) in &near {
@@ -103,7 +97,7 @@ pub fn observe(view: &PlanView<'_>, guideposts: &[NodeId], window_m: f64) -> Opt
         f[2] = (view.utility.value(n) as f32 / UTILITY_SCALE).min(4.0);
         f[3] = if guideposts.contains(&n) { 1.0 } else { 0.0 };
         f[4] = if view.utility.is_visited(n) { 1.0 } else { 0.0 };
-        f[5] = (view.paths.distance(n).unwrap_or(0.0) as f32 / w).min(4.0);
+        f[5] = (view.distance(n).unwrap_or(0.0) as f32 / w).min(4.0);
     }
     let mut adjacency_mask = vec![true; MAX_NODES * MAX_NODES];
     for i in 0..MAX_NODES {

@@ -224,8 +224,7 @@ impl DsvpLike {
             let mut tried: HashSet<NodeId> = HashSet::new();
             for (i, v) in tree.vertices.iter().enumerate().skip(1) {
                 let Some(goal) = self.viewpoint_near(view, v.pos) else { continue };
-                let (Some(path), Some(d)) = (view.paths.path_to(goal), view.paths.distance(goal))
-                else {
+                let (Some(path), Some(d)) = (view.path_to(goal), view.distance(goal)) else {
                     continue;
                 };
                 if !tried.insert(goal) {
@@ -308,7 +307,7 @@ impl DsvpLike {
         view.graph
             .nodes_in(&around)
             .into_iter()
-            .filter(|&n| n != view.robot && view.utility.value(n) > 0 && view.paths.reachable(n))
+            .filter(|&n| n != view.robot && view.utility.value(n) > 0 && view.reachable(n))
             .map(|n| (n, view.graph.node(n).pos.distance(pos)))
             .filter(|&(n, d)| {
                 d <= reach_m && segment_is_passable(view.belief, pos, view.graph.node(n).pos)

@@ -292,7 +292,7 @@ impl TareLike {
         let bounds = CellBox { x0: c.x - half, y0: c.y - half, x1: c.x + half, y1: c.y + half };
         let allow = |n: NodeId| bounds.contains(view.graph.node(n).cell);
         let from_robot: Vec<f64> =
-            vps.iter().map(|&v| view.paths.distance(v).unwrap_or(f64::INFINITY)).collect();
+            vps.iter().map(|&v| view.distance(v).unwrap_or(f64::INFINITY)).collect();
         let rows: Vec<Vec<f64>> =
             vps.iter().map(|&v| graph_distances(view, v, vps, allow)).collect();
         (0..vps.len())
@@ -379,7 +379,7 @@ mod tests {
         let targets: Vec<NodeId> = view.frontier_nodes().map(|f| f.0).take(10).collect();
         let d = graph_distances(&view, view.robot, &targets, |_| true);
         for (t, dt) in targets.iter().zip(&d) {
-            let want = view.paths.distance(*t).unwrap();
+            let want = view.distance(*t).unwrap();
             assert!((dt - want).abs() < 1e-9, "{dt} vs Dijkstra's {want}");
             assert!(
                 *dt + 1e-9 >= view.graph.node(*t).pos.distance(view.graph.node(view.robot).pos)
@@ -406,7 +406,7 @@ mod tests {
                 let from_a = crate::graph::ShortestPaths::compute(view.graph, a);
                 for (j, &b) in nodes.iter().enumerate() {
                     assert!((straight[i][j] - pos(a).distance(pos(b))).abs() < 1e-9);
-                    let want = from_a.distance(b).unwrap_or(f64::INFINITY);
+                    let want = from_a.distance(view.graph, b).unwrap_or(f64::INFINITY);
                     assert!(
                         (path[i][j] - want).abs() < 1e-6,
                         "{a:?}→{b:?}: {} vs {want}",
