@@ -271,6 +271,8 @@ pub struct GlobalGraphState {
     lost_changes: bool,
     /// Viewpoints whose edges changed since the last decision.
     fresh: Vec<NodeId>,
+    /// Whether new viewpoints joined global nodes since the last refresh ([`GlobalGraph::join_new`]).
+    joined_since_refresh: bool,
 }
 
 impl GlobalGraphState {
@@ -287,6 +289,7 @@ impl GlobalGraphState {
             touched: Vec::new(),
             lost_changes: false,
             fresh: Vec::new(),
+            joined_since_refresh: false,
         }
     }
 
@@ -330,14 +333,28 @@ impl GlobalGraphState {
         let due = self.decisions_since >= self.cfg.refresh_interval
             && size != self.nodes_at_refresh
             && size < self.cfg.incremental_from;
-        let fresh = std::mem::take(&mut self.fresh);
         if self.current.is_none() || grown || due {
             self.refresh(graph, utility, paths, robot);
             true
         } else {
+            let fresh = std::mem::take(&mut self.fresh);
             if let Some(g) = &mut self.current {
                 if size >= self.cfg.incremental_from {
-                    g.join_new(graph, paths, &fresh);
+                    // The first time since the refresh (G_t may have crossed the threshold
+                    // since), every viewpoint changed since it; then this decision's.
+                    let candidates: Vec<NodeId> = if self.joined_since_refresh && !self.lost_changes
+                    {
+                        fresh
+                    } else if self.lost_changes {
+                        (0..graph.nodes().len() as u32).map(NodeId).collect()
+                    } else {
+                        (0..self.touched.len() as u32)
+                            .filter(|&i| self.touched[i as usize])
+                            .map(NodeId)
+                            .collect()
+                    };
+                    g.join_new(graph, paths, &candidates);
+                    self.joined_since_refresh = true;
                 }
                 g.refresh_values(graph, utility, robot);
             }
@@ -365,6 +382,8 @@ impl GlobalGraphState {
             self.labels[n.index()] = g.analysis.partition.community[d];
         }
         self.touched.clear();
+        self.fresh.clear();
+        self.joined_since_refresh = false;
         self.lost_changes = false;
         self.assign_ids(&mut g);
         self.nodes_at_refresh = paths.reachable_count();

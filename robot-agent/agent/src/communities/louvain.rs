@@ -246,7 +246,15 @@ pub fn louvain_from(
             }
         }
     }
-    let mut next = dense.len() as u32;
+    // Kept communities renumbered densely first, then one id per reset node: all below n.
+    let mut kept_id = vec![u32::MAX; dense.len()];
+    let mut next = 0u32;
+    for (k, id) in kept_id.iter_mut().enumerate() {
+        if !affected[k] {
+            *id = next;
+            next += 1;
+        }
+    }
     let mut reset = vec![false; n];
     for (u, c) in community.iter_mut().enumerate() {
         if *c == u32::MAX || affected[*c as usize] {
@@ -256,6 +264,8 @@ pub fn louvain_from(
             reset[u] = true;
             *c = next;
             next += 1;
+        } else {
+            *c = kept_id[*c as usize];
         }
     }
     line.sort_unstable();
@@ -945,6 +955,20 @@ mod tests {
                 k = (k as f64 * 1.1).ceil() as usize;
             }
         }
+    }
+
+    #[test]
+    fn an_update_that_touches_every_community_stays_within_the_node_ids() {
+        // A path 0-1-2-3 in two communities, both touched: every node starts again alone.
+        let path = adjacency_from_edges(4, &[(0, 1), (1, 2), (2, 3)]);
+        let p = louvain_from(&path, 0, &[0, 0, 1, 1], &[1]);
+        assert_eq!(p.community.len(), 4);
+        // One community for a whole graph, every node touched.
+        let adj = geometric(300, 0.12, 2);
+        let all: Vec<u32> = (0..300).collect();
+        let p = louvain_from(&adj, 0, &vec![7; 300], &all);
+        let full = louvain(&adj, 0);
+        assert!(total_modularity(&adj, &p) >= 0.97 * total_modularity(&adj, &full));
     }
 
     #[test]

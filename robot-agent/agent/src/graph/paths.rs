@@ -234,6 +234,7 @@ impl ShortestPaths {
         if !self.reachable(target) {
             return None;
         }
+        debug_assert_eq!(graph.nodes().len(), self.search.borrow().dist.len(), "another graph");
         let mut s = self.search.borrow_mut();
         s.settle(graph, target).then(|| s.dist[target.index()])
     }
@@ -264,6 +265,10 @@ impl ShortestPaths {
         &'a self,
         graph: &'a ViewpointGraph,
     ) -> impl Iterator<Item = (NodeId, f64)> + 'a {
+        debug_assert!(
+            self.source.is_none() || graph.nodes().len() == self.search.borrow().dist.len(),
+            "another graph"
+        );
         let mut i = 0;
         std::iter::from_fn(move || {
             let mut s = self.search.borrow_mut();
