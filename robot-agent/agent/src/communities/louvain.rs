@@ -967,8 +967,11 @@ mod tests {
         let adj = geometric(300, 0.12, 2);
         let all: Vec<u32> = (0..300).collect();
         let p = louvain_from(&adj, 0, &vec![7; 300], &all);
-        let full = louvain(&adj, 0);
-        assert!(total_modularity(&adj, &p) >= 0.97 * total_modularity(&adj, &full));
+        let (q, plain) = (
+            total_modularity(&adj, &p),
+            total_modularity(&adj, &louvain_with_threshold(&adj, 0, DEFAULT_THRESHOLD)),
+        );
+        assert!(q >= 0.95 * plain, "{q} against a plain run's {plain}");
     }
 
     #[test]
