@@ -179,8 +179,7 @@ pub fn distance_within(
 impl ShortestPaths {
     /// The paths from `source`: its component labelled now, distances settled on demand.
     pub fn compute(graph: &ViewpointGraph, source: NodeId) -> Self {
-        let mut p = Self::default();
-        p.reach = Reach::full(graph, source);
+        let mut p = Self { reach: Reach::full(graph, source), ..Self::default() };
         p.restart(graph, source);
         p
     }
