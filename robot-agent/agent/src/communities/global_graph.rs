@@ -342,11 +342,10 @@ impl GlobalGraphState {
                 if size >= self.cfg.incremental_from {
                     // The first time since the refresh (G_t may have crossed the threshold
                     // since), every viewpoint changed since it; then this decision's.
-                    let candidates: Vec<NodeId> = if self.joined_since_refresh && !self.lost_changes
-                    {
-                        fresh
-                    } else if self.lost_changes {
+                    let candidates: Vec<NodeId> = if self.lost_changes {
                         (0..graph.nodes().len() as u32).map(NodeId).collect()
+                    } else if self.joined_since_refresh {
+                        fresh
                     } else {
                         (0..self.touched.len() as u32)
                             .filter(|&i| self.touched[i as usize])
@@ -459,29 +458,23 @@ struct Prior<'a> {
 }
 
 impl Prior<'_> {
-    /// The cost of the last graph's edge between the nodes on viewpoints `a` and `b`, when both
-    /// nodes are still exactly `members_a` and `members_b` and no member's edges changed since:
-    /// the path between them through the two is then the same.
-    fn unchanged_cost(
+    /// The last graph's node that `node` still is exactly — on the same viewpoint, with the
+    /// same members, none of whose edges changed since — so that paths through it are the same.
+    fn unchanged(&self, node: &GlobalNode) -> Option<GlobalId> {
+        let old = self.graph?.nodes.iter().find(|n| n.viewpoint == node.viewpoint)?;
+        let touched = |m: &NodeId| self.touched.get(m.index()).copied().unwrap_or(false);
+        (old.members == node.members && !node.members.iter().any(touched)).then_some(old.id)
+    }
+
+    /// The last graph's cost from viewpoint `from` to `to` between its nodes `a` and `b`, when
+    /// it was found within the two.
+    fn cost_within(
         &self,
-        (a, members_a): (NodeId, &[NodeId]),
-        (b, members_b): (NodeId, &[NodeId]),
+        (from, a): (NodeId, GlobalId),
+        (to, b): (NodeId, GlobalId),
     ) -> Option<f64> {
-        let g = self.graph?;
-        let same = |v: NodeId, members: &[NodeId]| {
-            g.nodes.iter().find(|n| n.viewpoint == v).is_some_and(|n| {
-                n.members == members
-                    && !members
-                        .iter()
-                        .any(|m| self.touched.get(m.index()).copied().unwrap_or(false))
-            })
-        };
-        if !same(a, members_a) || !same(b, members_b) {
-            return None;
-        }
-        let id = |v: NodeId| g.nodes.iter().find(|n| n.viewpoint == v).map(|n| n.id);
-        let (ia, ib) = (id(a)?, id(b)?);
-        let (lo, hi) = if ia < ib { (ia, ib) } else { (ib, ia) };
+        let g = self.graph.filter(|g| g.within.contains(&(from, to)))?;
+        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
         g.edges.iter().find(|e| e.a == lo && e.b == hi).map(|e| e.cost_m)
     }
 }
@@ -734,7 +727,7 @@ impl Groups {
     /// A global edge between every two groups that share G_t edges, costing the shortest
     /// path between their centroids through the two groups (through all of G_t when the two
     /// alone do not connect them). A cost found within the two groups is taken from `prior`
-    /// when neither group changed since ([`Prior::unchanged_cost`]). Returns the edges and the
+    /// when neither group changed since ([`Prior::unchanged`]). Returns the edges and the
     /// centroid pairs costed within their two groups.
     fn edges(
         &self,
@@ -754,6 +747,9 @@ impl Groups {
         }
         pairs.sort_unstable();
         pairs.dedup();
+        // Each group's node in the last graph, where it did not change.
+        let same: Vec<Option<GlobalId>> =
+            nodes.iter().map(|n| prior.and_then(|p| p.unchanged(n))).collect();
         let mut search = RestrictedSearch::default();
         let mut within = HashSet::new();
         let edges = pairs
@@ -761,10 +757,8 @@ impl Groups {
             .map(|(a, b)| {
                 let (sa, sb) = (nodes[a].viewpoint, nodes[b].viewpoint);
                 let kept = prior
-                    .filter(|p| p.graph.is_some_and(|g| g.within.contains(&(sa, sb))))
-                    .and_then(|p| {
-                        p.unchanged_cost((sa, &nodes[a].members), (sb, &nodes[b].members))
-                    });
+                    .zip(same[a].zip(same[b]))
+                    .and_then(|(p, (ia, ib))| p.cost_within((sa, ia), (sb, ib)));
                 let in_pair = |v: NodeId| {
                     let d = dense.index[v.index()];
                     d != u32::MAX

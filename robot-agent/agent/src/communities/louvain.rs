@@ -174,23 +174,41 @@ pub fn louvain_with(adjacency: &[Vec<u32>], seed: u64, opts: &LouvainOptions) ->
     let mut scratch = Scratch::default();
     let mut best: Option<(i128, Vec<u32>)> = None;
     for _ in 0..opts.restarts.max(1) {
-        let mut labels: Option<Vec<u32>> = None;
-        let mut score = i128::MIN;
-        for _ in 0..opts.iterations.max(1) {
-            let next =
-                run_levels(&graph, labels.as_deref(), opts.threshold, &mut rng, &mut scratch);
-            let next_score = graph.partition_score(&next, &mut scratch);
-            if next_score <= score {
-                break;
-            }
-            (labels, score) = (Some(next), next_score);
-        }
-        let labels = labels.expect("at least one round ran");
+        let (labels, score) =
+            rounds(&graph, None, opts.iterations.max(1), opts.threshold, &mut rng, &mut scratch)
+                .expect("at least one round ran");
         if best.as_ref().is_none_or(|(s, _)| score > *s) {
             best = Some((score, labels));
         }
     }
     Partition::from_labels(&best.expect("at least one restart ran").1)
+}
+
+/// Up to `count` rounds of the levels ([`run_levels`]), each from the last kept partition —
+/// the first from `start` (labels and their [`WeightedGraph::partition_score`]) or from
+/// singletons — kept while a round raises the score. Returns the last kept labels and score:
+/// `start` itself when no round gained, `None` only without `start` and rounds.
+fn rounds(
+    graph: &WeightedGraph,
+    start: Option<(Vec<u32>, i128)>,
+    count: u32,
+    threshold: f64,
+    rng: &mut ChaCha8Rng,
+    scratch: &mut Scratch,
+) -> Option<(Vec<u32>, i128)> {
+    let (mut labels, mut score) = match start {
+        Some((l, s)) => (Some(l), s),
+        None => (None, i128::MIN),
+    };
+    for _ in 0..count {
+        let next = run_levels(graph, labels.as_deref(), threshold, rng, scratch);
+        let next_score = graph.partition_score(&next, scratch);
+        if next_score <= score {
+            break;
+        }
+        (labels, score) = (Some(next), next_score);
+    }
+    labels.map(|l| (l, score))
 }
 
 /// Louvain communities of `adjacency` updated from an earlier partition instead of found
@@ -277,34 +295,24 @@ pub fn louvain_from(
     // The levels above run on a graph of communities, small next to G_t: rounds from the
     // last partition (see [`louvain_with`]) are cheap there.
     let (level, ids) = aggregate(&graph, &community, &mut scratch);
-    let mut top: Option<Vec<u32>> = None;
-    let mut score = i128::MIN;
-    for _ in 0..4 {
-        let next = run_levels(&level, top.as_deref(), DEFAULT_THRESHOLD, &mut rng, &mut scratch);
-        let next_score = level.partition_score(&next, &mut scratch);
-        if next_score <= score {
-            break;
-        }
-        (top, score) = (Some(next), next_score);
-    }
-    let top = top.expect("one round ran");
+    let (top, _) =
+        rounds(&level, None, 4, DEFAULT_THRESHOLD, &mut rng, &mut scratch).expect("one round ran");
     // Then one pass over the nodes on the borders of the communities that changed.
     let mut labels: Vec<u32> = community.iter().map(|&c| top[ids[c as usize] as usize]).collect();
     let border: Vec<u32> = (0..n as u32)
         .filter(|&u| reset[u as usize] || graph.arcs(u as usize).any(|(v, _)| reset[v]))
         .filter(|&u| graph.arcs(u as usize).any(|(v, _)| labels[v] != labels[u as usize]))
         .collect();
-    let labels_dense = Partition::from_labels(&labels).community;
-    labels = labels_dense;
+    labels = Partition::from_labels(&labels).community;
     queued_moves(&graph, &mut labels, border, &mut scratch);
     // Last, one round of the levels over all of G_t from that partition (the refinement of
     // [`louvain_with`]): a linear pass or two that repairs what the local update missed, kept
     // only if it gains.
     let labels = Partition::from_labels(&labels).community;
-    let round = run_levels(&graph, Some(&labels), DEFAULT_THRESHOLD, &mut rng, &mut scratch);
-    if graph.partition_score(&round, &mut scratch) > graph.partition_score(&labels, &mut scratch) {
-        return Partition::from_labels(&round);
-    }
+    let score = graph.partition_score(&labels, &mut scratch);
+    let (labels, _) =
+        rounds(&graph, Some((labels, score)), 1, DEFAULT_THRESHOLD, &mut rng, &mut scratch)
+            .expect("a start was given");
     Partition::from_labels(&labels)
 }
 

@@ -90,14 +90,45 @@ impl Frontier {
     }
 }
 
+/// A set of node indices that empties in constant time, for searches that touch a few nodes
+/// of a large graph: a node is in it while its stamp is the current epoch.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Stamps {
+    stamp: Vec<u32>,
+    epoch: u32,
+}
+
+impl Stamps {
+    /// Empties the set, for a graph of `n` nodes.
+    pub(crate) fn clear(&mut self, n: usize) {
+        if self.stamp.len() < n {
+            self.stamp.resize(n, 0);
+        }
+        self.epoch = self.epoch.wrapping_add(1);
+        if self.epoch == 0 {
+            self.stamp.fill(0);
+            self.epoch = 1;
+        }
+    }
+
+    /// Adds node index `i`.
+    pub(crate) fn insert(&mut self, i: usize) {
+        self.stamp[i] = self.epoch;
+    }
+
+    /// Whether node index `i` is in the set.
+    pub(crate) fn contains(&self, i: usize) -> bool {
+        self.stamp[i] == self.epoch
+    }
+}
+
 /// Reusable buffers for searches restricted to some nodes ([`RestrictedSearch::distances`]):
-/// distances live in a vector stamped per search, so a search costs the nodes it reaches,
-/// not the size of the graph.
+/// a distance counts where its node is [stamped](Stamps) in this search, so a search costs
+/// the nodes it reaches, not the size of the graph.
 #[derive(Debug, Clone, Default)]
 pub struct RestrictedSearch {
     dist: Vec<f64>,
-    stamp: Vec<u32>,
-    epoch: u32,
+    known: Stamps,
     queue: Frontier,
 }
 
@@ -113,20 +144,13 @@ impl RestrictedSearch {
         allow: impl Fn(NodeId) -> bool,
     ) -> Vec<Option<f64>> {
         let n = graph.nodes().len();
-        if self.stamp.len() < n {
-            self.stamp.resize(n, 0);
+        if self.dist.len() < n {
             self.dist.resize(n, f64::INFINITY);
         }
-        self.epoch = self.epoch.wrapping_add(1);
-        if self.epoch == 0 {
-            self.stamp.fill(0);
-            self.epoch = 1;
-        }
-        let epoch = self.epoch;
-        let (dist, stamp) = (&mut self.dist, &mut self.stamp);
-        let known = |stamp: &[u32], i: usize| stamp[i] == epoch;
+        self.known.clear(n);
+        let (dist, known) = (&mut self.dist, &mut self.known);
         dist[s.index()] = 0.0;
-        stamp[s.index()] = epoch;
+        known.insert(s.index());
         let mut left = targets.iter().filter(|t| **t != s).count();
         self.queue.0.clear();
         self.queue.push(0.0, s.0);
@@ -142,14 +166,14 @@ impl RestrictedSearch {
             for &(v, w) in &graph.node(NodeId(u)).neighbors {
                 let nd = d + w;
                 let vi = v.index();
-                if allow(v) && (!known(stamp, vi) || nd < dist[vi]) {
+                if allow(v) && (!known.contains(vi) || nd < dist[vi]) {
                     dist[vi] = nd;
-                    stamp[vi] = epoch;
+                    known.insert(vi);
                     self.queue.push(nd, v.0);
                 }
             }
         }
-        targets.iter().map(|t| known(stamp, t.index()).then(|| dist[t.index()])).collect()
+        targets.iter().map(|t| known.contains(t.index()).then(|| dist[t.index()])).collect()
     }
 }
 

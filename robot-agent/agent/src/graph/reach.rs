@@ -17,6 +17,7 @@
 //! The result always equals a traversal from scratch (checked at every decision of whole
 //! explorations in the tests).
 
+use super::paths::Stamps;
 use super::viewpoint_graph::{EdgeChanges, NodeId, ViewpointGraph};
 
 /// The robot's component of the viewpoint graph.
@@ -25,10 +26,9 @@ pub struct Reach {
     marked: Vec<bool>,
     count: usize,
     /// Scratch of the joining search: per node, the index of the end whose search reached
-    /// it, valid where `stamp` equals `epoch`.
+    /// it, valid for the nodes in `reached`.
     ball: Vec<u32>,
-    stamp: Vec<u32>,
-    epoch: u32,
+    reached: Stamps,
     /// Updates answered incrementally, and those that fell back to a full labelling.
     pub incremental: u64,
     /// See `incremental`.
@@ -136,15 +136,10 @@ impl Reach {
     /// `false` as well when more than `budget` nodes were reached first.
     fn all_meet(&mut self, graph: &ViewpointGraph, ends: &[NodeId], budget: usize) -> bool {
         let n = graph.nodes().len();
-        if self.stamp.len() < n {
-            self.stamp.resize(n, 0);
+        if self.ball.len() < n {
             self.ball.resize(n, 0);
         }
-        self.epoch = self.epoch.wrapping_add(1);
-        if self.epoch == 0 {
-            self.stamp.fill(0);
-            self.epoch = 1;
-        }
+        self.reached.clear(n);
         let mut parent: Vec<u32> = (0..ends.len() as u32).collect();
         fn find(parent: &mut [u32], mut x: u32) -> u32 {
             while parent[x as usize] != x {
@@ -156,21 +151,21 @@ impl Reach {
         let mut apart = ends.len();
         let mut queue = std::collections::VecDeque::with_capacity(ends.len() * 8);
         for (i, &e) in ends.iter().enumerate() {
-            self.stamp[e.index()] = self.epoch;
+            self.reached.insert(e.index());
             self.ball[e.index()] = i as u32;
             queue.push_back(e.0);
         }
-        let mut reached = ends.len();
+        let mut count = ends.len();
         while let Some(u) = queue.pop_front() {
             let bu = self.ball[u as usize];
             for &(v, _) in &graph.node(NodeId(u)).neighbors {
                 let vi = v.index();
-                if self.stamp[vi] != self.epoch {
-                    self.stamp[vi] = self.epoch;
+                if !self.reached.contains(vi) {
+                    self.reached.insert(vi);
                     self.ball[vi] = bu;
                     queue.push_back(v.0);
-                    reached += 1;
-                    if reached > budget {
+                    count += 1;
+                    if count > budget {
                         return false;
                     }
                 } else {

@@ -39,10 +39,7 @@ pub fn best_frontier(
     };
     // A viewpoint at the minimum beats any below it, then the better score wins.
     let key = |&(n, u, d): &(NodeId, u32, f64)| (u >= w.min_utility, score(n, u, d));
-    let better = |a: &(NodeId, u32, f64), b: &(NodeId, u32, f64)| {
-        let ((qa, sa), (qb, sb)) = (key(a), key(b));
-        qa.cmp(&qb).then(sa.total_cmp(&sb)).then(b.0.cmp(&a.0)).is_gt()
-    };
+
     // Nearest first, so the search can stop once no farther viewpoint can win: none scores
     // more than the largest utility at the distance reached (the score falls with distance),
     // and none can lift the best into a higher class once it is at the minimum or no
@@ -51,24 +48,24 @@ pub fn best_frontier(
     let can_reach_min = u_max >= w.min_utility;
     let bounded = exponent >= 0.0;
     let ceiling = f64::from(u_max).powf(exponent);
-    let mut best: Option<(NodeId, u32, f64)> = None;
+    // The best so far, with its key.
+    let mut best: Option<(NodeId, (bool, f64))> = None;
     for f in view.frontier_by_distance() {
-        if let Some(b) = best {
-            let (b_min, b_score) = key(&b);
+        let k = key(&f);
+        if let Some((b, (b_min, b_score))) = best {
             if bounded
                 && (b_min || !can_reach_min)
                 && ceiling / f.2.max(1e-6) * bonus.max(1.0) < b_score
             {
                 break;
             }
-            if better(&f, &b) {
-                best = Some(f);
+            if b_min.cmp(&k.0).then(b_score.total_cmp(&k.1)).then(f.0.cmp(&b)).is_ge() {
+                continue;
             }
-        } else {
-            best = Some(f);
         }
+        best = Some((f.0, k));
     }
-    best.map(|(n, _, _)| n)
+    best.map(|(n, _)| n)
 }
 
 /// Local frontier guidance: the frontier viewpoint with the best utility per metre of path
