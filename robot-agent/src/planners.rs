@@ -4,6 +4,7 @@
 //! [`LabPlanner`]; clap lists the names in `--help` and refuses any other.
 
 use crate::error::Result;
+use crate::oracle::cost_to_go::Lookahead;
 use crate::oracle::{Hold, Oracle};
 use clap::ValueEnum;
 use clap::builder::PossibleValue;
@@ -23,12 +24,17 @@ pub enum LabPlanner {
     /// drives a set cover of the observable area toured by path length; the simulator only
     /// (explore, bench).
     Oracle,
+    /// No explorer either: at every decision the frontier viewpoint with the least path +
+    /// the oracle's cost-to-go from there, read on the ground truth
+    /// ([`crate::oracle::cost_to_go`]) — the ceiling of a goal choice learned from it. Slow
+    /// (tens of ms a decision), so `bench` runs it only when named.
+    OracleLookahead,
 }
 
 impl LabPlanner {
     /// All planners, in a fixed order (the order of tables and chart colours): the explorers,
     /// then the oracle.
-    pub const ALL: [LabPlanner; 11] = [
+    pub const ALL: [LabPlanner; 12] = [
         LabPlanner::Explorer(PlannerKind::Nearest),
         LabPlanner::Explorer(PlannerKind::Greedy),
         LabPlanner::Explorer(PlannerKind::ExploreLite),
@@ -39,14 +45,22 @@ impl LabPlanner {
         LabPlanner::Explorer(PlannerKind::Fare),
         LabPlanner::Explorer(PlannerKind::FareNopath),
         LabPlanner::Explorer(PlannerKind::FareNostrategy),
+        LabPlanner::OracleLookahead,
         LabPlanner::Oracle,
     ];
+
+    /// What `bench` runs when no planner is named: all but the slow
+    /// [`LabPlanner::OracleLookahead`].
+    pub fn default_set() -> Vec<LabPlanner> {
+        Self::ALL.into_iter().filter(|&p| p != LabPlanner::OracleLookahead).collect()
+    }
 
     /// Name on the command line and in metrics.
     pub fn name(self) -> &'static str {
         match self {
             LabPlanner::Explorer(k) => k.name(),
             LabPlanner::Oracle => "oracle",
+            LabPlanner::OracleLookahead => "oracle-lookahead",
         }
     }
 
@@ -54,7 +68,7 @@ impl LabPlanner {
     pub fn explorer(self) -> Option<PlannerKind> {
         match self {
             LabPlanner::Explorer(k) => Some(k),
-            LabPlanner::Oracle => None,
+            LabPlanner::Oracle | LabPlanner::OracleLookahead => None,
         }
     }
 
@@ -81,6 +95,10 @@ impl LabPlanner {
             LabPlanner::Oracle => {
                 let route = Oracle::plan(&world, cfg);
                 Episode::new(world, cfg, Box::new(Hold)).driven_by(Box::new(route))
+            }
+            LabPlanner::OracleLookahead => {
+                let planner = Lookahead::new(&world, cfg);
+                Episode::new(world, cfg, Box::new(planner))
             }
         })
     }

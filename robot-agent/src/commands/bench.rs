@@ -181,7 +181,7 @@ fn first_repeat<T: PartialEq>(items: &[T]) -> Option<&T> {
 
 /// Runs the benchmark; returns the per-episode summaries in job order.
 pub fn run(args: &BenchArgs) -> Result<Vec<RunSummary>> {
-    let planners: Vec<LabPlanner> = args.planners.clone().unwrap_or(LabPlanner::ALL.to_vec());
+    let planners: Vec<LabPlanner> = args.planners.clone().unwrap_or_else(LabPlanner::default_set);
     check_args(args, &planners)?;
     let (worlds, jobs) = plan(args, &planners)?;
     let protocol = Protocol::resolve(args.protocol, &worlds, args.maps.as_deref())?;

@@ -34,11 +34,8 @@ pub fn best_frontier(
     in_target: impl Fn(NodeId) -> bool,
 ) -> Option<NodeId> {
     let (exponent, bonus) = (f64::from(w.utility_exponent), 1.0 + f64::from(w.target_bonus));
-    let score = |n: NodeId, u: u32, d: f64| {
-        f64::from(u).powf(exponent) / d.max(1e-6) * if in_target(n) { bonus } else { 1.0 }
-    };
-    // A viewpoint at the minimum beats any below it, then the better score wins.
-    let key = |&(n, u, d): &(NodeId, u32, f64)| (u >= w.min_utility, score(n, u, d));
+    let key = frontier_key(w, in_target);
+    let key = |&(n, u, d): &(NodeId, u32, f64)| key(n, u, d);
 
     // Nearest first, so the search can stop once no farther viewpoint can win: none scores
     // more than the largest utility at the distance reached (the score falls with distance),
@@ -68,6 +65,28 @@ pub fn best_frontier(
     best.map(|(n, _)| n)
 }
 
+/// What [`best_frontier`] ranks a frontier viewpoint (node, utility, path metres) by under
+/// `w`: whether it has `w.min_utility` (a viewpoint at the minimum beats any below it), then
+/// `utility^w.utility_exponent / metres`, times `1 + w.target_bonus` when `in_target`.
+pub fn frontier_key<'a>(
+    w: &GuidepostWeights,
+    in_target: impl Fn(NodeId) -> bool + 'a,
+) -> impl Fn(NodeId, u32, f64) -> (bool, f64) + 'a {
+    let (exponent, bonus) = (f64::from(w.utility_exponent), 1.0 + f64::from(w.target_bonus));
+    let min = w.min_utility;
+    move |n, u, d| {
+        let score =
+            f64::from(u).powf(exponent) / d.max(1e-6) * if in_target(n) { bonus } else { 1.0 };
+        (u >= min, score)
+    }
+}
+
+/// The members of the global node the view's reasoner path targets, while one is followed
+/// (sorted).
+pub fn target_members<'a>(view: &PlanView<'a>) -> Option<&'a [NodeId]> {
+    view.steer.target.zip(view.global).and_then(|(t, g)| g.node(t)).map(|n| &n.members[..])
+}
+
 /// Local frontier guidance: the frontier viewpoint with the best utility per metre of path
 /// (the greedy planner's goal).
 pub fn local_goal(view: &PlanView<'_>) -> Option<NodeId> {
@@ -78,8 +97,7 @@ pub fn local_goal(view: &PlanView<'_>) -> Option<NodeId> {
 /// inside the reasoner's target global node (while one is followed) weighted up; the greedy
 /// goal without a path (the weights are then the frontier rule).
 pub fn guided_goal(view: &PlanView<'_>) -> Option<NodeId> {
-    let members =
-        view.steer.target.zip(view.global).and_then(|(t, g)| g.node(t)).map(|n| &n.members);
+    let members = target_members(view);
     best_frontier(view, &view.steer.weights, |n| {
         members.is_some_and(|m| m.binary_search(&n).is_ok())
     })

@@ -13,6 +13,7 @@
 //! the path of guideposts there, which the planners and the policy read.
 
 pub mod freshness;
+pub mod goal_choice;
 pub mod guideposts;
 
 pub use freshness::{GuidanceConfig, Staleness};

@@ -42,6 +42,8 @@ use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap, VecDeque};
 use std::sync::Arc;
 
+pub mod cost_to_go;
+
 /// Spacing of the candidate viewpoints, metres (rounded to whole cells, at least one).
 pub const CANDIDATE_SPACING_M: f64 = 0.8;
 
@@ -139,6 +141,7 @@ impl Planner for Hold {
 }
 
 /// The planning problem: the ground truth, the target area and the rules.
+#[derive(Clone)]
 struct Problem {
     sim: Simulator,
     spec: GridSpec,
