@@ -59,6 +59,57 @@ pub enum Command {
     /// Train the attention policy (imitation warm-up, then discrete SAC) in the simulator:
     /// train.csv, learning_curve.png, checkpoint/ and policy.fpm.
     Train(TrainArgs),
+    /// Learn the goal choice from the oracle's cost-to-go by dataset aggregation (the known-map
+    /// teacher labels every decision), evaluated as `rl` against `greedy`: rounds.csv,
+    /// round_R.fpm, policy.fpm (the best round) and best.txt.
+    TrainGoal(TrainGoalArgs),
+}
+
+/// `robot-agent train-goal` (see [`crate::commands::train_goal`]).
+#[derive(Debug, Clone, Args)]
+pub struct TrainGoalArgs {
+    /// Comma-separated world kinds.
+    #[arg(long, value_delimiter = ',', default_value = "indoor,forest,warehouse")]
+    pub worlds: Vec<String>,
+    /// Size of the generated worlds.
+    #[arg(long, default_value = "medium")]
+    pub size: WorldSize,
+    /// Rounds of labelling and fitting.
+    #[arg(long, default_value_t = 2)]
+    pub rounds: usize,
+    /// Labelled episodes per world kind and round.
+    #[arg(long, default_value_t = 6)]
+    pub runs: u64,
+    /// First seed of the labelled episodes (training seeds start at 1000).
+    #[arg(long, default_value_t = 1000)]
+    pub seed_base: u64,
+    /// First seed of the evaluation (the tuning seeds 101-105 by default, never 1-10).
+    #[arg(long, default_value_t = 101)]
+    pub eval_seed_base: u64,
+    /// Evaluation episodes per world kind.
+    #[arg(long, default_value_t = 5)]
+    pub eval_runs: u64,
+    /// Temperature of the soft-min target over the candidates' costs, metres.
+    #[arg(long, default_value_t = 5.0)]
+    pub tau_m: f64,
+    /// L2 pull of the weights towards greedy's (standardised features).
+    #[arg(long, default_value_t = 1.0)]
+    pub l2: f64,
+    /// Adam steps of the fit.
+    #[arg(long, default_value_t = 1500)]
+    pub iterations: usize,
+    /// Adam step size.
+    #[arg(long, default_value_t = 0.02)]
+    pub lr: f64,
+    /// Parallel episodes (default: one per core).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// The policy model whose network the rounds' models keep (default: the shipped one).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+    /// Output folder.
+    #[arg(long, default_value = "runs/train-goal")]
+    pub out: PathBuf,
 }
 
 /// Where global guidance comes from in `explore` (`--reasoner`).

@@ -79,6 +79,22 @@ fn run(command: Command) -> anyhow::Result<ExitCode> {
                 args.out.join("policy.fpm").display()
             );
         }
+        Command::TrainGoal(args) => {
+            for r in fare_lab::commands::train_goal::run(&args)? {
+                let ratios: Vec<String> =
+                    r.ratios.iter().map(|(k, x)| format!("{k} {x:.3}")).collect();
+                println!(
+                    "round {}: {} decisions, agreement greedy {:.3} / fitted {:.3}, rl / greedy {}{}",
+                    r.round,
+                    r.decisions,
+                    r.agreement.0,
+                    r.agreement.1,
+                    ratios.join(", "),
+                    if r.complete { "" } else { " (not every run complete)" }
+                );
+            }
+            println!("-> {}", args.out.join("policy.fpm").display());
+        }
         Command::Communities(args) => {
             let c = fare_lab::commands::communities::run(&args)?;
             println!(

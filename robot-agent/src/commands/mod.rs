@@ -7,6 +7,7 @@ pub mod communities;
 pub mod explore;
 pub mod graph;
 pub mod train;
+pub mod train_goal;
 
 use crate::error::{Error, Result};
 use std::path::Path;

@@ -25,6 +25,7 @@ pub mod config;
 pub mod critic;
 pub mod curve;
 pub mod eval;
+pub mod goal;
 pub mod planner;
 pub mod privileged;
 pub mod replay;
@@ -345,6 +346,7 @@ impl<'a> Run<'a> {
             episodes: self.learner.state.episodes,
             updates: self.learner.state.updates,
             note: format!("robot-agent train --config {}", self.opts.config_name),
+            goal: None,
         }
     }
 

@@ -17,10 +17,12 @@
 use super::loop_guard::LoopGuard;
 use super::{Choice, Planner};
 use crate::graph::NodeId;
+use crate::guidance::goal_choice::candidates;
 use crate::guidance::guideposts::{Follow, Guideposts, guideposts};
 use crate::policy::deviation::deviation;
 use crate::policy::{Observation, Policy, argmax, observe};
 use crate::world_model::PlanView;
+use fare_sim::Point2;
 
 /// The first half of a decision: what the policy sees and what it would do.
 #[derive(Debug, Clone)]
@@ -57,13 +59,15 @@ pub struct RlPlanner {
     follow: Follow,
     strategy: bool,
     guard: LoopGuard,
+    /// The learned goal choice's memory: where the robot stood and the goal it chose.
+    last: Option<(Point2, NodeId)>,
 }
 
 impl RlPlanner {
     /// A planner acting greedily with `policy` on guideposts that use the reasoner's answer
     /// as `follow` says (`Local`: `rl`; `Path`: `fare`; `Weights`: `fare-nopath`).
     pub fn new(policy: Policy, follow: Follow) -> Self {
-        Self { policy, follow, strategy: true, guard: LoopGuard::default() }
+        Self { policy, follow, strategy: true, guard: LoopGuard::default(), last: None }
     }
 
     /// Named as the run with a reasoner that is not told the environment (its default
@@ -87,9 +91,19 @@ impl RlPlanner {
     /// `None` when nothing is worth visiting or the robot has no neighbour.
     pub fn propose(&mut self, view: &PlanView<'_>) -> Option<Proposal> {
         let escape = self.guard.escape(view);
-        let gp = match escape {
-            Some(g) => Guideposts::towards(view, g),
-            None => guideposts(view, self.follow),
+        let gp = match (escape, self.policy.meta().goal) {
+            (Some(g), _) => Guideposts::towards(view, g),
+            (None, None) => guideposts(view, self.follow),
+            (None, Some(w)) => {
+                // The learned goal choice, on the view as much of the guidance as the planner
+                // follows sees it.
+                let seen = self.follow.apply(view);
+                let kept = self.last.map(|l| l.1).filter(|&g| g != view.robot);
+                let cands = candidates(&seen, self.last.map(|l| l.0), kept);
+                let goal = w.choose(&cands)?;
+                self.last = Some((view.graph.node(view.robot).pos, goal));
+                Guideposts::towards(view, goal)
+            }
         };
         gp.path.last()?;
         let obs = observe(view, &gp.path, self.policy.meta().window_m)?;

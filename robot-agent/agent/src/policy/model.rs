@@ -14,6 +14,7 @@
 
 use super::network::{NetConfig, PolicyNet};
 use crate::error::{BoxError, Error, Result};
+use crate::guidance::goal_choice::GoalWeights;
 use burn::module::Module;
 use burn::prelude::*;
 use burn::store::ModuleRecord;
@@ -48,6 +49,10 @@ pub struct ModelMeta {
     pub updates: u64,
     /// A free-form note (the command and config that produced it).
     pub note: String,
+    /// The learned goal choice the guideposts head for (`train`'s goal stage, from the
+    /// oracle's cost-to-go); `None` (and in files from before it): the guidance's own goal.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub goal: Option<GoalWeights>,
 }
 
 /// A policy network with the metadata it was saved with.
@@ -69,7 +74,14 @@ impl PolicyModel {
     pub fn untrained(net: NetConfig, window_m: f64, note: &str, device: &Device) -> Self {
         Self {
             net: PolicyNet::new(&net, device),
-            meta: ModelMeta { net, window_m, episodes: 0, updates: 0, note: note.into() },
+            meta: ModelMeta {
+                net,
+                window_m,
+                episodes: 0,
+                updates: 0,
+                note: note.into(),
+                goal: None,
+            },
         }
     }
 
@@ -109,6 +121,9 @@ impl PolicyModel {
         let meta: ModelMeta =
             serde_json::from_slice(&bytes[12..12 + len]).map_err(|e| err(path, e))?;
         meta.net.validate().map_err(|e| err(path, e))?;
+        if meta.goal.is_some_and(|g| !g.is_finite()) {
+            return Err(err(path, "goal weights must be finite numbers"));
+        }
         if !(meta.window_m.is_finite() && meta.window_m > 0.0) {
             return Err(err(path, format!("window_m {} must be positive", meta.window_m)));
         }
