@@ -112,7 +112,7 @@ fn bad_planner_or_world_fails_before_running() {
 }
 
 #[test]
-fn the_default_planners_are_every_planner() {
+fn the_default_planners_are_every_planner_but_the_slow_lookahead() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let args = ["bench", "--quiet", "--worlds", "warehouse", "--runs", "1", "--size", "small"];
@@ -139,6 +139,7 @@ fn the_default_planners_are_every_planner() {
     let csv = std::fs::read_to_string(d.join("b/results.csv")).unwrap();
     assert_eq!(csv.lines().filter(|l| l.contains(",complete,")).count(), planners.len(), "{csv}");
     assert!(table.contains("| × oracle |"), "{table}");
+    assert!(!csv.contains("oracle-lookahead"), "run only when named:\n{csv}");
 }
 
 #[test]

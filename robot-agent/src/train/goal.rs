@@ -42,12 +42,7 @@ pub struct RoundEpisode {
 pub fn episode(world: &WorldSource, act: Option<GoalWeights>, label: bool) -> Result<RoundEpisode> {
     let Scenario { world: w, config: cfg } = ScenarioSpec::new(world.clone()).build()?;
     let labels = Arc::new(Mutex::new(Vec::new()));
-    let teacher = Lookahead::new(&w, &cfg);
-    let planner = if label || act.is_none() {
-        teacher.labelling(Arc::clone(&labels), act, label)
-    } else {
-        teacher.labelling(Arc::clone(&labels), act, false)
-    };
+    let planner = Lookahead::new(&w, &cfg).labelling(Arc::clone(&labels), act, label);
     let cost = planner.cost_probe();
     let mut ep = Episode::new(w, &cfg, Box::new(planner));
     let done = ep.run(|_| {})?;
