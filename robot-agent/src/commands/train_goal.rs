@@ -62,11 +62,40 @@ fn worlds(args: &TrainGoalArgs, seed_base: u64, runs: u64) -> Result<Vec<WorldSo
     Ok(out)
 }
 
+/// Refuses arguments that would train nothing or on nonsense numbers, before any work.
+fn check(args: &TrainGoalArgs) -> Result<()> {
+    let bad = |flag, problem: &str| Err(Error::Argument { flag, problem: problem.into() });
+    let positive = |x: f64| x.is_finite() && x > 0.0;
+    if args.rounds == 0 {
+        return bad("--rounds", "must be at least 1");
+    }
+    if args.runs == 0 || args.eval_runs == 0 {
+        return bad("--runs / --eval-runs", "must be at least 1");
+    }
+    if args.worlds.is_empty() {
+        return bad("--worlds", "name at least one world kind");
+    }
+    if !positive(args.tau_m) {
+        return bad("--tau-m", "must be a positive number of metres");
+    }
+    if !positive(args.lr) {
+        return bad("--lr", "must be a positive number");
+    }
+    if !(args.l2.is_finite() && args.l2 >= 0.0) {
+        return bad("--l2", "must be a number ≥ 0");
+    }
+    for k in &args.worlds {
+        WorldSource::parse(k, args.size, 0)?;
+    }
+    Ok(())
+}
+
 /// Runs `robot-agent train-goal`.
 ///
 /// # Errors
 /// A world, model or episode that fails; an output that cannot be written.
 pub fn run(args: &TrainGoalArgs) -> Result<Vec<RoundResult>> {
+    check(args)?;
     create_out_dir(&args.out)?;
     let dev = cpu();
     let base = match &args.model {
@@ -167,6 +196,33 @@ pub fn run(args: &TrainGoalArgs) -> Result<Vec<RoundResult>> {
 mod tests {
     use super::*;
     use fare_sim::generate::WorldSize;
+
+    #[test]
+    fn nonsense_arguments_are_refused_before_any_work() {
+        use clap::Parser;
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        let parse = |extra: &[&str]| {
+            let mut a = vec!["robot-agent", "train-goal", "--out", out.to_str().unwrap()];
+            a.extend_from_slice(extra);
+            match crate::cli::Cli::parse_from(a).command {
+                crate::cli::Command::TrainGoal(t) => t,
+                _ => unreachable!(),
+            }
+        };
+        for (extra, flag) in [
+            (&["--rounds", "0"][..], "--rounds"),
+            (&["--tau-m", "0"][..], "--tau-m"),
+            (&["--lr=-1"][..], "--lr"),
+            (&["--l2=-0.5"][..], "--l2"),
+            (&["--runs", "0"][..], "--runs"),
+            (&["--worlds", "moon"][..], "moon"),
+        ] {
+            let e = run(&parse(extra)).unwrap_err().to_string();
+            assert!(e.contains(flag), "{extra:?}: {e}");
+            assert!(!out.exists(), "{extra:?} wrote its output folder");
+        }
+    }
 
     /// The goal choice a model carries steers `rl`: greedy's weights drive `rl`'s route
     /// without them (the candidates hold greedy's goal), other weights another route.
