@@ -243,7 +243,7 @@ fn the_help_lists_every_choice() {
     assert!(run.ok(), "{}", run.stderr());
     let help = run.stdout();
     for want in [
-        "[possible values: nearest, greedy, explore-lite, guided, tare, dsvp, rl, fare, fare-nopath, fare-nostrategy, oracle]",
+        "[possible values: nearest, greedy, explore-lite, guided, tare, dsvp, rl, fare, fare-nopath, fare-nostrategy, oracle-lookahead, oracle]",
         "[possible values: inline, embedded, remote, none]",
     ] {
         assert!(help.contains(want), "{want:?} not in:\n{help}");

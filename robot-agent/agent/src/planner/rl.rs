@@ -7,6 +7,10 @@
 //!   and `fare-nostrategy` (the path, from a reasoner without the environment's description:
 //!   default weights).
 //!
+//! A model that carries goal weights (`ModelMeta::goal`, from `robot-agent train-goal`) sets
+//! the guideposts' goal by the learned goal choice ([`crate::guidance::goal_choice`]) instead
+//! of the guidance's own; the shipped model carries none.
+//!
 //! Acting is greedy (the most probable slot). The [`LoopGuard`] keeps episodes finite: an
 //! A-B-A-B loop — the policy's, or the guidance's — makes the robot commit to the best local
 //! frontier. A decision is two halves, [`RlPlanner::propose`] (guideposts, observation,
