@@ -35,7 +35,7 @@ pub struct RoundResult {
     /// The fitted weights.
     pub weights: GoalWeights,
     /// `rl` with the weights ÷ `greedy` per world kind on the evaluation seeds (summed
-    /// distances), and whether every evaluation episode completed.
+    /// distances).
     pub ratios: Vec<(String, f64)>,
     /// Whether every evaluation episode completed.
     pub complete: bool,
@@ -114,17 +114,18 @@ pub fn run(args: &TrainGoalArgs) -> Result<Vec<RoundResult>> {
     csv.push_str(",complete\n");
     for round in 0..args.rounds {
         let seeds = worlds(args, args.seed_base + round as u64 * args.runs, args.runs)?;
-        let eps = crate::parallel::map_in_order(&seeds, threads, |w| goal::episode(w, act, true));
+        let eps = crate::parallel::map_in_order(&seeds, threads, |w| goal::episode(w, act));
         let eps = eps.into_iter().collect::<Result<Vec<_>>>()?;
-        let fresh: Vec<Labelled> = eps.iter().flat_map(|e| e.labels.iter().cloned()).collect();
         let (n, ms) = eps.iter().fold((0u64, 0.0), |(n, t), e| {
             (n + e.cost_evaluations.0, t + e.cost_evaluations.1 * e.cost_evaluations.0 as f64)
         });
-        data.extend(fresh.iter().cloned());
+        let start = data.len();
+        data.extend(eps.into_iter().flat_map(|e| e.labels));
         let w =
             goal::fit(&data, GoalWeights::GREEDY, args.tau_m, args.iterations, args.lr, args.l2);
+        let fresh = &data[start..];
         let agreement =
-            (goal::agreement(&fresh, &GoalWeights::GREEDY).0, goal::agreement(&fresh, &w).0);
+            (goal::agreement(fresh, &GoalWeights::GREEDY).0, goal::agreement(fresh, &w).0);
         let mut model = base.clone();
         model.meta.goal = Some(w);
         model.meta.note = format!("{} + robot-agent train-goal round {round}", base.meta.note);

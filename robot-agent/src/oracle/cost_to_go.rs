@@ -6,14 +6,13 @@
 //! and a yardstick, never an explorer.
 //!
 //! [`Lookahead`] is the planner that acts on it: among the frontier viewpoints greedy would
-//! weigh it takes the one with the least path + L*(after the path) — what a policy trained on
-//! the cost-to-go (issue 33's route (b)) could at best learn to choose, goal by goal.
+//! weigh it takes the one with the least path + L*(after the path) — what a goal choice
+//! trained to regress the cost-to-go could at best learn to choose, goal by goal.
 
 use super::Problem;
 use fare_agent::belief::{BeliefGrid, CellState};
 use fare_agent::config::AgentConfig;
-use fare_agent::graph::NodeId;
-use fare_agent::guidance::goal_choice::{Candidate, GoalWeights, candidates};
+use fare_agent::guidance::goal_choice::{Candidate, GoalMemory, GoalWeights};
 use fare_agent::planner::{Choice, Planner};
 use fare_agent::world_model::PlanView;
 use fare_reasoner::tour::{TourCosts, open_tour};
@@ -109,8 +108,7 @@ impl CostToGo {
 #[derive(Clone)]
 pub struct Lookahead {
     ctg: CostToGo,
-    goal: Option<NodeId>,
-    previous: Option<Point2>,
+    memory: GoalMemory,
     act: Option<GoalWeights>,
     labels: Option<Arc<Mutex<Vec<Labelled>>>>,
 }
@@ -127,18 +125,22 @@ pub struct Labelled {
 impl Lookahead {
     /// The teacher for `world` under `cfg`.
     pub fn new(world: &World, cfg: &AgentConfig) -> Self {
-        Self { ctg: CostToGo::new(world, cfg), goal: None, previous: None, act: None, labels: None }
+        Self {
+            ctg: CostToGo::new(world, cfg),
+            memory: GoalMemory::default(),
+            act: None,
+            labels: None,
+        }
     }
 
-    /// The same teacher with `act` choosing the goal when given (the teacher then only
-    /// labels), labelling every decision into `labels` when `label`.
+    /// The same teacher labelling every decision into `labels`, with `act` choosing the goal
+    /// when given (the teacher then only labels).
     pub fn labelling(
         mut self,
         labels: Arc<Mutex<Vec<Labelled>>>,
         act: Option<GoalWeights>,
-        label: bool,
     ) -> Self {
-        self.labels = label.then_some(labels);
+        self.labels = Some(labels);
         self.act = act;
         self
     }
@@ -168,19 +170,13 @@ impl Planner for Lookahead {
     }
 
     fn choose(&mut self, view: &PlanView<'_>) -> Option<Choice> {
-        let robot = view.graph.node(view.robot).pos;
-        let kept = self.goal.filter(|&g| g != view.robot);
-        let cands = candidates(view, self.previous, kept);
-        self.previous = Some(robot);
+        let kept = self.memory.kept(view);
+        let cands = self.memory.candidates(view);
         if cands.is_empty() {
+            self.memory.record(view, None);
             return None;
         }
-        let costs = if self.labels.is_some() || self.act.is_none() {
-            let seen = self.ctg.seen_in(view.belief);
-            self.costs(view, &seen, &cands)
-        } else {
-            Vec::new()
-        };
+        let costs = self.costs(view, &self.ctg.seen_in(view.belief), &cands);
         let goal = match self.act {
             Some(w) => w.choose(&cands)?,
             None => {
@@ -195,7 +191,7 @@ impl Planner for Lookahead {
         if let Some(l) = &self.labels {
             l.lock().unwrap_or_else(|e| e.into_inner()).push(Labelled { candidates: cands, costs });
         }
-        self.goal = Some(goal);
+        self.memory.record(view, Some(goal));
         view.first_hop(goal).map(|waypoint| Choice { waypoint, goal })
     }
 
@@ -239,8 +235,7 @@ mod tests {
     fn the_lookahead_completes_and_labels_every_decision() {
         let s = small(WorldKind::Forest);
         let labels = Arc::new(Mutex::new(Vec::new()));
-        let planner =
-            Lookahead::new(&s.world, &s.config).labelling(Arc::clone(&labels), None, true);
+        let planner = Lookahead::new(&s.world, &s.config).labelling(Arc::clone(&labels), None);
         let mut ep = fare_agent::episode::Episode::new(s.world, &s.config, Box::new(planner));
         let done = ep.run(|_| {}).unwrap();
         assert_eq!(done, fare_agent::episode::DoneReason::Complete);

@@ -1,5 +1,5 @@
-//! The goal choice learnt from the oracle's cost-to-go (issue 33, route (b)): supervised
-//! regression with dataset aggregation.
+//! The goal choice learnt from the oracle's cost-to-go: supervised regression of the
+//! candidates' costs with dataset aggregation.
 //!
 //! A round runs episodes in which the privileged teacher
 //! ([`Lookahead`](crate::oracle::cost_to_go::Lookahead)) labels every decision: each
@@ -19,41 +19,28 @@ use fare_agent::guidance::goal_choice::{FEATURES, GoalWeights};
 use fare_agent::scenario::{Scenario, ScenarioSpec, WorldSource};
 use std::sync::{Arc, Mutex};
 
-/// What one episode of a round gave.
+/// What one labelled episode of a round gave.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RoundEpisode {
-    /// The world.
-    pub world: WorldSource,
-    /// Distance driven to the end, metres.
-    pub distance_m: f64,
-    /// Whether it ended complete.
-    pub complete: bool,
-    /// The labelled decisions (empty when not labelling).
+    /// The labelled decisions.
     pub labels: Vec<Labelled>,
     /// L* evaluations and their mean time, ms.
     pub cost_evaluations: (u64, f64),
 }
 
-/// Runs one episode on `world`: the teacher acts when `act` is `None`, else the weights;
-/// with `label` every decision is labelled.
+/// Runs one episode on `world` with every decision labelled: the teacher acts when `act` is
+/// `None`, else the weights.
 ///
 /// # Errors
 /// The world's or the episode's.
-pub fn episode(world: &WorldSource, act: Option<GoalWeights>, label: bool) -> Result<RoundEpisode> {
+pub fn episode(world: &WorldSource, act: Option<GoalWeights>) -> Result<RoundEpisode> {
     let Scenario { world: w, config: cfg } = ScenarioSpec::new(world.clone()).build()?;
     let labels = Arc::new(Mutex::new(Vec::new()));
-    let planner = Lookahead::new(&w, &cfg).labelling(Arc::clone(&labels), act, label);
+    let planner = Lookahead::new(&w, &cfg).labelling(Arc::clone(&labels), act);
     let cost = planner.cost_probe();
-    let mut ep = Episode::new(w, &cfg, Box::new(planner));
-    let done = ep.run(|_| {})?;
+    Episode::new(w, &cfg, Box::new(planner)).run(|_| {})?;
     let labels = std::mem::take(&mut *labels.lock().unwrap_or_else(|e| e.into_inner()));
-    Ok(RoundEpisode {
-        world: world.clone(),
-        distance_m: ep.sim.metrics().distance_m,
-        complete: done == fare_agent::episode::DoneReason::Complete,
-        labels,
-        cost_evaluations: cost.read(),
-    })
+    Ok(RoundEpisode { labels, cost_evaluations: cost.read() })
 }
 
 /// Fits weights to the labelled decisions: full-batch Adam on the mean cross-entropy between

@@ -123,7 +123,7 @@ impl Stamps {
 }
 
 /// Reusable buffers for searches restricted to some nodes ([`RestrictedSearch::distances`]):
-/// a distance counts where its node is [stamped](Stamps) in this search, so a search costs
+/// a distance counts where its node is stamped (`Stamps`) in this search, so a search costs
 /// the nodes it reaches, not the size of the graph.
 #[derive(Debug, Clone, Default)]
 pub struct RestrictedSearch {

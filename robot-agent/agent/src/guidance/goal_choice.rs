@@ -1,12 +1,14 @@
 //! The learned goal choice: which frontier viewpoint to head for, as a residual on greedy's
-//! score trained on the oracle's cost-to-go (the lab's `train --stage goal`).
+//! score trained on the oracle's cost-to-go (the lab's `robot-agent train-goal`).
 //!
-//! A decision weighs a few [`candidates`]: greedy's best [`BEST_BY_SCORE`] by utility per
-//! metre and the [`NEAREST`] nearest frontier viewpoints. Each gets [`FEATURES`] numbers read
-//! from the belief ([`features`]): greedy's log-score, path length, utility, the frontier
-//! around it, how far it lies out from the frontier's centre, whether it is ahead, how much of
-//! a detour its path is. [`GoalWeights`] scores them linearly; with
-//! [`GoalWeights::GREEDY`] (1 on the log-score, 0 elsewhere) the choice is greedy's.
+//! A decision weighs a few [`candidates`]: the guidance's best [`BEST_BY_SCORE`] (greedy's
+//! utility per metre under local guidance, the strategy's weights and the path's target
+//! otherwise), the [`NEAREST`] nearest frontier viewpoints and the last goal. Each gets
+//! [`FEATURES`] numbers read from the belief: the guidance's log-score, path length, utility,
+//! the frontier around it, how far it lies out from the frontier's centre, whether it is
+//! ahead, how much of a detour its path is, whether it is the last goal. [`GoalWeights`]
+//! scores them linearly; with [`GoalWeights::GREEDY`] (1 on the log-score, 0 elsewhere) the
+//! choice is the guidance's (greedy's, under local guidance).
 //!
 //! Why a goal and not a neighbour: the cost-to-go of two neighbouring moves differs by a
 //! metre or two, far less than the noise of a heuristic cover-and-tour; two goals differ by
@@ -34,7 +36,7 @@ pub struct Candidate {
     pub node: NodeId,
     /// Its path length from the robot, metres.
     pub distance_m: f64,
-    /// What a linear scorer reads (see [`features`]).
+    /// What a linear scorer reads (see [`candidates`]).
     pub features: [f32; FEATURES],
 }
 
@@ -67,6 +69,34 @@ impl GoalWeights {
     /// Whether every weight is finite (a model file's check).
     pub fn is_finite(&self) -> bool {
         self.0.iter().all(|w| w.is_finite())
+    }
+}
+
+/// What a goal choice remembers from one decision to the next: where the robot stood and the
+/// goal it chose (for the "ahead" and "last goal" features).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct GoalMemory {
+    previous: Option<Point2>,
+    goal: Option<NodeId>,
+}
+
+impl GoalMemory {
+    /// The last goal while the robot has not reached it.
+    pub fn kept(&self, view: &PlanView<'_>) -> Option<NodeId> {
+        self.goal.filter(|&g| g != view.robot)
+    }
+
+    /// This decision's [`candidates`], with what the last one left.
+    pub fn candidates(&self, view: &PlanView<'_>) -> Vec<Candidate> {
+        candidates(view, self.previous, self.kept(view))
+    }
+
+    /// Remembers where the robot stands in `view` and, when one was chosen, its goal.
+    pub fn record(&mut self, view: &PlanView<'_>, goal: Option<NodeId>) {
+        self.previous = Some(view.graph.node(view.robot).pos);
+        if goal.is_some() {
+            self.goal = goal;
+        }
     }
 }
 

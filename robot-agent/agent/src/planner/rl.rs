@@ -21,12 +21,11 @@
 use super::loop_guard::LoopGuard;
 use super::{Choice, Planner};
 use crate::graph::NodeId;
-use crate::guidance::goal_choice::candidates;
+use crate::guidance::goal_choice::GoalMemory;
 use crate::guidance::guideposts::{Follow, Guideposts, guideposts};
 use crate::policy::deviation::deviation;
 use crate::policy::{Observation, Policy, argmax, observe};
 use crate::world_model::PlanView;
-use fare_sim::Point2;
 
 /// The first half of a decision: what the policy sees and what it would do.
 #[derive(Debug, Clone)]
@@ -63,15 +62,21 @@ pub struct RlPlanner {
     follow: Follow,
     strategy: bool,
     guard: LoopGuard,
-    /// The learned goal choice's memory: where the robot stood and the goal it chose.
-    last: Option<(Point2, NodeId)>,
+    /// The learned goal choice's memory.
+    memory: GoalMemory,
 }
 
 impl RlPlanner {
     /// A planner acting greedily with `policy` on guideposts that use the reasoner's answer
     /// as `follow` says (`Local`: `rl`; `Path`: `fare`; `Weights`: `fare-nopath`).
     pub fn new(policy: Policy, follow: Follow) -> Self {
-        Self { policy, follow, strategy: true, guard: LoopGuard::default(), last: None }
+        Self {
+            policy,
+            follow,
+            strategy: true,
+            guard: LoopGuard::default(),
+            memory: GoalMemory::default(),
+        }
     }
 
     /// Named as the run with a reasoner that is not told the environment (its default
@@ -101,11 +106,8 @@ impl RlPlanner {
             (None, Some(w)) => {
                 // The learned goal choice, on the view as much of the guidance as the planner
                 // follows sees it.
-                let seen = self.follow.apply(view);
-                let kept = self.last.map(|l| l.1).filter(|&g| g != view.robot);
-                let cands = candidates(&seen, self.last.map(|l| l.0), kept);
-                let goal = w.choose(&cands)?;
-                self.last = Some((view.graph.node(view.robot).pos, goal));
+                let goal = w.choose(&self.memory.candidates(&self.follow.apply(view)))?;
+                self.memory.record(view, Some(goal));
                 Guideposts::towards(view, goal)
             }
         };
