@@ -17,6 +17,8 @@ use fare_agent::planner::{Choice, Planner};
 use fare_agent::world_model::PlanView;
 use fare_reasoner::tour::{TourCosts, open_tour};
 use fare_sim::{Point2, World};
+use std::cell::RefCell;
+use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
@@ -25,12 +27,28 @@ use std::time::Instant;
 pub const SWITCH_MARGIN: f64 = 0.03;
 
 /// The oracle's remaining route on the ground truth of one world (see the module docs).
+///
+/// Incremental: it keeps the gains of the cover's candidate pool (what each viewpoint would
+/// still see) for a base seen set ([`rebase`](Self::rebase), once per decision) and brings
+/// them to any other seen set through the cells in which the two differ — what one move's
+/// scans revealed, what a candidate's path would reveal — instead of recounting every
+/// viewpoint's scan; what a scan from a point reveals is kept per point. The cover and tour
+/// are the same as from scratch.
 #[derive(Clone)]
 pub struct CostToGo {
     p: Problem,
+    /// The base seen set and its pool gains.
+    base: RefCell<Option<(Vec<bool>, Vec<u32>)>>,
+    /// What a scan from each point reveals, by the point's bits (paths run through the same
+    /// viewpoints decision after decision).
+    scans: RefCell<HashMap<(u64, u64), Arc<[u32]>>>,
     /// Evaluations and their total time, seconds (for the cost report).
     stats: CostProbe,
 }
+
+/// A base further than this share of the grid's cells from a seen set is recounted rather
+/// than updated.
+const REBASE_SHARE: f64 = 0.1;
 
 /// Reads how many L* evaluations a [`CostToGo`] made and their mean time, from outside the
 /// episode that owns it.
@@ -54,7 +72,43 @@ impl CostProbe {
 impl CostToGo {
     /// The problem of `world` under the episode rules of `cfg` (what the oracle plans on).
     pub fn new(world: &World, cfg: &AgentConfig) -> Self {
-        Self { p: Problem::new(world, cfg), stats: CostProbe::default() }
+        Self {
+            p: Problem::new(world, cfg),
+            base: RefCell::default(),
+            scans: RefCell::default(),
+            stats: CostProbe::default(),
+        }
+    }
+
+    /// The pool gains of `seen`: the base's, updated through the cells in which they differ,
+    /// or counted afresh when there is no usable base.
+    fn gains(&self, seen: &[bool]) -> Vec<u32> {
+        let base = self.base.borrow();
+        let pool = self.p.pool_len();
+        let usable = base.as_ref().filter(|(w, g)| w.len() == seen.len() && g.len() == pool);
+        let Some((was, gains)) = usable else { return self.p.pool_gains(seen) };
+        let changed: Vec<usize> = (0..seen.len()).filter(|&i| seen[i] != was[i]).collect();
+        if changed.len() as f64 > REBASE_SHARE * seen.len() as f64 {
+            return self.p.pool_gains(seen);
+        }
+        let seers = self.p.seers();
+        let mut out = gains.clone();
+        for i in changed {
+            for &k in seers.of(i) {
+                // Seen now and not in the base: one cell less to gain; the other way, one more.
+                let g = &mut out[k as usize];
+                *g = if seen[i] { *g - 1 } else { *g + 1 };
+            }
+        }
+        out
+    }
+
+    /// Makes `seen` the base the next evaluations update from (once per decision, with the
+    /// belief's seen set: the first call counts from scratch, later ones update the last base
+    /// by what changed since).
+    pub fn rebase(&self, seen: &[bool]) {
+        let gains = self.gains(seen);
+        *self.base.borrow_mut() = Some((seen.to_vec(), gains));
     }
 
     /// The observable cells of the ground truth the robot has seen: those its belief knows.
@@ -72,7 +126,14 @@ impl CostToGo {
     /// Marks what a scan from each of `points` reveals as seen.
     pub fn see_from(&self, seen: &mut [bool], points: impl IntoIterator<Item = Point2>) {
         for at in points {
-            for i in self.p.sees(at) {
+            let key = (at.x.to_bits(), at.y.to_bits());
+            let cached = self.scans.borrow().get(&key).cloned();
+            let cells = cached.unwrap_or_else(|| {
+                let v: Arc<[u32]> = self.p.sees(at).into();
+                self.scans.borrow_mut().insert(key, Arc::clone(&v));
+                v
+            });
+            for &i in cells.iter() {
                 seen[i as usize] = true;
             }
         }
@@ -83,7 +144,7 @@ impl CostToGo {
     /// cannot be reached from `at`).
     pub fn remaining(&self, seen: &[bool], at: Point2) -> f64 {
         let t = Instant::now();
-        let cover = self.p.cover(seen, &[]);
+        let cover = self.p.cover_from_gains(seen, &self.gains(seen));
         let length = if cover.is_empty() {
             0.0
         } else {
@@ -176,7 +237,9 @@ impl Planner for Lookahead {
             self.memory.record(view, None);
             return None;
         }
-        let costs = self.costs(view, &self.ctg.seen_in(view.belief), &cands);
+        let seen = self.ctg.seen_in(view.belief);
+        self.ctg.rebase(&seen);
+        let costs = self.costs(view, &seen, &cands);
         let goal = match self.act {
             Some(w) => w.choose(&cands)?,
             None => {
@@ -229,6 +292,46 @@ mod tests {
         let (n, ms) = ctg.stats.read();
         assert_eq!(n, 2);
         assert!(ms >= 0.0);
+    }
+
+    #[test]
+    fn the_incremental_cost_to_go_is_the_one_counted_from_scratch() {
+        let s = small(WorldKind::Warehouse);
+        let inc = CostToGo::new(&s.world, &s.config);
+        let start = s.world.start;
+        let mut seen = vec![false; inc.p.spec.len()];
+        inc.see_from(&mut seen, [start]);
+        inc.rebase(&seen);
+        // Walk on through reachable lattice viewpoints; every evaluation, updated from the
+        // last base, matches a fresh cost-to-go's count.
+        let first = inc.p.spec.index(inc.p.spec.cell_at(start)).unwrap();
+        let stops: Vec<Point2> = inc
+            .p
+            .candidates
+            .iter()
+            .filter(|(c, _)| *c >= first)
+            .take(8)
+            .map(|(c, _)| inc.p.spec.center(inc.p.spec.cell_of_index(*c)))
+            .collect();
+        assert!(stops.len() >= 4);
+        let mut updated = 0;
+        for w in stops.windows(2) {
+            let mut after = seen.clone();
+            inc.see_from(&mut after, [w[0], w[1]]);
+            let changed = (0..after.len()).filter(|&i| after[i] != seen[i]).count();
+            updated += usize::from(changed as f64 <= REBASE_SHARE * after.len() as f64);
+            assert_eq!(inc.gains(&after), inc.p.pool_gains(&after));
+            let fresh = CostToGo::new(&s.world, &s.config);
+            assert_eq!(inc.remaining(&after, w[1]), fresh.remaining(&after, w[1]));
+            // The robot drives on: the base follows.
+            inc.see_from(&mut seen, [w[0]]);
+            inc.rebase(&seen);
+        }
+        assert!(updated > 0, "no evaluation was an update of its base");
+        // Going back to less seen (a base ahead of the query) counts up again.
+        let mut less = vec![false; inc.p.spec.len()];
+        inc.see_from(&mut less, [start]);
+        assert_eq!(inc.gains(&less), inc.p.pool_gains(&less));
     }
 
     #[test]

@@ -164,6 +164,24 @@ struct Problem {
     dist: std::cell::RefCell<HashMap<usize, Arc<[f32]>>>,
     /// Legs by (where they start: a cell, or `usize::MAX` for the start; viewpoint cell).
     legs: std::cell::RefCell<HashMap<(usize, usize), Vec<Point2>>>,
+    /// The pool entries that see each cell, for gains kept up to date (see [`Seers`]).
+    seers: std::cell::RefCell<Option<Arc<Seers>>>,
+}
+
+/// For every cell, the candidate-pool entries whose scan sees it (compressed rows): when a
+/// cell becomes seen, exactly these entries' gains drop by one.
+#[derive(Debug)]
+struct Seers {
+    pool_len: usize,
+    /// Row starts per cell (one more than cells).
+    start: Vec<u32>,
+    by: Vec<u32>,
+}
+
+impl Seers {
+    fn of(&self, cell: usize) -> &[u32] {
+        &self.by[self.start[cell] as usize..self.start[cell + 1] as usize]
+    }
 }
 
 /// The robot in the planning simulator, between legs.
@@ -223,6 +241,7 @@ impl Problem {
             extra: Default::default(),
             dist: Default::default(),
             legs: Default::default(),
+            seers: Default::default(),
         };
         p.candidates = (0..spec.len())
             .filter(|&i| {
@@ -267,6 +286,63 @@ impl Problem {
     /// until `need` observable cells are seen; falls back to every reachable cell as a
     /// candidate when the lattice runs out.
     fn cover(&self, seen: &[bool], keep: &[usize]) -> Vec<usize> {
+        self.cover_with(seen, keep, None)
+    }
+
+    /// [`cover`](Self::cover) with no `keep`, starting from `gains`: what each entry of the
+    /// candidate pool would add to `seen` (as [`pool_gains`](Self::pool_gains) counts
+    /// them), kept up to date elsewhere instead of counted from scratch. The same cover.
+    fn cover_from_gains(&self, seen: &[bool], gains: &[u32]) -> Vec<usize> {
+        self.cover_with(seen, &[], Some(gains))
+    }
+
+    /// The size of the candidate pool the cover draws from: the lattice, then the cells
+    /// added when it ran out.
+    fn pool_len(&self) -> usize {
+        self.candidates.len() + self.extra.borrow().len()
+    }
+
+    /// What each pool entry's scan would add to `seen`.
+    fn pool_gains(&self, seen: &[bool]) -> Vec<u32> {
+        let extra = self.extra.borrow();
+        self.candidates
+            .iter()
+            .chain(extra.iter())
+            .map(|(_, v)| v.iter().filter(|&&i| !seen[i as usize]).count() as u32)
+            .collect()
+    }
+
+    /// The pool entries that see each cell (built once per pool; rebuilt when it grew).
+    fn seers(&self) -> Arc<Seers> {
+        if let Some(s) = self.seers.borrow().as_ref().filter(|s| s.pool_len == self.pool_len()) {
+            return Arc::clone(s);
+        }
+        let extra = self.extra.borrow();
+        let pool: Vec<&Vec<u32>> =
+            self.candidates.iter().chain(extra.iter()).map(|x| &x.1).collect();
+        let mut start = vec![0u32; self.spec.len() + 1];
+        for v in &pool {
+            for &i in v.iter() {
+                start[i as usize + 1] += 1;
+            }
+        }
+        for i in 0..self.spec.len() {
+            start[i + 1] += start[i];
+        }
+        let mut fill = start.clone();
+        let mut by = vec![0u32; *start.last().unwrap_or(&0) as usize];
+        for (k, v) in pool.iter().enumerate() {
+            for &i in v.iter() {
+                by[fill[i as usize] as usize] = k as u32;
+                fill[i as usize] += 1;
+            }
+        }
+        let s = Arc::new(Seers { pool_len: pool.len(), start, by });
+        *self.seers.borrow_mut() = Some(Arc::clone(&s));
+        s
+    }
+
+    fn cover_with(&self, seen: &[bool], keep: &[usize], gains: Option<&[u32]>) -> Vec<usize> {
         let mut covered = seen.to_vec();
         let mut have = covered.iter().filter(|c| **c).count();
         let mut chosen: Vec<usize> = keep.to_vec();
@@ -299,12 +375,17 @@ impl Problem {
                 self.candidates.iter().chain(extra.iter()).collect();
             let gain =
                 |v: &[u32], covered: &[bool]| v.iter().filter(|&&i| !covered[i as usize]).count();
-            let mut heap: BinaryHeap<(usize, Reverse<usize>)> = pool
-                .iter()
-                .enumerate()
-                .map(|(k, (_, v))| (gain(v, &covered), Reverse(k)))
-                .filter(|(g, _)| *g > 0)
-                .collect();
+            // The gains given are those of `seen`, so only of the first pass without `keep`.
+            let known = gains.filter(|g| pass == 0 && keep.is_empty() && g.len() == pool.len());
+            let mut heap: BinaryHeap<(usize, Reverse<usize>)> = match known {
+                Some(g) => g.iter().enumerate().map(|(k, &g)| (g as usize, Reverse(k))).collect(),
+                None => pool
+                    .iter()
+                    .enumerate()
+                    .map(|(k, (_, v))| (gain(v, &covered), Reverse(k)))
+                    .collect(),
+            };
+            heap.retain(|(g, _)| *g > 0);
             while have < self.need {
                 let Some((g, Reverse(k))) = heap.pop() else { break };
                 let now = gain(&pool[k].1, &covered);
