@@ -386,9 +386,15 @@ impl Problem {
                     .collect(),
             };
             heap.retain(|(g, _)| *g > 0);
+            // With gains given, they are kept exact as cells get covered (each covered cell
+            // takes one off the viewpoints that see it), so a popped entry is checked in O(1).
+            let mut live = known.map(|g| (g.to_vec(), self.seers()));
             while have < self.need {
                 let Some((g, Reverse(k))) = heap.pop() else { break };
-                let now = gain(&pool[k].1, &covered);
+                let now = match &live {
+                    Some((l, _)) => l[k] as usize,
+                    None => gain(&pool[k].1, &covered),
+                };
                 if now == 0 {
                     continue;
                 }
@@ -397,7 +403,13 @@ impl Problem {
                     continue;
                 }
                 for &i in &pool[k].1 {
-                    covered[i as usize] = true;
+                    if !std::mem::replace(&mut covered[i as usize], true)
+                        && let Some((l, seers)) = &mut live
+                    {
+                        for &x in seers.of(i as usize) {
+                            l[x as usize] -= 1;
+                        }
+                    }
                 }
                 have += now;
                 chosen.push(pool[k].0);
