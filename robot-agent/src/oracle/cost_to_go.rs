@@ -41,10 +41,13 @@ pub struct CostToGo {
     base: RefCell<Option<(Vec<bool>, Vec<u32>)>>,
     /// What a scan from each point reveals, by the point's bits (paths run through the same
     /// viewpoints decision after decision).
-    scans: RefCell<HashMap<(u64, u64), Arc<[u32]>>>,
+    scans: RefCell<ScanCache>,
     /// Evaluations and their total time, seconds (for the cost report).
     stats: CostProbe,
 }
+
+/// What a scan reveals (observable cells, sorted) by the bits of the point it was taken at.
+type ScanCache = HashMap<(u64, u64), Arc<[u32]>>;
 
 /// A base further than this share of the grid's cells from a seen set is recounted rather
 /// than updated.
