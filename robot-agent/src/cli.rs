@@ -203,7 +203,7 @@ impl WorldArgs {
     /// The scenario these arguments ask for.
     ///
     /// # Errors
-    /// [`Error::UnknownWorld`](crate::Error::UnknownWorld) when `--world` is neither a kind
+    /// [`fare_agent::Error::UnknownWorld`] when `--world` is neither a kind
     /// nor an existing map file.
     pub fn spec(&self) -> Result<ScenarioSpec> {
         Ok(ScenarioSpec {

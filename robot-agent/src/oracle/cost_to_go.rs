@@ -1,7 +1,7 @@
 //! L*(s), the oracle's cost-to-go: the length of the known-map route that sees what is still
 //! unseen of the observable area (up to the episode's `complete_coverage`) from where the
 //! robot stands — the oracle's set cover of what is left and its open tour from the robot
-//! ([`Problem::cover`], [`Problem::costs`]), without the drive-and-prune rounds of the full
+//! (the oracle's `Problem::cover` and `Problem::costs`), without the drive-and-prune rounds of the full
 //! plan. Like the oracle it reads the ground truth, so it lives in the lab: it is a teacher
 //! and a yardstick, never an explorer.
 //!
@@ -166,7 +166,7 @@ impl CostToGo {
 }
 
 /// The privileged goal chooser: the candidate frontier viewpoint
-/// ([`goal_choice::candidates`]) with the least path length + L*(seen after driving there);
+/// ([`candidates`](fare_agent::guidance::goal_choice::candidates)) with the least path length + L*(seen after driving there);
 /// heads for it along the shortest path. With `act`, the weights choose instead and the
 /// teacher only labels (the states a learned chooser visits: dataset aggregation).
 #[derive(Clone)]

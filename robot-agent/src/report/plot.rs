@@ -2,7 +2,7 @@
 //! caption above the map, a legend and a scale bar in metres below it) and
 //! `communities.png` (viewpoints coloured by community, the global graph on top).
 //!
-//! Cells are filled straight into an RGB buffer ([`Canvas`]); plotters draws lines and
+//! Cells are filled straight into an RGB buffer (a private `Canvas`); plotters draws lines and
 //! markers on top; the image crate encodes the PNG.
 
 use crate::error::{Error, Result};

@@ -2,7 +2,7 @@
 //! candidates' costs with dataset aggregation.
 //!
 //! A round runs episodes in which the privileged teacher
-//! ([`Lookahead`](crate::oracle::cost_to_go::Lookahead)) labels every decision: each
+//! ([`crate::oracle::cost_to_go::Lookahead`]) labels every decision: each
 //! candidate frontier viewpoint of [`goal_choice::candidates`] gets its path length + L*
 //! (the oracle's remaining route after driving there). Round 0 visits the teacher's own
 //! states; later rounds the states of the weights learnt so far (the teacher only labels),
