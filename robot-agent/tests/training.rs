@@ -5,7 +5,7 @@
 use fare_agent::config::{AgentConfig, ConfigBase};
 use fare_agent::policy::observation::MAX_NODES;
 use fare_agent::policy::{NetConfig, Policy, PolicyModel, cpu};
-use fare_lab::train::config::{RewardConfig, SacConfig};
+use fare_lab::train::config::{RewardConfig, RewardKind, SacConfig};
 use fare_lab::train::privileged::PRIVILEGED_FEATURES;
 use fare_lab::train::rollout::{Acting, Rollout, rollout};
 use fare_lab::train::sac::Learner;
@@ -27,6 +27,7 @@ fn untrained(seed: u64) -> PolicyModel {
 
 fn reward() -> RewardConfig {
     RewardConfig {
+        kind: RewardKind::Frontier,
         distance_scale: 10.0,
         frontier_scale: 50.0,
         dev_weight: 0.5,
@@ -47,6 +48,32 @@ fn teacher_rollout(kind: WorldKind, world_seed: u64, model_seed: u64, rng_seed: 
     let policy = Policy::from_model(untrained(model_seed), cpu());
     let rng = ChaCha8Rng::seed_from_u64(rng_seed);
     rollout(world, &cfg, policy, false, Acting::Teacher, rng, &reward(), true).unwrap()
+}
+
+/// The cost-to-go reward is potential-based: an episode's rewards sum to minus its distance
+/// plus what L* fell by, all over the distance scale (no deviation weight, no bonus here).
+#[test]
+fn the_cost_to_go_reward_sums_to_the_distance_net_of_the_oracle_s_remaining_route() {
+    let world = generate(WorldKind::Indoor, WorldSize::Small, 4).unwrap();
+    let cfg = AgentConfig::embedded(ConfigBase::from(WorldKind::Indoor)).unwrap();
+    let policy = Policy::from_model(untrained(3), cpu());
+    let rng = ChaCha8Rng::seed_from_u64(5);
+    let reward = RewardConfig {
+        kind: RewardKind::CostToGo,
+        dev_weight: 0.0,
+        completion_bonus: 0.0,
+        ..reward()
+    };
+    let r = rollout(world, &cfg, policy, false, Acting::Teacher, rng, &reward, false).unwrap();
+    let (start, end) = r.cost_to_go_m.expect("L* at the start and the end");
+    assert!(start > 0.0 && end < start, "L* {start} -> {end}");
+    let expected = -(r.distance_m + end - start) / reward.distance_scale;
+    assert!((r.ret - expected).abs() < 1e-6, "return {} against {expected}", r.ret);
+    // Moves that take more off L* than they drive are rewarded, others penalised.
+    assert!(r.transitions.iter().any(|t| t.reward > 0.0));
+    assert!(r.transitions.iter().any(|t| t.reward < 0.0));
+    let plain = teacher_rollout(WorldKind::Indoor, 4, 3, 5);
+    assert!(plain.cost_to_go_m.is_none());
 }
 
 #[test]
@@ -241,6 +268,10 @@ fn bad_training_configs_are_rejected_with_the_key() {
     assert!(e.to_string().contains("heads"), "{e}");
     let e = TrainConfig::parse(&base.replace("\"forest\"", "\"moon\""), "t.toml").unwrap_err();
     assert!(e.to_string().contains("moon"), "{e}");
+    let e =
+        TrainConfig::parse(&base.replace("kind = \"frontier\"", "kind = \"curiosity\""), "t.toml")
+            .unwrap_err();
+    assert!(e.to_string().contains("curiosity"), "{e}");
     assert!(TrainConfig::parse("seed = 1", "t.toml").is_err());
 }
 

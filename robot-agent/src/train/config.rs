@@ -130,11 +130,15 @@ pub struct SacConfig {
     pub privileged_critic: bool,
 }
 
-/// Reward of one decision: −distance/`distance_scale` + observed frontier
-/// points/`frontier_scale` + `dev_weight`·r_dev, plus `completion_bonus` when the map is done.
+/// Reward of one decision, by [`RewardKind`]: `frontier`, −distance/`distance_scale` +
+/// observed frontier points/`frontier_scale`; `cost-to-go`, −(distance + L*(after) −
+/// L*(before))/`distance_scale`; either + `dev_weight`·r_dev, plus `completion_bonus` when the
+/// map is done.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RewardConfig {
+    /// What rewards progress.
+    pub kind: RewardKind,
     /// Metres per unit of distance penalty.
     pub distance_scale: f64,
     /// Frontier points per unit of reward.
@@ -143,6 +147,18 @@ pub struct RewardConfig {
     pub dev_weight: f64,
     /// Bonus when the episode completes.
     pub completion_bonus: f64,
+}
+
+/// What a decision's reward counts as progress.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RewardKind {
+    /// The frontier points the decision's move saw (a look about 1/(1−γ) decisions ahead).
+    Frontier,
+    /// The oracle's cost-to-go L* ([`crate::oracle::cost_to_go`], on the ground truth): the
+    /// potential-based reward −(d_t + L*(s_{t+1}) − L*(s_t)), whose sum over an episode is
+    /// minus its distance up to the start's L* (`frontier_scale` is not used).
+    CostToGo,
 }
 
 impl TrainConfig {
