@@ -1,9 +1,9 @@
 //! L*(s), the oracle's cost-to-go: the length of the known-map route that sees what is still
 //! unseen of the observable area (up to the episode's `complete_coverage`) from where the
 //! robot stands — the oracle's set cover of what is left and its open tour from the robot
-//! (the oracle's `Problem::cover` and `Problem::costs`), without the drive-and-prune rounds of the full
-//! plan. Like the oracle it reads the ground truth, so it lives in the lab: it is a teacher
-//! and a yardstick, never an explorer.
+//! (the oracle's `Problem::cover` and `Problem::costs`), without the drive-and-prune rounds
+//! of the full plan. Like the oracle it reads the ground truth, so it lives in the lab: it is
+//! a teacher and a yardstick, never an explorer.
 //!
 //! [`Lookahead`] is the planner that acts on it: among the frontier viewpoints greedy would
 //! weigh it takes the one with the least path + L*(after the path) — what a goal choice
@@ -166,9 +166,10 @@ impl CostToGo {
 }
 
 /// The privileged goal chooser: the candidate frontier viewpoint
-/// ([`candidates`](fare_agent::guidance::goal_choice::candidates)) with the least path length + L*(seen after driving there);
-/// heads for it along the shortest path. With `act`, the weights choose instead and the
-/// teacher only labels (the states a learned chooser visits: dataset aggregation).
+/// ([`candidates`](fare_agent::guidance::goal_choice::candidates)) with the least path length
+/// plus L*(seen after driving there); heads for it along the shortest path. With `act`, the
+/// weights choose instead and the teacher only labels (the states a learned chooser visits:
+/// dataset aggregation).
 #[derive(Clone)]
 pub struct Lookahead {
     ctg: CostToGo,
