@@ -147,7 +147,7 @@ impl CostToGo {
     /// cannot be reached from `at`).
     pub fn remaining(&self, seen: &[bool], at: Point2) -> f64 {
         let t = Instant::now();
-        let cover = self.p.cover_from_gains(seen, &self.gains(seen));
+        let cover = self.p.cover_from_gains(seen, self.gains(seen));
         let length = if cover.is_empty() {
             0.0
         } else {

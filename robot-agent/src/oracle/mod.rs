@@ -212,6 +212,11 @@ impl Drive {
     }
 }
 
+/// How many of the cells `v` (indices) `seen` does not hold.
+fn unseen(v: &[u32], seen: &[bool]) -> usize {
+    v.iter().filter(|&&i| !seen[i as usize]).count()
+}
+
 /// A non-negative finite length as an orderable key.
 fn ordered(x: f64) -> u64 {
     x.max(0.0).to_bits()
@@ -292,7 +297,7 @@ impl Problem {
     /// [`cover`](Self::cover) with no `keep`, starting from `gains`: what each entry of the
     /// candidate pool would add to `seen` (as [`pool_gains`](Self::pool_gains) counts
     /// them), kept up to date elsewhere instead of counted from scratch. The same cover.
-    fn cover_from_gains(&self, seen: &[bool], gains: &[u32]) -> Vec<usize> {
+    fn cover_from_gains(&self, seen: &[bool], gains: Vec<u32>) -> Vec<usize> {
         self.cover_with(seen, &[], Some(gains))
     }
 
@@ -305,11 +310,7 @@ impl Problem {
     /// What each pool entry's scan would add to `seen`.
     fn pool_gains(&self, seen: &[bool]) -> Vec<u32> {
         let extra = self.extra.borrow();
-        self.candidates
-            .iter()
-            .chain(extra.iter())
-            .map(|(_, v)| v.iter().filter(|&&i| !seen[i as usize]).count() as u32)
-            .collect()
+        self.candidates.iter().chain(extra.iter()).map(|(_, v)| unseen(v, seen) as u32).collect()
     }
 
     /// The pool entries that see each cell (built once per pool; rebuilt when it grew).
@@ -342,7 +343,7 @@ impl Problem {
         s
     }
 
-    fn cover_with(&self, seen: &[bool], keep: &[usize], gains: Option<&[u32]>) -> Vec<usize> {
+    fn cover_with(&self, seen: &[bool], keep: &[usize], mut gains: Option<Vec<u32>>) -> Vec<usize> {
         let mut covered = seen.to_vec();
         let mut have = covered.iter().filter(|c| **c).count();
         let mut chosen: Vec<usize> = keep.to_vec();
@@ -373,27 +374,26 @@ impl Problem {
             let extra = self.extra.borrow();
             let pool: Vec<&(usize, Vec<u32>)> =
                 self.candidates.iter().chain(extra.iter()).collect();
-            let gain =
-                |v: &[u32], covered: &[bool]| v.iter().filter(|&&i| !covered[i as usize]).count();
             // The gains given are those of `seen`, so only of the first pass without `keep`.
-            let known = gains.filter(|g| pass == 0 && keep.is_empty() && g.len() == pool.len());
-            let mut heap: BinaryHeap<(usize, Reverse<usize>)> = match known {
-                Some(g) => g.iter().enumerate().map(|(k, &g)| (g as usize, Reverse(k))).collect(),
-                None => pool
-                    .iter()
-                    .enumerate()
-                    .map(|(k, (_, v))| (gain(v, &covered), Reverse(k)))
-                    .collect(),
-            };
-            heap.retain(|(g, _)| *g > 0);
+            let known = if pass == 0 && keep.is_empty() { gains.take() } else { None }
+                .filter(|g| g.len() == pool.len());
+            let kept_exact = known.is_some();
+            let start = known.unwrap_or_else(|| self.pool_gains(&covered));
+            let mut heap: BinaryHeap<(usize, Reverse<usize>)> = start
+                .iter()
+                .enumerate()
+                .filter(|(_, g)| **g > 0)
+                .map(|(k, &g)| (g as usize, Reverse(k)))
+                .collect();
             // With gains given, they are kept exact as cells get covered (each covered cell
-            // takes one off the viewpoints that see it), so a popped entry is checked in O(1).
-            let mut live = known.map(|g| (g.to_vec(), self.seers()));
+            // takes one off the viewpoints that see it), so a popped entry is checked in O(1);
+            // otherwise a popped entry is recounted (lazy gains).
+            let mut live = kept_exact.then(|| (start, self.seers()));
             while have < self.need {
                 let Some((g, Reverse(k))) = heap.pop() else { break };
                 let now = match &live {
                     Some((l, _)) => l[k] as usize,
-                    None => gain(&pool[k].1, &covered),
+                    None => unseen(&pool[k].1, &covered),
                 };
                 if now == 0 {
                     continue;
